@@ -1,0 +1,21 @@
+// Shared plumbing of the fapkit command line: each verb registers a subcommand and a
+// run function; main() parses, runs the chosen verb and turns errors into exit codes
+// (0 ok, 1 failure or problems found, 2 bad input or usage).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fapkit::cli {
+
+struct Verb {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// Each verb file defines one of these; main.cpp calls them all.
+void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs);
+
+}  // namespace fapkit::cli

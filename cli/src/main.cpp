@@ -1,0 +1,39 @@
+#include <iostream>
+
+#include "cli.h"
+#include "fapkit/fap/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
+               "headless playback and glTF export"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "fapkit 0.1.0");
+  std::vector<fapkit::cli::Verb> verbs;
+  fapkit::cli::add_fap_verbs(app, verbs);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  for (const fapkit::cli::Verb& verb : verbs) {
+    if (!verb.app->parsed()) continue;
+    const std::string name = verb.app->get_name();
+    try {
+      return verb.run();
+    } catch (const fapkit::Error& e) {
+      std::cerr << "fapkit " << name << ": error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "fapkit " << name << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2;
+}

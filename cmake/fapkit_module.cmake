@@ -1,0 +1,24 @@
+# fapkit_module(<name> SOURCES … [DEPS …] [PRIVATE_DEPS …])
+# One static library per module folder: target fapkit_<name>, alias fapkit::<name>,
+# public headers in <folder>/include/fapkit/<name>/, installed and exported.
+function(fapkit_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(fapkit_${name} STATIC ${M_SOURCES})
+  add_library(fapkit::${name} ALIAS fapkit_${name})
+  set_target_properties(fapkit_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME fapkit_${name}
+    POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(fapkit_${name} PUBLIC cxx_std_20)
+  target_include_directories(fapkit_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(fapkit_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  fapkit_warnings(fapkit_${name})
+  install(TARGETS fapkit_${name} EXPORT fapkitTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+function(fapkit_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion)
+endfunction()

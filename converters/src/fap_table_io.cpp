@@ -1,0 +1,230 @@
+#include "fapkit/converters/fap_table_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fapkit {
+namespace {
+
+constexpr const char* kVisemeFields[] = {"viseme_select1", "viseme_select2", "viseme_blend",
+                                         "viseme_def"};
+constexpr const char* kExpressionFields[] = {"expression_select1", "expression_intensity1",
+                                             "expression_select2", "expression_intensity2",
+                                             "init_face",          "expression_def"};
+
+int* viseme_field(Viseme& v, int i) {
+  int* f[] = {&v.select1, &v.select2, &v.blend, &v.def};
+  return f[i];
+}
+int* expression_field(Expression& e, int i) {
+  int* f[] = {&e.select1, &e.intensity1, &e.select2, &e.intensity2, &e.init_face, &e.def};
+  return f[i];
+}
+
+template <typename T>
+void append_number(std::string& out, T v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, end);
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+double parse_cell(std::string_view cell, std::string_view source, std::int64_t line) {
+  double v = 0;
+  const char* b = cell.data();
+  if (!cell.empty() && cell.front() == '+') ++b;
+  auto [end, ec] = std::from_chars(b, cell.data() + cell.size(), v);
+  if (ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(v))
+    throw Error("expected a number, found '" + std::string(cell) + "'", std::string(source), line);
+  return v;
+}
+
+}  // namespace
+
+std::string write_fap_csv(const FapStream& s) {
+  std::string out = "# name: " + s.name + "\n# fps: ";
+  append_number(out, s.fps);
+  out += "\nframe";
+  for (const char* f : kVisemeFields) out += std::string(",") + f;
+  for (const char* f : kExpressionFields) out += std::string(",") + f;
+  for (int fap = 3; fap <= kNumFaps; ++fap) out += "," + std::string(fap_info(fap).name);
+  out += '\n';
+  for (const FapFrame& f : s.frames) {
+    append_number(out, f.number);
+    Viseme v = f.viseme;
+    for (int i = 0; i < 4; ++i) {
+      out += ',';
+      if (f.has(1)) append_number(out, *viseme_field(v, i));
+    }
+    Expression e = f.expression;
+    for (int i = 0; i < 6; ++i) {
+      out += ',';
+      if (f.has(2)) append_number(out, *expression_field(e, i));
+    }
+    for (int fap = 3; fap <= kNumFaps; ++fap) {
+      out += ',';
+      if (f.has(fap)) append_number(out, f.get(fap));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+FapStream read_fap_csv(std::string_view text, std::string_view source) {
+  FapStream s;
+  const std::string src(source);
+  std::int64_t line_no = 0;
+  bool header_seen = false;
+  constexpr std::size_t kColumns = 1 + 4 + 6 + (kNumFaps - 2);
+  std::vector<std::string_view> cells;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    std::string_view line = trim(text.substr(pos, nl - pos));
+    pos = nl + 1;
+    ++line_no;
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      line.remove_prefix(1);
+      line = trim(line);
+      if (line.starts_with("name:")) s.name = std::string(trim(line.substr(5)));
+      if (line.starts_with("fps:")) {
+        s.fps = parse_cell(trim(line.substr(4)), source, line_no);
+        if (!(s.fps > 0)) throw Error("expected fps > 0", src, line_no);
+      }
+      continue;
+    }
+    cells.clear();
+    std::size_t b = 0;
+    while (true) {
+      std::size_t c = line.find(',', b);
+      cells.push_back(trim(line.substr(b, c == std::string_view::npos ? line.npos : c - b)));
+      if (c == std::string_view::npos) break;
+      b = c + 1;
+    }
+    if (cells.size() != kColumns)
+      throw Error("expected " + std::to_string(kColumns) + " columns, found " +
+                      std::to_string(cells.size()),
+                  src, line_no);
+    if (!header_seen) {
+      if (cells[0] != "frame") throw Error("expected the header row 'frame,viseme_select1,…'", src, line_no);
+      header_seen = true;
+      continue;
+    }
+    FapFrame f;
+    f.number = static_cast<std::int64_t>(parse_cell(cells[0], source, line_no));
+    auto group = [&](std::size_t first, int n, auto field_of, int fap) {
+      int present = 0;
+      for (int i = 0; i < n; ++i) present += !cells[first + i].empty();
+      if (present == 0) return;
+      if (present != n) throw Error("FAP " + std::to_string(fap) + ": fill all its fields or none", src, line_no);
+      f.mask.set(fap - 1);
+      for (int i = 0; i < n; ++i)
+        *field_of(i) = static_cast<int>(parse_cell(cells[first + i], source, line_no));
+    };
+    group(1, 4, [&](int i) { return viseme_field(f.viseme, i); }, 1);
+    group(5, 6, [&](int i) { return expression_field(f.expression, i); }, 2);
+    for (int fap = 3; fap <= kNumFaps; ++fap) {
+      std::string_view cell = cells[11 + fap - 3];
+      if (!cell.empty()) f.set(fap, static_cast<float>(parse_cell(cell, source, line_no)));
+    }
+    s.frames.push_back(f);
+  }
+  if (!header_seen) throw Error("no header row 'frame,…' found", src);
+  return s;
+}
+
+std::string write_fap_json(const FapStream& s) {
+  nlohmann::ordered_json j;
+  j["format"] = "fapkit.fap";
+  j["version"] = 1;
+  j["name"] = s.name;
+  j["fps"] = s.fps;
+  auto& frames = j["frames"] = nlohmann::ordered_json::array();
+  for (const FapFrame& f : s.frames) {
+    nlohmann::ordered_json jf;
+    jf["number"] = f.number;
+    if (f.has(1)) {
+      Viseme v = f.viseme;
+      for (int i = 0; i < 4; ++i) jf["viseme"][kVisemeFields[i]] = *viseme_field(v, i);
+    }
+    if (f.has(2)) {
+      Expression e = f.expression;
+      for (int i = 0; i < 6; ++i) jf["expression"][kExpressionFields[i]] = *expression_field(e, i);
+    }
+    auto& faps = jf["faps"] = nlohmann::ordered_json::object();
+    for (int fap = 3; fap <= kNumFaps; ++fap)
+      if (f.has(fap)) faps[std::string(fap_info(fap).name)] = f.get(fap);
+    frames.push_back(std::move(jf));
+  }
+  return j.dump(1) + "\n";
+}
+
+FapStream read_fap_json(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error("not valid JSON", src);
+  try {
+    if (!j.is_object() || j.value("format", "") != "fapkit.fap")
+      throw Error("expected a JSON object with \"format\": \"fapkit.fap\"", src);
+    FapStream s;
+    s.name = j.value("name", "");
+    s.fps = j.value("fps", 25.0);
+    if (!(s.fps > 0)) throw Error("expected fps > 0", src);
+    for (const auto& jf : j.at("frames")) {
+      FapFrame f;
+      f.number = jf.value("number", static_cast<std::int64_t>(s.frames.size()));
+      if (jf.contains("viseme")) {
+        f.mask.set(0);
+        for (int i = 0; i < 4; ++i) *viseme_field(f.viseme, i) = jf["viseme"].value(kVisemeFields[i], 0);
+      }
+      if (jf.contains("expression")) {
+        f.mask.set(1);
+        for (int i = 0; i < 6; ++i)
+          *expression_field(f.expression, i) = jf["expression"].value(kExpressionFields[i], 0);
+      }
+      if (jf.contains("faps")) {
+        for (const auto& [name, value] : jf["faps"].items()) {
+          const FapInfo* info = find_fap(name);
+          if (!info || info->number < 3)
+            throw Error("frame " + std::to_string(s.frames.size()) + ": unknown FAP '" + name + "'", src);
+          const double v = value.get<double>();
+          if (!std::isfinite(v)) throw Error("FAP value is not finite", src);
+          f.set(info->number, static_cast<float>(v));
+        }
+      }
+      s.frames.push_back(f);
+    }
+    return s;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+  }
+}
+
+FapStream read_fap_any(const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext == ".csv") return read_fap_csv(read_file(path), path.string());
+  if (ext == ".json") return read_fap_json(read_file(path), path.string());
+  return read_fap_file(path);
+}
+
+void write_fap_any(const std::filesystem::path& path, const FapStream& stream) {
+  const std::string ext = path.extension().string();
+  if (ext == ".csv") return write_file_atomic(path, write_fap_csv(stream));
+  if (ext == ".json") return write_file_atomic(path, write_fap_json(stream));
+  if (ext == ".fap") return write_fap_file(path, stream);
+  throw Error("unknown output format '" + ext + "' (expected .fap, .csv or .json)", path.string());
+}
+
+}  // namespace fapkit

@@ -1,0 +1,71 @@
+#include <charconv>
+#include <ostream>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fapkit {
+namespace {
+
+template <typename T>
+void append_number(std::string& out, T v) {
+  char buf[32];
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, end);
+}
+
+}  // namespace
+
+std::string write_fap(const FapStream& s) {
+  std::string out;
+  out.reserve(64 + s.frames.size() * (2 * kNumFaps + 8 + 5 * kNumFaps));
+  std::string name = s.name;
+  for (char& c : name)
+    if (c == '\n' || c == '\r' || c == '#') c = ' ';
+  out += "2.1 ";
+  out += name;
+  out += ' ';
+  append_number(out, s.fps);
+  out += ' ';
+  append_number(out, s.frames.size());
+  out += '\n';
+  for (const FapFrame& f : s.frames) {
+    for (int i = 0; i < kNumFaps; ++i) {
+      out += f.mask.test(i) ? '1' : '0';
+      out += i + 1 < kNumFaps ? ' ' : '\n';
+    }
+    append_number(out, f.number);
+    if (f.mask.test(0)) {
+      for (int v : {f.viseme.select1, f.viseme.select2, f.viseme.blend, f.viseme.def}) {
+        out += ' ';
+        append_number(out, v);
+      }
+    }
+    if (f.mask.test(1)) {
+      const Expression& e = f.expression;
+      for (int v : {e.select1, e.intensity1, e.select2, e.intensity2, e.init_face, e.def}) {
+        out += ' ';
+        append_number(out, v);
+      }
+    }
+    for (int i = 2; i < kNumFaps; ++i) {
+      if (!f.mask.test(i)) continue;
+      out += ' ';
+      append_number(out, f.values[i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_fap(std::ostream& out, const FapStream& stream) {
+  const std::string text = write_fap(stream);
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+}
+
+void write_fap_file(const std::filesystem::path& path, const FapStream& stream) {
+  write_file_atomic(path, write_fap(stream));
+}
+
+}  // namespace fapkit

@@ -1,0 +1,54 @@
+#include "fapkit/fap/file_io.h"
+
+#include <unistd.h>
+
+#include <fstream>
+#include <system_error>
+
+#include "fapkit/fap/error.h"
+
+namespace fapkit {
+
+std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error("is a folder, not a file", path.string());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot open for reading", path.string());
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error("cannot read", path.string());
+  if (static_cast<std::uintmax_t>(size) > max_bytes)
+    throw Error("file of " + std::to_string(size) + " bytes exceeds the limit of " +
+                    std::to_string(max_bytes),
+                path.string());
+  std::string data(static_cast<std::size_t>(size), '\0');
+  in.seekg(0);
+  in.read(data.data(), size);
+  if (!in) throw Error("cannot read", path.string());
+  return data;
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view data) {
+  const std::filesystem::path tmp =
+      path.parent_path() /
+      ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("cannot open for writing", path.string());
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw Error("cannot write (disk full?)", path.string());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw Error("cannot rename the temporary file into place", path.string());
+  }
+}
+
+}  // namespace fapkit

@@ -1,0 +1,20 @@
+// libFuzzer target: the .fap reader must throw fapkit::Error or succeed, never crash,
+// and whatever it accepts must round-trip through the writer.
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  fapkit::FapReadOptions options;
+  options.max_frames = 10'000;
+  try {
+    const fapkit::FapStream s = fapkit::read_fap(text, "fuzz", options);
+    if (!(fapkit::read_fap(fapkit::write_fap(s), "again", options) == s)) std::abort();
+  } catch (const fapkit::Error&) {
+  }
+  return 0;
+}

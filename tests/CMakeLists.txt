@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+get_filename_component(FAPKIT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" ABSOLUTE)
+
+# fapkit_test(<name> <sources…> LIBS <targets…>)
+function(fapkit_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    FAPKIT_SHARED_DIR="${FAPKIT_SHARED_DIR}"
+    FAPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FAPKIT_BINARY="$<TARGET_FILE:fapkit>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+fapkit_test(fap_tests
+  fap/tables_test.cpp fap/fapu_test.cpp fap/fap_reader_test.cpp fap/fap_writer_test.cpp
+  fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp
+  LIBS fapkit::fap)
+fapkit_test(converters_tests converters/fap_table_io_test.cpp LIBS fapkit::converters)
+fapkit_test(cli_tests cli/cli_test.cpp LIBS fapkit::fap)
+add_dependencies(cli_tests fapkit)
+
+# The installed package, consumed the way a user would: install into the build tree,
+# then configure and build a tiny program with find_package(fapkit).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

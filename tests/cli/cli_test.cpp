@@ -1,0 +1,139 @@
+// The fap verbs end to end: exit codes, messages and outputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fapkit/fap/fap_io.h"
+#include "run_cli.h"
+#include "shared_data.h"
+
+namespace fapkit {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_fapkit;
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("fapkit_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& content) {
+    std::ofstream(dir_ / name, std::ios::binary) << content;
+    return dir_ / name;
+  }
+  fs::path dir_;
+};
+
+std::string one_frame_fap() {
+  std::string mask(135, ' ');
+  for (int i = 0; i < 68; ++i) mask[2 * i] = i == 2 ? '1' : '0';
+  return "2.1 jaw 25 1\n" + mask + "\n0 512\n";
+}
+
+TEST_F(CliTest, InfoPrintsTheSummary) {
+  const auto f = write("jaw.fap", one_frame_fap());
+  const auto r = run_fapkit("info " + f.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frames    1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("open_jaw"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, InfoJsonIsMachineReadable) {
+  const auto f = write("jaw.fap", one_frame_fap());
+  const auto r = run_fapkit("info --json " + f.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"frames\": 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"max\": 512"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, ValidateExitCodes) {
+  const auto good = write("good.fap", one_frame_fap());
+  EXPECT_EQ(run_fapkit("validate " + good.string()).exit_code, 0);
+  std::string bad = one_frame_fap();
+  bad.replace(bad.find("512"), 3, "2000");
+  const auto out_of_range = write("range.fap", bad);
+  const auto r = run_fapkit("validate " + out_of_range.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("open_jaw = 2000"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, ConvertRoundTripsThroughCsvAndJson) {
+  const auto f = write("jaw.fap", one_frame_fap());
+  ASSERT_EQ(run_fapkit("convert " + f.string() + " " + (dir_ / "a.csv").string()).exit_code, 0);
+  ASSERT_EQ(run_fapkit("convert " + (dir_ / "a.csv").string() + " " + (dir_ / "b.json").string()).exit_code, 0);
+  ASSERT_EQ(run_fapkit("convert " + (dir_ / "b.json").string() + " " + (dir_ / "c.fap").string()).exit_code, 0);
+  EXPECT_EQ(read_fap_file(dir_ / "c.fap"), read_fap_file(f));
+}
+
+struct BadInput {
+  const char* name;
+  std::string content;  // written to the input file unless `path` is set
+  const char* expected;  // part of the message
+};
+
+TEST_F(CliTest, BadInputGivesExitCode2AMessageAndNoOutput) {
+  const std::vector<BadInput> cases = {
+      {"empty", "", "no header row"},  // as CSV below; as .fap an empty file is an empty stream
+      {"garbage", std::string("\x00\xff\x13garbage\n", 11), "expected a header"},
+      {"truncated", one_frame_fap().substr(0, 40), "expected a mask line of 68 bits"},
+      {"nan", [] { auto s = one_frame_fap(); s.replace(s.find("512"), 3, "nan"); return s; }(), "expected a number for FAP 3"},
+      {"huge_count", "2.1 x 25 2147483648\n", "header declares"},
+  };
+  for (const BadInput& c : cases) {
+    SCOPED_TRACE(c.name);
+    const bool csv = std::string(c.name) == "empty";
+    const auto in = write(std::string(c.name) + (csv ? ".csv" : ".fap"), c.content);
+    const auto out = dir_ / (std::string(c.name) + ".json");
+    const auto r = run_fapkit("convert " + in.string() + " " + out.string());
+    if (std::string(c.name) == "huge_count") {
+      // Not an error: an empty stream with a warning; info says so.
+      EXPECT_EQ(r.exit_code, 0) << r.output;
+      EXPECT_NE(run_fapkit("info " + in.string()).output.find(c.expected), std::string::npos);
+      continue;
+    }
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("fapkit convert: error: " + in.string() + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST_F(CliTest, MissingFileAndUnwritableOutput) {
+  auto r = run_fapkit("info " + (dir_ / "none.fap").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("fapkit info: error: " + (dir_ / "none.fap").string() + ": cannot open"),
+            std::string::npos)
+      << r.output;
+  const auto f = write("jaw.fap", one_frame_fap());
+  r = run_fapkit("convert " + f.string() + " " + (dir_ / "no/such/dir/x.fap").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  r = run_fapkit("convert " + f.string() + " " + (dir_ / "x.txt").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown output format"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, UsageErrorsExit2) {
+  EXPECT_EQ(run_fapkit("").exit_code, 2);
+  EXPECT_EQ(run_fapkit("frobnicate").exit_code, 2);
+  EXPECT_EQ(run_fapkit("info").exit_code, 2);
+  EXPECT_EQ(run_fapkit("--help").exit_code, 0);
+}
+
+TEST_F(CliTest, EverySampleValidatesOrReportsProblems) {
+  const auto samples = test::shared_dir() / "samples" / "fap";
+  FAPKIT_REQUIRE_SHARED(samples);
+  for (const auto& e : fs::recursive_directory_iterator(samples)) {
+    if (e.path().extension() != ".fap") continue;
+    const auto r = run_fapkit("validate '" + e.path().string() + "'");
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << e.path() << r.output;
+  }
+}
+
+}  // namespace
+}  // namespace fapkit

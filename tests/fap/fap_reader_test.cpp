@@ -1,0 +1,202 @@
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+
+namespace fapkit {
+namespace {
+
+// A 68-bit mask line with the given FAPs set.
+std::string mask(std::initializer_list<int> faps, int tokens = 68) {
+  std::string s;
+  for (int i = 1; i <= tokens; ++i) {
+    bool on = false;
+    for (int f : faps) on |= f == i;
+    s += on ? "1" : "0";
+    s += i < tokens ? " " : "\n";
+  }
+  return s;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    read_fap(text, "t.fap");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(FapReader, ReadsAStandardFile) {
+  FapReadReport r;
+  const FapStream s = read_fap("2.1 smile 25 2\n" + mask({3, 53}) + "0 120 -30\n" + mask({3}) + "1 60\n",
+                               "t.fap", {}, &r);
+  EXPECT_EQ(r.version, "2.1");
+  EXPECT_TRUE(r.had_header);
+  EXPECT_EQ(s.name, "smile");
+  EXPECT_EQ(s.fps, 25);
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_TRUE(s.frames[0].has(3));
+  EXPECT_TRUE(s.frames[0].has(53));
+  EXPECT_EQ(s.frames[0].get(3), 120);
+  EXPECT_EQ(s.frames[0].get(53), -30);
+  EXPECT_FALSE(s.frames[1].has(53));  // masks change per frame
+  EXPECT_EQ(s.frames[1].get(53), 0);
+  EXPECT_EQ(s.frames[1].number, 1);
+  EXPECT_EQ(r.numbering, FrameNumbering::ZeroBased);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(FapReader, AcceptsCrlfTabsTrailingSpacesNoFinalNewline) {
+  std::string m = mask({3, 4});
+  m.pop_back();
+  const FapStream s = read_fap("2.0 x 10 1\r\n" + m + "  \r\n0\t5\t-7  ");
+  ASSERT_EQ(s.frames.size(), 1u);
+  EXPECT_EQ(s.frames[0].get(4), -7);
+}
+
+TEST(FapReader, AcceptsCommentsAnywhere) {
+  const FapStream s = read_fap("# made by hand\n2.1 x 25 1\n# between\n" + mask({3}) +
+                               "   # indented\n\n0 9\n# end");
+  ASSERT_EQ(s.frames.size(), 1u);
+  EXPECT_EQ(s.frames[0].get(3), 9);
+}
+
+TEST(FapReader, NameWithSpacesOrWindowsPath) {
+  EXPECT_EQ(read_fap("2.1 AU Interpolation_1111.fap 25 1\n" + mask({3}) + "0 1\n").name,
+            "AU Interpolation_1111.fap");
+  EXPECT_EQ(read_fap("2.1 C:\\Users\\a b\\x 25 1\n" + mask({3}) + "0 1\n").name, "C:\\Users\\a b\\x");
+  EXPECT_EQ(read_fap("2.1 25 1\n" + mask({3}) + "0 1\n").name, "");
+}
+
+TEST(FapReader, AcceptsHeaderlessStream) {
+  FapReadReport r;
+  const FapStream s = read_fap(mask({3}) + "0 1\n" + mask({3}) + "1 2\n", "t", {}, &r);
+  EXPECT_FALSE(r.had_header);
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_EQ(s.frames[1].get(3), 2);
+}
+
+TEST(FapReader, IgnoresTokensPastThe68th) {
+  FapReadReport r;
+  std::string m = mask({3});
+  m.insert(m.size() - 1, " 1");
+  const FapStream s = read_fap("2.1 x 25 1\n" + m + "0 4\n", "t", {}, &r);
+  EXPECT_EQ(s.frames[0].mask.count(), 1u);
+  EXPECT_EQ(r.warnings.size(), 1u);
+}
+
+TEST(FapReader, Fap1And2SingleOrMultiField) {
+  // FAP 1 one value, FAP 2 one value.
+  FapStream s = read_fap("2.1 x 25 1\n" + mask({1, 2, 3}) + "0 7 3 100\n");
+  EXPECT_EQ(s.frames[0].viseme.select1, 7);
+  EXPECT_EQ(s.frames[0].expression.select1, 3);
+  EXPECT_EQ(s.frames[0].get(3), 100);
+  // FAP 1 four fields, FAP 2 six fields.
+  s = read_fap("2.1 x 25 1\n" + mask({1, 2, 3}) + "0 1 2 30 1 4 40 5 50 1 0 100\n");
+  EXPECT_EQ(s.frames[0].viseme, (Viseme{1, 2, 30, 1}));
+  EXPECT_EQ(s.frames[0].expression, (Expression{4, 40, 5, 50, 1, 0}));
+  EXPECT_EQ(s.frames[0].get(3), 100);
+  // FAP 1 four fields, FAP 2 one.
+  s = read_fap("2.1 x 25 1\n" + mask({1, 2}) + "0 1 2 30 1 6\n");
+  EXPECT_EQ(s.frames[0].viseme.blend, 30);
+  EXPECT_EQ(s.frames[0].expression.select1, 6);
+  // Only FAP 2, six fields.
+  s = read_fap("2.1 x 25 1\n" + mask({2}) + "0 1 63 0 0 1 1\n");
+  EXPECT_EQ(s.frames[0].expression.intensity1, 63);
+}
+
+TEST(FapReader, AcceptsFloats) {
+  const FapStream s = read_fap("2.1 x 25 1\n" + mask({3, 4}) + "0 12.5 -3e1\n");
+  EXPECT_FLOAT_EQ(s.frames[0].get(3), 12.5f);
+  EXPECT_FLOAT_EQ(s.frames[0].get(4), -30.f);
+}
+
+TEST(FapReader, Times20Switch) {
+  FapReadOptions o;
+  o.values_x20 = true;
+  const FapStream s = read_fap("2.0 x 5 1\n" + mask({3}) + "0 -7716\n", "t", o);
+  EXPECT_FLOAT_EQ(s.frames[0].get(3), -385.8f);
+}
+
+TEST(FapReader, DetectsFrameNumbering) {
+  auto numbering = [](const std::string& body) {
+    FapReadReport r;
+    read_fap("2.1 x 25 3\n" + body, "t", {}, &r);
+    return r.numbering;
+  };
+  const std::string m = mask({3});
+  EXPECT_EQ(numbering(m + "1 0\n" + m + "2 0\n" + m + "3 0\n"), FrameNumbering::OneBased);
+  EXPECT_EQ(numbering(m + "0 0\n" + m + "40 0\n" + m + "80 0\n"), FrameNumbering::Milliseconds);
+  EXPECT_EQ(numbering(m + "0 0\n" + m + "0 0\n" + m + "0 0\n"), FrameNumbering::Constant);
+  EXPECT_EQ(numbering(m + "5 0\n" + m + "3 0\n" + m + "9 0\n"), FrameNumbering::Irregular);
+}
+
+TEST(FapReader, WarnsWhenDeclaredCountDiffers) {
+  FapReadReport r;
+  read_fap("2.1 x 25 5\n" + mask({3}) + "0 0\n", "t", {}, &r);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_NE(r.warnings[0].find("declares 5"), std::string::npos);
+}
+
+TEST(FapReader, AbsurdDeclaredCountDoesNotAllocate) {
+  const FapStream s = read_fap("2.1 x 25 2147483648\n" + mask({3}) + "0 0\n");
+  EXPECT_EQ(s.frames.size(), 1u);
+  EXPECT_LT(s.frames.capacity(), 100u);
+}
+
+TEST(FapReader, ErrorsNameFileLineAndWhatWasExpected) {
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3, 4}) + "0 1\n"),
+            "t.fap:3: expected 3 tokens on the value line (frame number, then 2 FAP values), found 2");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 1 2\n"),
+            "t.fap:3: expected 2 tokens on the value line (frame number, then 1 FAP values), found 3");
+  EXPECT_EQ(error_of("2.1 x 25 1\n0 1 0\n0 1\n"), "t.fap:2: expected a mask line of 68 bits (0 or 1), found 3 tokens");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 abc\n"),
+            "t.fap:3: expected a number for FAP 3 (open_jaw), found 'abc'");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 nan\n"),
+            "t.fap:3: expected a number for FAP 3 (open_jaw), found 'nan'");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3})), "t.fap:2: mask line without a value line after it (truncated file?)");
+  EXPECT_EQ(error_of("hello world\n"), "t.fap:1: expected a header '<version> <name> <fps> <frames>' or a mask of 68 bits");
+  EXPECT_EQ(error_of("2.1 x 0 1\n"), "t.fap:1: expected a frame rate > 0 as the header's second-to-last field, found '0'");
+  EXPECT_EQ(error_of("2.1 x 25 -1\n"), "t.fap:1: expected a frame count (integer ≥ 0) as the header's last field, found '-1'");
+  EXPECT_EQ(error_of("abc x 25 1\n"), "t.fap:1: expected a version number such as 2.1 at the start of the header, found 'abc'");
+  std::string bad = mask({3});
+  bad[0] = '2';
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + bad + "0 1\n"), "t.fap:2: expected mask bit 0 or 1 for FAP 1, found '2'");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({1}) + "0 1 2\n"),
+            "t.fap:3: expected 1 plus the FAP 1/2 fields tokens on the value line (frame number, then 0 FAP values), found 3");
+}
+
+TEST(FapReader, EmptyInputIsAnEmptyStream) {
+  FapReadReport r;
+  EXPECT_TRUE(read_fap("", "t", {}, &r).frames.empty());
+  EXPECT_TRUE(read_fap("# only a comment\n", "t", {}, &r).frames.empty());
+}
+
+TEST(FapReader, FrameLimitGuardsMemory) {
+  FapReadOptions o;
+  o.max_frames = 1;
+  const std::string m = mask({3});
+  EXPECT_THROW(read_fap("2.1 x 25 2\n" + m + "0 0\n" + m + "1 0\n", "t", o), Error);
+}
+
+TEST(FapReader, StreamOverloadMatchesTextOverload) {
+  const std::string text = "2.1 x 25 1\n" + mask({3}) + "0 5\n";
+  std::istringstream in(text);
+  EXPECT_EQ(read_fap(in, "s"), read_fap(text));
+}
+
+TEST(FapReader, MissingFileNamesIt) {
+  try {
+    read_fap_file("/nonexistent/x.fap");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/x.fap: cannot open for reading");
+  }
+}
+
+}  // namespace
+}  // namespace fapkit
