@@ -7,6 +7,7 @@
 #include <cmath>
 #include <istream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "fapkit/fap/error.h"
@@ -72,6 +73,7 @@ class Reader {
     while (next_line()) {
       if (first) {
         first = false;
+        tokenize_line();
         if (!looks_like_mask()) {
           parse_header(stream);
           continue;
@@ -104,7 +106,13 @@ class Reader {
     throw Error(what, std::string(source_), line_no_);
   }
 
-  // Advances to the next line that is neither blank nor a comment and tokenizes it.
+  // Splits the current line into tokens_ (once per line).
+  void tokenize_line() {
+    if (!tokenized_) tokenize(line_, tokens_);
+    tokenized_ = true;
+  }
+
+  // Advances to the next line that is neither blank nor a comment.
   bool next_line() {
     while (pos_ < text_.size()) {
       std::size_t nl = text_.find('\n', pos_);
@@ -115,7 +123,7 @@ class Reader {
       std::size_t i = 0;
       while (i < line_.size() && is_space(line_[i])) ++i;
       if (i == line_.size() || line_[i] == '#') continue;
-      tokenize(line_, tokens_);
+      tokenized_ = false;
       return true;
     }
     return false;
@@ -162,6 +170,20 @@ class Reader {
   }
 
   FapMask parse_mask() {
+    // Fast path: the standard "b b b … b" layout, one character per bit, nothing after.
+    std::string_view l = line_;
+    while (!l.empty() && is_space(l.back())) l.remove_suffix(1);
+    if (l.size() == 2 * kNumFaps - 1) {
+      FapMask mask;
+      bool ok = true;
+      for (int i = 0; i < kNumFaps && ok; ++i) {
+        const char c = l[2 * i];
+        ok = (c == '0' || c == '1') && (i + 1 == kNumFaps || l[2 * i + 1] == ' ');
+        if (c == '1') mask.set(i);
+      }
+      if (ok) return mask;
+    }
+    tokenize_line();
     if (tokens_.size() < kNumFaps)
       fail("expected a mask line of 68 bits (0 or 1), found " + std::to_string(tokens_.size()) +
            " tokens");
@@ -184,22 +206,58 @@ class Reader {
     return mask;
   }
 
+  // Scans the current line into nums_, parsing as it goes (the hot path: no token
+  // list). A token that is not a finite number becomes NaN; errors re-tokenize.
+  void scan_numbers() {
+    nums_.clear();
+    const char* p = line_.data();
+    const char* end = p + line_.size();
+    while (true) {
+      while (p < end && is_space(*p)) ++p;
+      if (p == end) return;
+      const char* start = p;
+      // Integer fast path: [-+]digits followed by whitespace or the end.
+      const char* q = p;
+      bool negative = false;
+      if (*q == '-' || *q == '+') negative = *q++ == '-';
+      std::int64_t v = 0;
+      const char* digits = q;
+      while (q < end && q - digits < 15 && static_cast<unsigned>(*q - '0') < 10) v = v * 10 + (*q++ - '0');
+      if (q > digits && (q == end || is_space(*q))) {
+        nums_.push_back(static_cast<double>(negative ? -v : v));
+        p = q;
+        continue;
+      }
+      while (p < end && !is_space(*p)) ++p;
+      double d = 0;
+      nums_.push_back(parse_number(std::string_view(start, static_cast<std::size_t>(p - start)), d)
+                          ? d
+                          : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+
+  std::string token_text(std::size_t i) {
+    tokenize(line_, tokens_);
+    return i < tokens_.size() ? std::string(tokens_[i]) : std::string();
+  }
+
   int field(std::size_t i, std::string_view what) {
-    double v = 0;
-    if (!parse_number(tokens_[i], v) || v != std::floor(v) || std::abs(v) > 1e9)
-      fail("expected an integer " + std::string(what) + ", found '" + std::string(tokens_[i]) + "'");
+    const double v = nums_[i];
+    if (!(v == std::floor(v)) || std::abs(v) > 1e9)
+      fail("expected an integer " + std::string(what) + ", found '" + token_text(i) + "'");
     return static_cast<int>(v);
   }
 
   FapFrame parse_values(const FapMask& mask) {
+    scan_numbers();
     FapFrame frame;
     frame.mask = mask;
     const bool f1 = mask.test(0), f2 = mask.test(1);
     const std::size_t others = mask.count() - f1 - f2;
-    if (tokens_.empty()) fail("expected a value line");
-    const std::size_t extra = tokens_.size() - 1 >= others ? tokens_.size() - 1 - others : 0;
+    const std::size_t n = nums_.size();
+    const std::size_t extra = n - 1 >= others ? n - 1 - others : 0;
     int n1 = 0, n2 = 0;  // value tokens for FAP 1 and FAP 2
-    bool ok = tokens_.size() >= 1 + others;
+    bool ok = n >= 1 + others;
     if (ok) {
       if (f1 && f2) {
         // (1|4) + (1|6): 2, 5, 7, 10 are each reached one way only.
@@ -224,12 +282,12 @@ class Reader {
       std::string expected = std::to_string(1 + others);
       if (f1 || f2) expected += " plus the FAP 1/2 fields";
       fail("expected " + expected + " tokens on the value line (frame number, then " +
-           std::to_string(others) + " FAP values), found " + std::to_string(tokens_.size()));
+           std::to_string(others) + " FAP values), found " + std::to_string(n));
     }
-    double number = 0;
-    if (!parse_number(tokens_[0], number) || number != std::floor(number) || std::abs(number) > 9e15)
+    const double number = nums_[0];
+    if (!(number == std::floor(number)) || std::abs(number) > 9e15)
       fail("expected a frame number (integer) at the start of the value line, found '" +
-           std::string(tokens_[0]) + "'");
+           token_text(0) + "'");
     frame.number = static_cast<std::int64_t>(number);
     std::size_t t = 1;
     if (f1) {
@@ -256,10 +314,10 @@ class Reader {
     const double scale = options_.values_x20 ? 1.0 / 20 : 1.0;
     for (int i = 2; i < kNumFaps; ++i) {
       if (!mask.test(i)) continue;
-      double v = 0;
-      if (!parse_number(tokens_[t], v) || std::abs(v) > 1e9)
+      const double v = nums_[t];
+      if (!(std::abs(v) <= 1e9))
         fail("expected a number for FAP " + std::to_string(i + 1) + " (" +
-             std::string(fap_table()[i].name) + "), found '" + std::string(tokens_[t]) + "'");
+             std::string(fap_table()[i].name) + "), found '" + token_text(t) + "'");
       frame.values[i] = static_cast<float>(v * scale);
       ++t;
     }
@@ -291,6 +349,8 @@ class Reader {
   std::int64_t line_no_ = 0;
   std::string_view line_;
   std::vector<std::string_view> tokens_;
+  std::vector<double> nums_;
+  bool tokenized_ = false;
   bool warned_long_mask_ = false;
 };
 

@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cmath>
 #include <ostream>
 
 #include "fapkit/fap/error.h"
@@ -13,6 +14,16 @@ void append_number(std::string& out, T v) {
   char buf[32];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, end);
+}
+
+// FAP values are integers in nearly every file: print those as integers (the same
+// text the shortest float form gives, faster), anything else in shortest form.
+void append_value(std::string& out, float v) {
+  const auto i = static_cast<std::int32_t>(v);
+  if (static_cast<float>(i) == v && i > -10'000'000 && i < 10'000'000 && !(v == 0 && std::signbit(v)))
+    append_number(out, i);
+  else
+    append_number(out, v);
 }
 
 }  // namespace
@@ -31,10 +42,13 @@ std::string write_fap(const FapStream& s) {
   append_number(out, s.frames.size());
   out += '\n';
   for (const FapFrame& f : s.frames) {
+    char mask[2 * kNumFaps];
     for (int i = 0; i < kNumFaps; ++i) {
-      out += f.mask.test(i) ? '1' : '0';
-      out += i + 1 < kNumFaps ? ' ' : '\n';
+      mask[2 * i] = f.mask.test(i) ? '1' : '0';
+      mask[2 * i + 1] = ' ';
     }
+    mask[2 * kNumFaps - 1] = '\n';
+    out.append(mask, sizeof mask);
     append_number(out, f.number);
     if (f.mask.test(0)) {
       for (int v : {f.viseme.select1, f.viseme.select2, f.viseme.blend, f.viseme.def}) {
@@ -52,7 +66,7 @@ std::string write_fap(const FapStream& s) {
     for (int i = 2; i < kNumFaps; ++i) {
       if (!f.mask.test(i)) continue;
       out += ' ';
-      append_number(out, f.values[i]);
+      append_value(out, f.values[i]);
     }
     out += '\n';
   }
