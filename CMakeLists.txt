@@ -24,6 +24,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(fap)
+add_subdirectory(face)
 add_subdirectory(converters)
 add_subdirectory(cli)
 

@@ -33,3 +33,5 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_test.cpp
+  LIBS fapkit::face)

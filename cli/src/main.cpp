@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "fapkit 0.1.0");
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
+  fapkit::cli::add_model_verbs(app, verbs);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -24,7 +25,9 @@ int main(int argc, char** argv) {
   }
   for (const fapkit::cli::Verb& verb : verbs) {
     if (!verb.app->parsed()) continue;
-    const std::string name = verb.app->get_name();
+    std::string name = verb.app->get_name();
+    if (verb.app->get_parent() && verb.app->get_parent()->get_parent())
+      name = verb.app->get_parent()->get_name() + " " + name;
     try {
       return verb.run();
     } catch (const fapkit::Error& e) {

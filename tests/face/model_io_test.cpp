@@ -1,0 +1,152 @@
+#include "fapkit/face/model_io.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+#include "shared_data.h"
+
+namespace fapkit {
+namespace {
+
+const std::filesystem::path kCandide = test::shared_dir() / "models" / "candide3.wfm";
+const std::filesystem::path kCandideMap = test::shared_dir() / "models" / "candide3_fdp.tsv";
+
+double projected_area(const Vertices& v, const Triangle& t) {
+  const Eigen::Vector2d a = v.row(t[0]).head<2>(), b = v.row(t[1]).head<2>(), c = v.row(t[2]).head<2>();
+  const Eigen::Vector2d ab = b - a, ac = c - a;
+  return 0.5 * (ab.x() * ac.y() - ab.y() * ac.x());
+}
+
+TEST(BuiltinFace, HasEveryFrontalFdpPoint) {
+  const FaceModel& m = builtin_face();
+  for (const FdpInfo& p : fdp_table()) {
+    const bool frontal = p.group == 2 || p.group == 3 || p.group == 4 || p.group == 5 ||
+                         p.group == 8 || (p.group == 9 && (p.index < 8 || p.index > 11)) ||
+                         (p.group == 11 && p.index <= 3);
+    if (frontal) EXPECT_TRUE(m.fdp_position(p.name).has_value()) << p.name;
+  }
+  EXPECT_GE(m.vertex_count(), 100);
+  EXPECT_LE(m.vertex_count(), 250);
+}
+
+TEST(BuiltinFace, InnerLipsAreSeparateVerticesThatMeetAtRest) {
+  const FaceModel& m = builtin_face();
+  EXPECT_NE(m.fdp.at("2.2")[0], m.fdp.at("2.3")[0]);
+  EXPECT_NEAR((*m.fdp_position("2.2") - *m.fdp_position("2.3")).norm(), 0, 1e-9);
+  EXPECT_EQ(m.mouth_loop.size(), 8u);
+}
+
+TEST(BuiltinFace, TrianglesAreConsistentlyWoundAndTheMeshIsManifold) {
+  const FaceModel& m = builtin_face();
+  for (const Triangle& t : m.triangles) EXPECT_GT(projected_area(m.vertices, t), 0);
+  std::map<std::pair<int, int>, int> directed;
+  for (const Triangle& t : m.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  int boundary = 0;
+  for (const auto& [e, n] : directed) {
+    EXPECT_EQ(n, 1) << "directed edge used twice: winding or manifoldness broken";
+    if (!directed.count({e.second, e.first})) ++boundary;
+  }
+  // The boundary is the face outline plus the mouth opening, nothing else.
+  EXPECT_EQ(static_cast<std::size_t>(boundary), 28u + m.mouth_loop.size());
+}
+
+TEST(BuiltinFace, FapuInEyeDistanceUnits) {
+  const Fapu f = builtin_face().fapu();
+  EXPECT_NEAR(f.es0, 1.0, 1e-9);
+  EXPECT_NEAR(f.mw0, 0.80, 0.02);  // DESIGN.md: mean real faces
+  EXPECT_NEAR(f.ens0, 0.72, 0.02);
+  EXPECT_NEAR(f.mns0, 0.34, 0.03);
+}
+
+TEST(FaceJson, RoundTrips) {
+  const FaceModel& m = builtin_face();
+  const FaceModel back = read_face_json(write_face_json(m));
+  EXPECT_TRUE(back.vertices.isApprox(m.vertices));
+  EXPECT_EQ(back.triangles, m.triangles);
+  EXPECT_EQ(back.fdp, m.fdp);
+  EXPECT_EQ(back.mouth_loop, m.mouth_loop);
+  EXPECT_EQ(back.anchors, m.anchors);
+  EXPECT_EQ(back.has_animation_units, m.has_animation_units);
+  ASSERT_EQ(back.drives.size(), m.drives.size());
+  for (const auto& [fap, ds] : m.drives)
+    for (std::size_t i = 0; i < ds.size(); ++i) {
+      EXPECT_EQ(back.drives.at(fap)[i].vertex, ds[i].vertex);
+      EXPECT_TRUE(back.drives.at(fap)[i].per_unit.isApprox(ds[i].per_unit));
+    }
+}
+
+TEST(FaceJson, BadInputNamesTheProblem) {
+  auto message = [](const std::string& text) {
+    try {
+      read_face_json(text, "m.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("{"), "m.json: not valid JSON");
+  EXPECT_EQ(message(R"({"format":"x"})"), "m.json: expected a JSON object with \"format\": \"fapkit.face\"");
+  EXPECT_EQ(message(R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[[0,0,5]]})"),
+            "m.json: triangle 0 refers to vertex 5, outside 0..0");
+  EXPECT_EQ(message(R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[],"fdp":{"99.1":[0]}})"),
+            "m.json: unknown FDP point '99.1'");
+}
+
+TEST(Candide3, LoadsWithItsQuirks) {
+  FAPKIT_REQUIRE_SHARED(kCandide);
+  const FaceModel m = load_face_model(kCandide.string());
+  EXPECT_EQ(m.vertex_count(), 113);
+  EXPECT_EQ(m.triangles.size(), 184u);
+  EXPECT_TRUE(m.has_animation_units);
+  // Winding re-oriented: every triangle faces the viewer.
+  for (const Triangle& t : m.triangles) EXPECT_GE(projected_area(m.vertices, t), 0);
+  // FAP 18 depress_chin is negated to MPEG-4's "up".
+  ASSERT_TRUE(m.drives.count(18));
+  EXPECT_GT(m.drives.at(18)[0].per_unit.y(), 0);
+  // Closed-lip vertices coincide but stay separate.
+  EXPECT_NE(m.fdp.at("2.2")[0], m.fdp.at("2.3")[0]);
+  EXPECT_EQ(m.fdp.at("3.5").size(), 4u);
+  EXPECT_EQ(m.mouth_loop.size(), 8u);
+}
+
+TEST(Candide3, FapuMatchTheKnownValues) {
+  FAPKIT_REQUIRE_SHARED(kCandide);
+  const Fapu f = load_face_model(kCandide.string()).fapu();
+  EXPECT_NEAR(f.mw0, 0.492, 0.00492);
+  EXPECT_NEAR(f.mns0, 0.196, 0.00196);
+  EXPECT_NEAR(f.ens0, 0.4225, 0.004225);
+  EXPECT_NEAR(f.es0, 0.613, 0.00613);
+  EXPECT_NEAR(f.irisd0, 0.085, 0.00085);
+}
+
+TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
+  FAPKIT_REQUIRE_SHARED(kCandide);
+  const std::string wfm = read_file(kCandide), map = read_file(kCandideMap);
+  auto message = [&](const std::string& text) {
+    try {
+      read_candide(text, map, "c.wfm", "c.tsv");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(wfm.substr(0, wfm.find("# FACE LIST"))), "c.wfm:153: expected the '# FACE LIST:' section");
+  std::string bad = wfm;
+  bad.replace(bad.find("0.174000"), 8, "0.17x000");
+  EXPECT_EQ(message(bad), "c.wfm:41: expected a vertex 'x y z'");
+  EXPECT_EQ(message("# VERTEX LIST:\n99999999\n"), "c.wfm:2: expected a vertex count (an integer 0..1000000)");
+  EXPECT_EQ(message(""), "c.wfm: expected the '# VERTEX LIST:' section first");
+}
+
+TEST(LoadFaceModel, UnknownFormatAndMissingFile) {
+  EXPECT_THROW(load_face_model("face.xyz"), Error);
+  EXPECT_THROW(load_face_model("/nonexistent/face.json"), Error);
+  EXPECT_EQ(load_face_model("builtin").name, "fapkit-builtin");
+}
+
+}  // namespace
+}  // namespace fapkit
