@@ -259,10 +259,11 @@ def main():
         kept.append(t)
     tris = kept
     regions = []
+    lips_poly = [pts[i] for i in loop(["8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"])]
     for t in tris:
         c = centroid(t)
         eye = any(inside([pts[i] for i in eyes[k]], c) for k in eyes)
-        regions.append("eye" if eye else "skin")
+        regions.append("eye" if eye else "lip" if inside(lips_poly, c) else "skin")
 
     # Every contour edge must be a mesh edge.
     edges = set()

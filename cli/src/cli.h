@@ -18,5 +18,6 @@ struct Verb {
 // Each verb file defines one of these; main.cpp calls them all.
 void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_model_verbs(CLI::App& app, std::vector<Verb>& verbs);
+void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs);
 
 }  // namespace fapkit::cli

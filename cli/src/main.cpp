@@ -1,9 +1,15 @@
+#include <malloc.h>
+
 #include <iostream>
 
 #include "cli.h"
 #include "fapkit/fap/error.h"
 
 int main(int argc, char** argv) {
+  // llvmpipe page-faults megabytes per frame with glibc's default thresholds; these cut
+  // a large mesh's render time about three-fold (DESIGN.md measurements).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
                "headless playback and glTF export"};
   app.require_subcommand(1);
@@ -11,6 +17,7 @@ int main(int argc, char** argv) {
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
   fapkit::cli::add_model_verbs(app, verbs);
+  fapkit::cli::add_play_verbs(app, verbs);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -16,7 +16,9 @@ namespace {
 
 constexpr int kMaxVertices = 1'000'000;
 
-const char* region_name(Region r) { return r == Region::Eye ? "eye" : "skin"; }
+const char* region_name(Region r) {
+  return r == Region::Eye ? "eye" : r == Region::Lip ? "lip" : "skin";
+}
 
 Eigen::Vector3d fap_direction(int fap) {
   const FapInfo& f = fap_info(fap);
@@ -83,8 +85,9 @@ FaceModel read_face_json(std::string_view text, std::string_view source) {
     if (j.contains("regions"))
       for (const auto& r : j["regions"]) {
         const std::string s = r.get<std::string>();
-        if (s != "eye" && s != "skin") throw Error("unknown region '" + s + "' (expected skin or eye)", src);
-        m.regions.push_back(s == "eye" ? Region::Eye : Region::Skin);
+        if (s != "eye" && s != "skin" && s != "lip")
+          throw Error("unknown region '" + s + "' (expected skin, eye or lip)", src);
+        m.regions.push_back(s == "eye" ? Region::Eye : s == "lip" ? Region::Lip : Region::Skin);
       }
     if (j.contains("fdp"))
       for (const auto& [name, list] : j["fdp"].items()) {

@@ -20,7 +20,7 @@ namespace fapkit {
 using Vertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // N × 3
 using Triangle = std::array<int, 3>;
 
-enum class Region { Skin, Eye };
+enum class Region { Skin, Eye, Lip };
 
 // One vertex a FAP moves, and how far per FAP unit of displacement: the vertex moves by
 // value × FAPU-unit × `per_unit` (per_unit = weight × the FAP's direction for the

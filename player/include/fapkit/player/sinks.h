@@ -1,0 +1,50 @@
+// Where rendered frames go: a folder of PNG frames or a video file.
+//
+// Both write to a temporary name and rename on close(), so an interrupted or failed
+// run leaves no half-written output. PNG encoding runs on worker threads (zlib level 1),
+// off the render thread.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace fapkit {
+
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // Frames arrive in order, 8-bit BGR, all the same size.
+  virtual void write(const cv::Mat& bgr) = 0;
+  // Finishes the output and moves it into place; throws fapkit::Error on failure.
+  virtual void close() = 0;
+  virtual std::string description() const = 0;
+};
+
+// `folder/frame_00000.png`, … The folder is created (or replaced if it holds only
+// frame_*.png files from an earlier run). `threads` = 0: one per core.
+std::unique_ptr<FrameSink> make_png_sink(const std::filesystem::path& folder, int threads = 0);
+
+// A video through OpenCV's FFmpeg backend, codec by extension: .mp4 → mp4v (MPEG-4
+// Part 2), .avi → MJPG, .mkv → FFV1 (lossless). Throws fapkit::Error for other
+// extensions or when the backend cannot open the file.
+std::unique_ptr<FrameSink> make_video_sink(const std::filesystem::path& file, double fps,
+                                           cv::Size size);
+
+// A folder (no extension) or a video file, by `output`'s extension.
+std::unique_ptr<FrameSink> make_sink(const std::filesystem::path& output, double fps, cv::Size size);
+
+// PNG bytes of an 8-bit image at zlib level 1 (fast); throws fapkit::Error on failure.
+std::vector<unsigned char> encode_png(const cv::Mat& image);
+// Writes an image atomically (PNG or JPEG by extension).
+void write_image(const std::filesystem::path& path, const cv::Mat& image);
+// Reads an 8-bit BGR image; throws fapkit::Error naming the file when it cannot.
+cv::Mat read_image(const std::filesystem::path& path);
+
+// A grid of frames, each labelled with its frame number, `columns` wide, each scaled
+// to `thumb_width` pixels.
+cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers,
+                      int columns = 6, int thumb_width = 192);
+
+}  // namespace fapkit

@@ -1,0 +1,472 @@
+#define GL_GLEXT_PROTOTYPES 1
+#include "fapkit/player/renderer.h"
+
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <GL/osmesa.h>
+
+#include <Eigen/Geometry>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/mat4x4.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "fapkit/fap/error.h"
+
+namespace fapkit {
+namespace {
+
+const char* kFaceVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_uv;
+layout(location = 3) in float a_material;
+uniform mat4 u_mvp;
+out vec3 v_normal;
+out vec2 v_uv;
+out vec3 v_pos;
+flat out int v_material;
+void main() {
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+  v_normal = a_normal;
+  v_uv = a_uv;
+  v_pos = a_pos;
+  v_material = int(a_material + 0.5);
+}
+)";
+
+// Materials: 0 skin, 1 eye, 2 mouth interior, 3 lips.
+const char* kFaceFragment = R"(#version 330 core
+in vec3 v_normal;
+in vec2 v_uv;
+in vec3 v_pos;
+flat in int v_material;
+uniform sampler2D u_texture;
+uniform int u_textured;
+uniform int u_lighting;
+uniform vec3 u_light;
+uniform vec2 u_pupil[2];
+uniform float u_iris_radius;
+out vec4 frag;
+void main() {
+  if (v_material == 2) { frag = vec4(0.16, 0.03, 0.04, 1.0); return; }
+  vec3 c;
+  if (u_textured == 1) {
+    c = texture(u_texture, v_uv).rgb;
+  } else if (v_material == 1) {
+    float d = min(distance(v_pos.xy, u_pupil[0]), distance(v_pos.xy, u_pupil[1]));
+    c = d < 0.45 * u_iris_radius ? vec3(0.03) :
+        d < u_iris_radius ? vec3(0.28, 0.18, 0.10) : vec3(0.93, 0.91, 0.88);
+  } else if (v_material == 3) {
+    c = vec3(0.74, 0.42, 0.40);
+  } else {
+    c = vec3(0.88, 0.70, 0.58);
+  }
+  if (u_lighting == 1 && u_textured == 0) {
+    float lambert = abs(dot(normalize(v_normal), u_light));
+    c *= 0.30 + 0.70 * lambert;
+  }
+  frag = vec4(c, 1.0);
+}
+)";
+
+const char* kFlatVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_mvp;
+uniform float u_point_size;
+void main() { gl_Position = u_mvp * vec4(a_pos, 1.0); gl_PointSize = u_point_size; }
+)";
+
+const char* kFlatFragment = R"(#version 330 core
+uniform vec4 u_color;
+out vec4 frag;
+void main() { frag = u_color; }
+)";
+
+const char* kBackgroundVertex = R"(#version 330 core
+layout(location = 0) in vec2 a_pos;
+out vec2 v_uv;
+void main() { v_uv = vec2(0.5 * (a_pos.x + 1.0), 0.5 * (1.0 - a_pos.y)); gl_Position = vec4(a_pos, 0.999, 1.0); }
+)";
+
+const char* kBackgroundFragment = R"(#version 330 core
+in vec2 v_uv;
+uniform sampler2D u_texture;
+out vec4 frag;
+void main() { frag = vec4(texture(u_texture, v_uv).rgb, 1.0); }
+)";
+
+GLuint compile(GLenum type, const char* src) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw Error(std::string("shader compilation failed: ") + log);
+  }
+  return s;
+}
+
+GLuint program(const char* vs, const char* fs) {
+  const GLuint p = glCreateProgram();
+  const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) throw Error("shader program failed to link");
+  return p;
+}
+
+GLuint upload_texture(GLuint tex, const cv::Mat& bgr) {
+  if (!tex) glGenTextures(1, &tex);
+  cv::Mat img;
+  if (bgr.channels() == 4) {
+    cv::cvtColor(bgr, img, cv::COLOR_BGRA2BGR);
+  } else if (bgr.channels() == 1) {
+    cv::cvtColor(bgr, img, cv::COLOR_GRAY2BGR);
+  } else {
+    img = bgr.isContinuous() ? bgr : bgr.clone();
+  }
+  if (img.depth() != CV_8U) throw Error("textures must be 8-bit images");
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_BGR, GL_UNSIGNED_BYTE, img.data);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return tex;
+}
+
+struct VertexRecord {
+  float pos[3];
+  float normal[3];
+  float uv[2];
+  float material;
+};
+
+}  // namespace
+
+bool RenderOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    return fail("output size must be within 16..8192 pixels per side");
+  if (perspective && !(fov_deg > 1 && fov_deg < 170)) return fail("field of view must be within 1..170 degrees");
+  if ((image_width > 0) != (image_height > 0)) return fail("image size needs both width and height");
+  return true;
+}
+
+struct Renderer::Impl {
+  FaceModel model;
+  OSMesaContext ctx = nullptr;
+  std::vector<std::uint8_t> buffer;
+  GLuint face_program = 0, flat_program = 0, background_program = 0;
+  GLuint face_vao = 0, face_vbo = 0, flat_vao = 0, flat_vbo = 0, bg_vao = 0, bg_vbo = 0;
+  GLuint texture = 0, background_texture = 0;
+  bool textured = false;
+  std::vector<Eigen::Vector2d> uvs;  // top-down, per vertex
+  std::vector<VertexRecord> records;
+  std::vector<float> lines, points;
+  std::vector<std::array<int, 2>> edges;
+  std::vector<int> fdp_vertices;
+  glm::mat4 mvp{1.0f};
+  float iris_radius = 0;
+  int pupil[2] = {-1, -1};
+
+  void make_current(int w, int h) {
+    if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
+      throw Error("OSMesaMakeCurrent failed");
+  }
+};
+
+Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>()), options_(options) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("render options: " + why);
+  Impl& s = *impl_;
+  s.model = model;
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
+                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  s.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!s.ctx)
+    throw Error("OSMesa could not create an OpenGL 3.3 core context (is Mesa's llvmpipe "
+                "installed? Debian package libosmesa6)");
+  s.buffer.resize(static_cast<std::size_t>(options_.width) * options_.height * 4);
+  s.make_current(options_.width, options_.height);
+  OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the image's top row
+
+  s.face_program = program(kFaceVertex, kFaceFragment);
+  s.flat_program = program(kFlatVertex, kFlatFragment);
+  s.background_program = program(kBackgroundVertex, kBackgroundFragment);
+
+  glGenVertexArrays(1, &s.face_vao);
+  glGenBuffers(1, &s.face_vbo);
+  glBindVertexArray(s.face_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, s.face_vbo);
+  const auto stride = static_cast<GLsizei>(sizeof(VertexRecord));
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, pos)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, normal)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, uv)));
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, material)));
+  for (GLuint a = 0; a < 4; ++a) glEnableVertexAttribArray(a);
+
+  glGenVertexArrays(1, &s.flat_vao);
+  glGenBuffers(1, &s.flat_vbo);
+  glBindVertexArray(s.flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, s.flat_vbo);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
+
+  glGenVertexArrays(1, &s.bg_vao);
+  glGenBuffers(1, &s.bg_vbo);
+  glBindVertexArray(s.bg_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, s.bg_vbo);
+  const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(0);
+  glBindVertexArray(0);
+
+  s.edges = mesh_edges(model.triangles);
+  for (const auto& [name, vs] : model.fdp) s.fdp_vertices.insert(s.fdp_vertices.end(), vs.begin(), vs.end());
+  if (auto it = model.fdp.find("3.5"); it != model.fdp.end()) s.pupil[0] = it->second[0];
+  if (auto it = model.fdp.find("3.6"); it != model.fdp.end()) s.pupil[1] = it->second[0];
+  double irisd = 0;
+  try {
+    irisd = model.fapu().irisd0;
+  } catch (const Error&) {
+    irisd = 0;
+  }
+  s.iris_radius = static_cast<float>(0.5 * irisd * 1.15);
+
+  // Camera.
+  const auto f = [](double v) { return static_cast<float>(v); };
+  const double aspect = static_cast<double>(options_.width) / options_.height;
+  const double zmin = model.vertices.col(2).minCoeff(), zmax = model.vertices.col(2).maxCoeff();
+  const double depth = std::max(1e-6, zmax - zmin);
+  glm::mat4 proj{1.0f};
+  if (options_.image_width > 0) {
+    // Image coordinates: x right, y down, in pixels of the photo; fit it in the output.
+    const double iw = options_.image_width, ih = options_.image_height;
+    double l = 0, r = iw, t = 0, b = ih;
+    if (iw / ih > aspect) {
+      const double extra = (iw / aspect - ih) / 2;
+      t -= extra, b += extra;
+    } else {
+      const double extra = (ih * aspect - iw) / 2;
+      l -= extra, r += extra;
+    }
+    // y down: bottom of the view is the largest y. Depth: model z is towards the viewer.
+    proj = glm::ortho(f(l), f(r), f(b), f(t), f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
+  } else {
+    double cx = options_.view_center[0], cy = options_.view_center[1];
+    double hh = options_.view_half_height;
+    if (hh <= 0) {
+      const Eigen::RowVector3d lo = model.vertices.colwise().minCoeff(), hi = model.vertices.colwise().maxCoeff();
+      cx = (lo.x() + hi.x()) / 2;
+      cy = (lo.y() + hi.y()) / 2;
+      hh = 0.55 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) / aspect);
+    }
+    if (options_.perspective) {
+      const double fov = options_.fov_deg * M_PI / 180;
+      const double dist = hh / std::tan(fov / 2) + zmax;
+      const glm::mat4 view = glm::lookAt(glm::vec3(f(cx), f(cy), f(dist)), glm::vec3(f(cx), f(cy), 0.f), glm::vec3(0.f, 1.f, 0.f));
+      proj = glm::perspective(f(fov), f(aspect), f(std::max(1e-3, dist - zmax - 2 * depth)),
+                              f(dist - zmin + 2 * depth)) * view;
+    } else {
+      proj = glm::ortho(f(cx - hh * aspect), f(cx + hh * aspect), f(cy - hh), f(cy + hh),
+                        f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
+    }
+  }
+  s.mvp = proj;
+  s.uvs.resize(model.vertex_count(), Eigen::Vector2d::Zero());
+}
+
+Renderer::~Renderer() {
+  if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+}
+
+std::string Renderer::gl_renderer() const {
+  impl_->make_current(options_.width, options_.height);
+  const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  return std::string(r ? r : "?") + ", OpenGL " + (v ? v : "?");
+}
+
+void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d>& uv_top_down) {
+  Impl& s = *impl_;
+  s.make_current(options_.width, options_.height);
+  if (bgr.empty()) {
+    s.textured = false;
+    return;
+  }
+  if (static_cast<int>(uv_top_down.size()) != s.model.vertex_count())
+    throw Error("texture needs one UV per vertex (" + std::to_string(s.model.vertex_count()) + "), got " +
+                std::to_string(uv_top_down.size()));
+  s.texture = upload_texture(s.texture, bgr);
+  s.uvs = uv_top_down;
+  s.textured = true;
+}
+
+void Renderer::set_background(const cv::Mat& bgr) {
+  Impl& s = *impl_;
+  s.make_current(options_.width, options_.height);
+  if (bgr.empty()) {
+    if (s.background_texture) glDeleteTextures(1, &s.background_texture);
+    s.background_texture = 0;
+    return;
+  }
+  s.background_texture = upload_texture(s.background_texture, bgr);
+}
+
+cv::Mat Renderer::render(const Vertices& shape) {
+  Impl& s = *impl_;
+  const FaceModel& m = s.model;
+  if (shape.rows() != m.vertex_count())
+    throw Error("render: shape has " + std::to_string(shape.rows()) + " vertices, the model " +
+                std::to_string(m.vertex_count()));
+  s.make_current(options_.width, options_.height);
+
+  // Smooth vertex normals (area-weighted).
+  Vertices normals = Vertices::Zero(shape.rows(), 3);
+  for (const Triangle& t : m.triangles) {
+    const Eigen::Vector3d a = shape.row(t[0]), b = shape.row(t[1]), c = shape.row(t[2]);
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    for (int v : t) normals.row(v) += n.transpose();
+  }
+  normals.rowwise().normalize();
+
+  s.records.clear();
+  auto push = [&](int v, float material, const Eigen::Vector3d* override_pos = nullptr) {
+    VertexRecord r{};
+    const Eigen::Vector3d p = override_pos ? *override_pos : Eigen::Vector3d(shape.row(v));
+    for (int k = 0; k < 3; ++k) {
+      r.pos[k] = static_cast<float>(p[k]);
+      r.normal[k] = static_cast<float>(normals(v, k));
+    }
+    r.uv[0] = static_cast<float>(s.uvs[v].x());
+    r.uv[1] = static_cast<float>(s.uvs[v].y());
+    r.material = material;
+    s.records.push_back(r);
+  };
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const Region region = m.regions.empty() ? Region::Skin : m.regions[t];
+    const float material = region == Region::Eye ? 1.f : region == Region::Lip ? 3.f : 0.f;
+    for (int v : m.triangles[t]) push(v, material);
+  }
+  // Mouth interior: a fan over the inner-lip contour, set back behind the lips.
+  if (m.mouth_loop.size() >= 3) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int v : m.mouth_loop) centre += shape.row(v).transpose();
+    centre /= static_cast<double>(m.mouth_loop.size());
+    double width = 0;
+    for (int v : m.mouth_loop) width = std::max(width, (shape.row(v).transpose() - centre).norm());
+    const Eigen::Vector3d back(0, 0, -0.6 * width);
+    const Eigen::Vector3d centre_back = centre + back;
+    for (std::size_t i = 0; i < m.mouth_loop.size(); ++i) {
+      const int a = m.mouth_loop[i], b = m.mouth_loop[(i + 1) % m.mouth_loop.size()];
+      const Eigen::Vector3d pa = shape.row(a).transpose() + 0.5 * back;
+      const Eigen::Vector3d pb = shape.row(b).transpose() + 0.5 * back;
+      push(a, 2, &centre_back);
+      push(a, 2, &pa);
+      push(b, 2, &pb);
+    }
+  }
+
+  const auto& bg = options_.background;
+  glViewport(0, 0, options_.width, options_.height);
+  glClearColor(bg[0], bg[1], bg[2], 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_CULL_FACE);
+
+  if (s.background_texture) {
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(s.background_program);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, s.background_texture);
+    glUniform1i(glGetUniformLocation(s.background_program, "u_texture"), 0);
+    glBindVertexArray(s.bg_vao);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1, 1);
+  glUseProgram(s.face_program);
+  glUniformMatrix4fv(glGetUniformLocation(s.face_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
+  glUniform1i(glGetUniformLocation(s.face_program, "u_textured"), s.textured ? 1 : 0);
+  glUniform1i(glGetUniformLocation(s.face_program, "u_lighting"), options_.lighting ? 1 : 0);
+  glUniform1i(glGetUniformLocation(s.face_program, "u_texture"), 0);
+  const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
+  glUniform3f(glGetUniformLocation(s.face_program, "u_light"), light.x(), light.y(), light.z());
+  float pupils[4] = {1e9f, 1e9f, 1e9f, 1e9f};
+  for (int e = 0; e < 2; ++e)
+    if (s.pupil[e] >= 0) {
+      const auto p = m.fdp_position(e == 0 ? "3.5" : "3.6", shape);
+      pupils[2 * e] = static_cast<float>(p->x());
+      pupils[2 * e + 1] = static_cast<float>(p->y());
+    }
+  glUniform2fv(glGetUniformLocation(s.face_program, "u_pupil"), 2, pupils);
+  glUniform1f(glGetUniformLocation(s.face_program, "u_iris_radius"), s.iris_radius);
+  if (s.textured) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, s.texture);
+  }
+  glBindVertexArray(s.face_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, s.face_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.records.size() * sizeof(VertexRecord)),
+               s.records.data(), GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.records.size()));
+  glDisable(GL_POLYGON_OFFSET_FILL);
+
+  if (options_.wireframe || options_.fdp_points) {
+    glUseProgram(s.flat_program);
+    glUniformMatrix4fv(glGetUniformLocation(s.flat_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
+    glBindVertexArray(s.flat_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, s.flat_vbo);
+    if (options_.wireframe) {
+      s.lines.clear();
+      for (const auto& e : s.edges)
+        for (int v : e)
+          for (int k = 0; k < 3; ++k) s.lines.push_back(static_cast<float>(shape(v, k)));
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.lines.size() * sizeof(float)), s.lines.data(),
+                   GL_STREAM_DRAW);
+      glUniform4f(glGetUniformLocation(s.flat_program, "u_color"), 0.1f, 0.9f, 0.3f, 1);
+      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.lines.size() / 3));
+    }
+    if (options_.fdp_points) {
+      s.points.clear();
+      for (int v : s.fdp_vertices)
+        for (int k = 0; k < 3; ++k) s.points.push_back(static_cast<float>(shape(v, k)));
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(float)), s.points.data(),
+                   GL_STREAM_DRAW);
+      glEnable(GL_PROGRAM_POINT_SIZE);
+      glUniform1f(glGetUniformLocation(s.flat_program, "u_point_size"),
+                  std::max(3.0f, static_cast<float>(options_.height) / 120.f));
+      glUniform4f(glGetUniformLocation(s.flat_program, "u_color"), 1.0f, 0.2f, 0.2f, 1);
+      glDisable(GL_DEPTH_TEST);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(s.points.size() / 3));
+    }
+  }
+  glFinish();
+  const cv::Mat rgba(options_.height, options_.width, CV_8UC4, s.buffer.data());
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+  return bgr;
+}
+
+}  // namespace fapkit

@@ -1,0 +1,220 @@
+#include "fapkit/player/sinks.h"
+
+#include <unistd.h>
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <thread>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+namespace {
+
+fs::path temp_beside(const fs::path& path) {
+  return path.parent_path() / ("." + path.filename().string() + ".part" + std::to_string(::getpid()));
+}
+
+bool only_frames(const fs::path& folder) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string n = e.path().filename().string();
+    if (!(n.starts_with("frame_") && e.path().extension() == ".png")) return false;
+  }
+  return !ec;
+}
+
+class PngSink final : public FrameSink {
+ public:
+  PngSink(fs::path folder, int threads) : folder_(std::move(folder)), tmp_(temp_beside(folder_)) {
+    std::error_code ec;
+    if (fs::exists(folder_, ec) && (!fs::is_directory(folder_) || !only_frames(folder_)))
+      throw Error("exists and is not a folder of frame_*.png from an earlier run; choose another output",
+                  folder_.string());
+    fs::remove_all(tmp_, ec);
+    if (!fs::create_directories(tmp_, ec) || ec)
+      throw Error("cannot create the output folder", folder_.string());
+    const int n = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
+    for (int i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
+  }
+  ~PngSink() override {
+    stop();
+    std::error_code ec;
+    if (!closed_) fs::remove_all(tmp_, ec);
+  }
+  void write(const cv::Mat& bgr) override {
+    std::unique_lock lock(mutex_);
+    space_.wait(lock, [&] { return queue_.size() < 2 * workers_.size() + 2 || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+    queue_.push_back({next_++, bgr});
+    ready_.notify_one();
+  }
+  void close() override {
+    stop();
+    if (failure_) std::rethrow_exception(failure_);
+    std::error_code ec;
+    fs::remove_all(folder_, ec);
+    fs::rename(tmp_, folder_, ec);
+    if (ec) throw Error("cannot move the frames into place", folder_.string());
+    closed_ = true;
+  }
+  std::string description() const override { return folder_.string() + "/frame_%05d.png"; }
+
+ private:
+  struct Job {
+    int index;
+    cv::Mat image;
+  };
+  void work() {
+    while (true) {
+      Job job;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [&] { return !queue_.empty() || done_; });
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+        space_.notify_one();
+      }
+      try {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
+        const std::vector<unsigned char> png = encode_png(job.image);
+        write_file_atomic(tmp_ / name,
+                          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+        space_.notify_all();
+      }
+    }
+  }
+  void stop() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    ready_.notify_all();
+    for (auto& w : workers_)
+      if (w.joinable()) w.join();
+  }
+
+  fs::path folder_, tmp_;
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  std::deque<Job> queue_;
+  int next_ = 0;
+  bool done_ = false, closed_ = false;
+  std::exception_ptr failure_;
+};
+
+class VideoSink final : public FrameSink {
+ public:
+  VideoSink(fs::path file, double fps, cv::Size size) : file_(std::move(file)) {
+    const std::string ext = file_.extension().string();
+    int fourcc = 0;
+    if (ext == ".mp4") fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+    else if (ext == ".avi") fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+    else if (ext == ".mkv") fourcc = cv::VideoWriter::fourcc('F', 'F', 'V', '1');
+    else throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)", file_.string());
+    tmp_ = file_.parent_path() / ("." + file_.stem().string() + ".part" + std::to_string(::getpid()) + ext);
+    if (!writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size))
+      throw Error("OpenCV's FFmpeg backend cannot write this file", file_.string());
+  }
+  ~VideoSink() override {
+    if (!closed_) {
+      writer_.release();
+      std::error_code ec;
+      fs::remove(tmp_, ec);
+    }
+  }
+  void write(const cv::Mat& bgr) override { writer_.write(bgr); }
+  void close() override {
+    writer_.release();
+    std::error_code ec;
+    fs::rename(tmp_, file_, ec);
+    if (ec) throw Error("cannot move the video into place", file_.string());
+    closed_ = true;
+  }
+  std::string description() const override { return file_.string(); }
+
+ private:
+  fs::path file_, tmp_;
+  cv::VideoWriter writer_;
+  bool closed_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSink> make_png_sink(const fs::path& folder, int threads) {
+  return std::make_unique<PngSink>(folder, threads);
+}
+
+std::unique_ptr<FrameSink> make_video_sink(const fs::path& file, double fps, cv::Size size) {
+  return std::make_unique<VideoSink>(file, fps, size);
+}
+
+std::unique_ptr<FrameSink> make_sink(const fs::path& output, double fps, cv::Size size) {
+  if (output.extension().empty()) return make_png_sink(output);
+  return make_video_sink(output, fps, size);
+}
+
+std::vector<unsigned char> encode_png(const cv::Mat& image) {
+  std::vector<unsigned char> out;
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+  if (!cv::imencode(".png", image, out, params)) throw Error("PNG encoding failed");
+  return out;
+}
+
+void write_image(const fs::path& path, const cv::Mat& image) {
+  std::vector<unsigned char> bytes;
+  const std::string ext = path.extension().string();
+  if (ext == ".png") {
+    bytes = encode_png(image);
+  } else if (ext == ".jpg" || ext == ".jpeg") {
+    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, 92})) throw Error("JPEG encoding failed", path.string());
+  } else {
+    throw Error("unknown image format '" + ext + "' (expected .png or .jpg)", path.string());
+  }
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+cv::Mat read_image(const fs::path& path) {
+  const std::string bytes = read_file(path, std::uintmax_t{1} << 30);
+  const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  if (img.empty()) throw Error("not an image OpenCV can read (PNG, JPEG, …)", path.string());
+  return img;
+}
+
+cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers, int columns,
+                      int thumb_width) {
+  if (frames.empty()) return {};
+  columns = std::max(1, std::min(columns, static_cast<int>(frames.size())));
+  const int rows = (static_cast<int>(frames.size()) + columns - 1) / columns;
+  const int tw = thumb_width;
+  const int th = static_cast<int>(std::lround(static_cast<double>(frames[0].rows) * tw / frames[0].cols));
+  const int pad = 4, label = 18;
+  cv::Mat sheet(rows * (th + label + pad) + pad, columns * (tw + pad) + pad, CV_8UC3, cv::Scalar(30, 30, 30));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
+    const int x = pad + c * (tw + pad), y = pad + r * (th + label + pad);
+    cv::Mat thumb;
+    cv::resize(frames[i], thumb, {tw, th}, 0, 0, cv::INTER_AREA);
+    thumb.copyTo(sheet(cv::Rect(x, y + label, tw, th)));
+    cv::putText(sheet, "frame " + std::to_string(i < numbers.size() ? numbers[i] : static_cast<int>(i)),
+                {x + 2, y + label - 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+  }
+  return sheet;
+}
+
+}  // namespace fapkit
