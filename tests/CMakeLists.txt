@@ -35,3 +35,5 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_test.cpp
   LIBS fapkit::face)
+fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
+target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)

@@ -306,6 +306,13 @@ std::string Renderer::gl_renderer() const {
   return std::string(r ? r : "?") + ", OpenGL " + (v ? v : "?");
 }
 
+Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
+  const glm::vec4 clip = impl_->mvp * glm::vec4(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                                static_cast<float>(p.z()), 1.0f);
+  const double x = clip.x / clip.w, y = clip.y / clip.w;
+  return {(x + 1) / 2 * options_.width, (1 - y) / 2 * options_.height};
+}
+
 void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d>& uv_top_down) {
   Impl& s = *impl_;
   s.make_current(options_.width, options_.height);

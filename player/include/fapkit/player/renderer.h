@@ -58,6 +58,9 @@ class Renderer {
   // (8-bit BGR, height × width). The returned Mat owns its pixels.
   cv::Mat render(const Vertices& shape);
 
+  // Where a model-space point lands in the output image (pixels, x right, y down).
+  Eigen::Vector2d project(const Eigen::Vector3d& point) const;
+
   const RenderOptions& options() const { return options_; }
   std::string gl_renderer() const;
 

@@ -1,0 +1,254 @@
+// The OSMesa player: golden images and behaviours a broken renderer gets wrong.
+// FAPKIT_UPDATE_GOLDEN=1 rewrites the golden images in tests/golden/.
+#include "fapkit/player/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "fapkit/face/animate.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/player/play.h"
+#include "fapkit/player/sinks.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "shared_data.h"
+
+namespace fapkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+FapFrame frame(std::initializer_list<std::pair<int, float>> faps) {
+  FapFrame f;
+  for (auto [fap, v] : faps) f.set(fap, v);
+  return f;
+}
+
+cv::Mat render(const FapFrame& f, int size = 256, bool wireframe = false) {
+  const FaceAnimator a(builtin_face());
+  RenderOptions o;
+  o.width = o.height = size;
+  o.wireframe = wireframe;
+  Renderer r(builtin_face(), o);
+  return r.render(a.shape(f));
+}
+
+double psnr(const cv::Mat& a, const cv::Mat& b) { return cv::PSNR(a, b); }
+
+void check_golden(const std::string& name, const cv::Mat& image) {
+  const fs::path path = test::source_dir() / "tests" / "golden" / name;
+  if (std::getenv("FAPKIT_UPDATE_GOLDEN")) {
+    cv::imwrite(path.string(), image);
+    GTEST_SKIP() << "rewrote " << path;
+  }
+  const cv::Mat golden = cv::imread(path.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(golden.empty()) << "missing golden image " << path << " (run with FAPKIT_UPDATE_GOLDEN=1)";
+  ASSERT_EQ(golden.size(), image.size());
+  // llvmpipe versions may differ in the last bit of rasterisation: a tolerance, not equality.
+  EXPECT_GT(psnr(golden, image), 35.0) << name;
+}
+
+// Mean grey level in a square around `p` (pixels).
+double mean_around(const cv::Mat& img, Eigen::Vector2d p, int half) {
+  const cv::Rect r(static_cast<int>(p.x()) - half, static_cast<int>(p.y()) - half, 2 * half + 1, 2 * half + 1);
+  cv::Mat grey;
+  cv::cvtColor(img(r & cv::Rect(0, 0, img.cols, img.rows)), grey, cv::COLOR_BGR2GRAY);
+  return cv::mean(grey)[0];
+}
+
+TEST(Renderer, ReportsLlvmpipeAndRendersTheRequestedSize) {
+  RenderOptions o;
+  o.width = 320;
+  o.height = 200;
+  Renderer r(builtin_face(), o);
+  EXPECT_NE(r.gl_renderer().find("OpenGL"), std::string::npos) << r.gl_renderer();
+  const cv::Mat img = r.render(builtin_face().vertices);
+  EXPECT_EQ(img.cols, 320);
+  EXPECT_EQ(img.rows, 200);
+  EXPECT_EQ(img.type(), CV_8UC3);
+}
+
+TEST(Renderer, GoldenNeutral) { check_golden("builtin_neutral_128.png", render({}, 128)); }
+
+TEST(Renderer, GoldenSmileWireframe) {
+  check_golden("builtin_smile_wire_128.png",
+               render(frame({{3, 300}, {12, 150}, {13, 150}, {59, 180}, {60, 180}}), 128, true));
+}
+
+TEST(Renderer, OpenJawDarkensTheMouth) {
+  const FaceModel& m = builtin_face();
+  RenderOptions o;
+  o.width = o.height = 256;
+  Renderer r(m, o);
+  const FaceAnimator a(m);
+  const Vertices open = a.shape(frame({{3, 600}, {4, 100}}));
+  // The mouth centre, where it is with the jaw open.
+  const Eigen::Vector3d centre = (*m.fdp_position("2.2", open) + *m.fdp_position("2.3", open)) / 2;
+  const Eigen::Vector2d px = r.project(centre);
+  const double closed_grey = mean_around(r.render(m.vertices), px, 3);
+  const double open_grey = mean_around(r.render(open), px, 3);
+  EXPECT_LT(open_grey, 60) << "the mouth interior is dark";
+  EXPECT_GT(closed_grey, open_grey + 60);
+}
+
+TEST(Renderer, ClosedEyelidsCoverTheEyes) {
+  const FaceModel& m = builtin_face();
+  RenderOptions o;
+  o.width = o.height = 256;
+  Renderer r(m, o);
+  const FaceAnimator a(m);
+  const cv::Mat open = r.render(m.vertices);
+  const cv::Mat closed = r.render(a.shape(frame({{19, 1024}, {20, 1024}})));
+  for (const char* pupil : {"3.5", "3.6"}) {
+    const Eigen::Vector2d px = r.project(*m.fdp_position(pupil));
+    EXPECT_LT(mean_around(open, px, 1), 50) << pupil << ": the open eye shows a dark pupil";
+    EXPECT_GT(mean_around(closed, px, 1), 100) << pupil << ": the closed lid is skin";
+  }
+}
+
+TEST(Renderer, ALeftSideFapChangesTheImagesRightHalfOnly) {
+  const cv::Mat neutral = render({});
+  const cv::Mat moved = render(frame({{53, 250}, {59, 250}, {31, 250}, {33, 250}}));
+  cv::Mat diff;
+  cv::absdiff(neutral, moved, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  const int half = diff.cols / 2;
+  const int left = cv::countNonZero(diff(cv::Rect(0, 0, half - 2, diff.rows)) > 8);
+  const int right = cv::countNonZero(diff(cv::Rect(half + 2, 0, diff.cols - half - 2, diff.rows)) > 8);
+  EXPECT_GT(right, 100) << "the face's left is the viewer's right";
+  EXPECT_LT(left, right / 20) << left << " vs " << right;
+}
+
+TEST(Renderer, TexturesComeFromThePhoto) {
+  const FaceModel& m = builtin_face();
+  RenderOptions o;
+  o.width = o.height = 128;
+  Renderer r(m, o);
+  cv::Mat photo(64, 64, CV_8UC3, cv::Scalar(255, 0, 0));  // pure blue (BGR)
+  std::vector<Eigen::Vector2d> uv;
+  for (const auto& t : m.uvs) uv.emplace_back(t.x(), 1 - t.y());
+  r.set_texture(photo, uv);
+  const cv::Mat img = r.render(m.vertices);
+  const cv::Vec3b c = img.at<cv::Vec3b>(img.rows / 2, img.cols / 2);
+  EXPECT_GT(c[0], 240);
+  EXPECT_LT(c[1], 15);
+  EXPECT_LT(c[2], 15);
+  EXPECT_THROW(r.set_texture(photo, {}), Error);
+}
+
+TEST(Renderer, BadOptionsAreRefused) {
+  RenderOptions o;
+  o.width = 100000;
+  EXPECT_THROW(Renderer(builtin_face(), o), Error);
+}
+
+class SinkTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("fapkit_sink_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+FapStream jaw_stream(int frames) {
+  FapStream s;
+  s.fps = 25;
+  for (int i = 0; i < frames; ++i) s.frames.push_back(frame({{3, static_cast<float>(40 * i)}}));
+  return s;
+}
+
+TEST_F(SinkTest, PngFolderHoldsEveryFrameAndFramesDiffer) {
+  const FaceAnimator a(builtin_face());
+  RenderOptions o;
+  o.width = o.height = 96;
+  Renderer r(builtin_face(), o);
+  auto sink = make_png_sink(dir_ / "frames");
+  PlayOptions po;
+  po.contact_every = 3;
+  const PlaySummary s = play(jaw_stream(10), a, r, *sink, po);
+  EXPECT_EQ(s.frames, 10);
+  EXPECT_EQ(s.kept.size(), 4u);
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "frames")) n += e.path().extension() == ".png";
+  EXPECT_EQ(n, 10);
+  const cv::Mat first = cv::imread((dir_ / "frames/frame_00000.png").string());
+  const cv::Mat last = cv::imread((dir_ / "frames/frame_00009.png").string());
+  EXPECT_LT(psnr(first, last), 40);
+  // Nothing but the folder: the temporary was renamed.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 1);
+  const cv::Mat sheet = contact_sheet(s.kept, s.kept_numbers, 2, 64);
+  EXPECT_EQ(sheet.cols, 2 * (64 + 4) + 4);
+}
+
+TEST_F(SinkTest, PngFolderRefusesToReplaceOtherFiles) {
+  std::ofstream(dir_ / "notes.txt") << "mine";
+  EXPECT_THROW(make_png_sink(dir_), Error);
+  EXPECT_TRUE(fs::exists(dir_ / "notes.txt"));
+}
+
+TEST_F(SinkTest, VideoContainersReadBack) {
+  const FaceAnimator a(builtin_face());
+  RenderOptions o;
+  o.width = o.height = 128;
+  Renderer r(builtin_face(), o);
+  for (const char* ext : {".mp4", ".avi", ".mkv"}) {
+    SCOPED_TRACE(ext);
+    const fs::path out = dir_ / (std::string("v") + ext);
+    auto sink = make_video_sink(out, 25, {128, 128});
+    play(jaw_stream(12), a, r, *sink, {});
+    ASSERT_TRUE(fs::exists(out));
+    cv::VideoCapture cap(out.string(), cv::CAP_FFMPEG);
+    ASSERT_TRUE(cap.isOpened());
+    int n = 0;
+    cv::Mat f;
+    while (cap.read(f)) ++n;
+    EXPECT_EQ(n, 12);
+  }
+  EXPECT_THROW(make_video_sink(dir_ / "v.webm", 25, {128, 128}), Error);
+}
+
+TEST(Player, EveryRealSampleFilePlaysOnBothModels) {
+  const fs::path samples = test::shared_dir() / "samples" / "fap";
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  FAPKIT_REQUIRE_SHARED(samples);
+  FAPKIT_REQUIRE_SHARED(candide);
+  const FaceModel cand = load_face_model(candide.string());
+  struct Case {
+    const FaceModel* model;
+    AnimationMode mode;
+  };
+  for (const Case& c : {Case{&builtin_face(), AnimationMode::Deformation}, Case{&cand, AnimationMode::Deformation},
+                        Case{&cand, AnimationMode::AnimationUnits}}) {
+    const FaceAnimator a(*c.model, c.mode);
+    RenderOptions o;
+    o.width = o.height = 64;
+    Renderer r(*c.model, o);
+    for (const auto& e : fs::recursive_directory_iterator(samples)) {
+      if (e.path().extension() != ".fap") continue;
+      SCOPED_TRACE(e.path().string() + " on " + c.model->name);
+      const FapStream s = read_fap_file(e.path());
+      double spread = 0;
+      for (const FapFrame& f : s.frames) {
+        const Vertices v = a.shape(f);
+        ASSERT_TRUE(v.allFinite());
+        spread = std::max(spread, (v - c.model->vertices).cwiseAbs().maxCoeff());
+        const cv::Mat img = r.render(v);
+        ASSERT_EQ(img.rows, 64);
+      }
+      EXPECT_LT(spread, 10 * c.model->fapu().es0) << "animation stays on the scale of the face";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fapkit
