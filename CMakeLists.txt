@@ -25,6 +25,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(fap)
 add_subdirectory(face)
+add_subdirectory(analysis)
 add_subdirectory(player)
 add_subdirectory(converters)
 add_subdirectory(cli)

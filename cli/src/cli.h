@@ -19,5 +19,6 @@ struct Verb {
 void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_model_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs);
+void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 
 }  // namespace fapkit::cli

@@ -259,17 +259,17 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   const double depth = std::max(1e-6, zmax - zmin);
   glm::mat4 proj{1.0f};
   if (options_.image_width > 0) {
-    // Image coordinates: x right, y down, in pixels of the photo; fit it in the output.
+    // Image coordinates in pixels of the photo with y negated (shape = (x, −y, z), so
+    // that +y is up as FAPs expect): the photo spans x ∈ [0, W], y ∈ [−H, 0].
     const double iw = options_.image_width, ih = options_.image_height;
-    double l = 0, r = iw, t = 0, b = ih;
+    double l = 0, r = iw, t = 0, b = -ih;
     if (iw / ih > aspect) {
       const double extra = (iw / aspect - ih) / 2;
-      t -= extra, b += extra;
+      t += extra, b -= extra;
     } else {
       const double extra = (ih * aspect - iw) / 2;
       l -= extra, r += extra;
     }
-    // y down: bottom of the view is the largest y. Depth: model z is towards the viewer.
     proj = glm::ortho(f(l), f(r), f(b), f(t), f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
   } else {
     double cx = options_.view_center[0], cy = options_.view_center[1];

@@ -18,6 +18,7 @@
 namespace fapkit {
 
 using Vertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // N × 3
+using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;   // N × 2 (image points)
 using Triangle = std::array<int, 3>;
 
 enum class Region { Skin, Eye, Lip };

@@ -32,8 +32,8 @@ struct RenderOptions {
   // Zero half-height: framed from the model's neutral bounding box with a margin.
   std::array<double, 2> view_center{0, 0};
   double view_half_height = 0;
-  // When > 0, the view is in image coordinates of a texture of this size instead
-  // (x right, y down, pixels): for fitted faces drawn over their photo.
+  // When > 0, the view is the photo of this size instead: shapes are in its pixels
+  // with y negated, (x, −y, z), as fitted faces are animated (see analysis/fitted_face.h).
   int image_width = 0, image_height = 0;
 
   bool IsValid(std::string* why) const;

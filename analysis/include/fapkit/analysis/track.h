@@ -1,0 +1,66 @@
+// Model-based tracking (paper §3): pyramidal KLT on every node, a forward–backward
+// check and a robust test on the displacements mark lost nodes, and the spring mesh,
+// pulled by the well-tracked nodes, places every node in each frame.
+#pragma once
+
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/fitted_face.h"
+
+namespace fapkit {
+
+struct TrackOptions {
+  bool deform = true;           // false: plain KLT, the paper's comparison baseline
+  int window = 21;              // KLT window (pixels)
+  int levels = 3;               // pyramid levels above the base
+  double fb_max_px = 1.0;       // forward–backward error above this: lost
+  double robust_k = 3.0;        // displacement further than k·MAD from the median: lost
+  double pull_weight = 20;      // soft pull of well-tracked nodes (× the mean spring)
+};
+
+struct TrackSummary {
+  int frames = 0;
+  double lost_fraction = 0;     // mean share of nodes lost per frame
+  std::vector<std::string> warnings;  // black, duplicated, … frames
+};
+
+// Frames from a video file or a folder of images (sorted by name). Throws fapkit::Error
+// naming the input when it cannot be read.
+class FrameSource {
+ public:
+  explicit FrameSource(const std::string& input);
+  ~FrameSource();
+  // The next frame (8-bit BGR) or false at the end.
+  bool next(cv::Mat& frame);
+  double fps() const { return fps_; }
+  int count() const { return count_; }  // -1 when unknown
+  // Name of the frame last returned (file name, or "frame N").
+  std::string current_name() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double fps_ = 25;
+  int count_ = -1;
+};
+
+using Progress = std::function<void(int, int)>;
+
+// Tracks the fitted face through the frames; the first frame is the neutral photo the
+// face was fitted on.
+DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace& init,
+                   const TrackOptions& options = {}, TrackSummary* summary = nullptr,
+                   const Progress& progress = {});
+
+// Paper eq. (1): mean node distance to the ground truth, per frame (pixels).
+std::vector<double> tracking_error(const DynamicModel& tracked, const DynamicModel& truth);
+
+// A line plot (PNG-ready image) of several series against frame index, like Fig. 3.
+cv::Mat plot_series(const std::vector<std::vector<double>>& series, const std::vector<std::string>& labels,
+                    const std::string& title, const std::string& y_label, cv::Size size = {640, 400});
+
+}  // namespace fapkit

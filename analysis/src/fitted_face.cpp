@@ -1,0 +1,111 @@
+#include "fapkit/analysis/fitted_face.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fapkit {
+
+Vertices pixels_to_up(const Vertices& p) {
+  Vertices up = p;
+  up.col(1) = -p.col(1);
+  return up;
+}
+
+Vertices up_to_pixels(const Vertices& up) { return pixels_to_up(up); }
+
+FaceModel FittedFace::as_model(const FaceModel& base) const {
+  check_matches(*this, base, image);
+  FaceModel m = base;
+  m.vertices = pixels_to_up(positions);
+  m.uvs.clear();
+  for (Eigen::Index i = 0; i < positions.rows(); ++i)
+    m.uvs.emplace_back(positions(i, 0) / image_width, 1 - positions(i, 1) / image_height);
+  // Extra points (7.1, the head pivot) are positions, not vertices: place them by the
+  // face's scale about the pupils' midpoint.
+  const auto l_model = base.fdp_position("3.5"), r_model = base.fdp_position("3.6");
+  const auto l_face = m.fdp_position("3.5"), r_face = m.fdp_position("3.6");
+  if (l_model && r_model && l_face && r_face) {
+    const Eigen::Vector3d mid_model = (*l_model + *r_model) / 2, mid_face = (*l_face + *r_face) / 2;
+    for (auto& [name, p] : m.fdp_extra) p = mid_face + scale * (p - mid_model);
+  } else {
+    m.fdp_extra.clear();
+  }
+  m.eyeball_radius = base.eyeball_radius * scale;
+  // Drives carry per-unit vectors in model directions, unchanged by the placement.
+  return m;
+}
+
+std::vector<Eigen::Vector2d> FittedFace::photo_uvs() const {
+  std::vector<Eigen::Vector2d> uv;
+  for (Eigen::Index i = 0; i < positions.rows(); ++i)
+    uv.emplace_back(positions(i, 0) / image_width, positions(i, 1) / image_height);
+  return uv;
+}
+
+void check_matches(const FittedFace& face, const FaceModel& model, const std::string& source) {
+  if (face.positions.rows() != model.vertex_count())
+    throw Error("fitted face has " + std::to_string(face.positions.rows()) + " vertices, model '" + model.name +
+                    "' has " + std::to_string(model.vertex_count()) + " (fitted with another model? it says '" +
+                    face.model + "')",
+                source);
+}
+
+std::string write_fitted_face(const FittedFace& f) {
+  nlohmann::ordered_json j;
+  j["format"] = "fapkit.fitted";
+  j["version"] = 1;
+  j["model"] = f.model;
+  j["image"] = f.image;
+  j["image_size"] = {f.image_width, f.image_height};
+  j["scale"] = f.scale;
+  j["confidence"] = f.confidence;
+  auto& ps = j["positions"] = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < f.positions.rows(); ++i)
+    ps.push_back({std::round(f.positions(i, 0) * 1000) / 1000, std::round(f.positions(i, 1) * 1000) / 1000,
+                  std::round(f.positions(i, 2) * 1000) / 1000});
+  return j.dump(1) + "\n";
+}
+
+FittedFace read_fitted_face(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error("not valid JSON", src);
+  try {
+    if (!j.is_object() || j.value("format", "") != "fapkit.fitted")
+      throw Error("expected a JSON object with \"format\": \"fapkit.fitted\" (a file from fapkit fit)", src);
+    FittedFace f;
+    f.model = j.value("model", "builtin");
+    f.image = j.value("image", "");
+    const auto& size = j.at("image_size");
+    f.image_width = size.at(0).get<int>();
+    f.image_height = size.at(1).get<int>();
+    if (f.image_width <= 0 || f.image_height <= 0 || f.image_width > 65536 || f.image_height > 65536)
+      throw Error("image_size must be within 1..65536 pixels per side", src);
+    f.scale = j.value("scale", 1.0);
+    f.confidence = j.value("confidence", 1.0);
+    const auto& ps = j.at("positions");
+    if (ps.size() > 1'000'000) throw Error("more than a million positions", src);
+    f.positions.resize(static_cast<Eigen::Index>(ps.size()), 3);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps[i].size() != 3) throw Error("position " + std::to_string(i) + " needs [x, y, z]", src);
+      for (int c = 0; c < 3; ++c) {
+        const double v = ps[i][c].get<double>();
+        if (!std::isfinite(v) || std::abs(v) > 1e7) throw Error("position " + std::to_string(i) + " is not finite", src);
+        f.positions(static_cast<Eigen::Index>(i), c) = v;
+      }
+    }
+    if (!(f.scale > 0)) throw Error("scale must be > 0", src);
+    return f;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+  }
+}
+
+FittedFace read_fitted_face_file(const std::filesystem::path& path) {
+  return read_fitted_face(read_file(path), path.string());
+}
+
+}  // namespace fapkit

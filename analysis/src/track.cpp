@@ -1,0 +1,266 @@
+#include "fapkit/analysis/track.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "fapkit/face/deform.h"
+#include "fapkit/fap/error.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+
+// ---------------------------------------------------------------------------------------
+// Frames
+
+struct FrameSource::Impl {
+  std::string input;
+  cv::VideoCapture video;
+  std::vector<fs::path> files;
+  std::size_t next = 0;
+  int index = -1;
+};
+
+FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl>()) {
+  impl_->input = input;
+  std::error_code ec;
+  if (fs::is_directory(input, ec)) {
+    for (const auto& e : fs::directory_iterator(input)) {
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp") impl_->files.push_back(e.path());
+    }
+    std::sort(impl_->files.begin(), impl_->files.end());
+    if (impl_->files.empty()) throw Error("folder holds no .png/.jpg/.bmp frames", input);
+    count_ = static_cast<int>(impl_->files.size());
+    return;
+  }
+  if (!fs::exists(input, ec)) throw Error("cannot open for reading", input);
+  if (!impl_->video.open(input, cv::CAP_FFMPEG)) throw Error("not a video OpenCV's FFmpeg backend can read", input);
+  const double fps = impl_->video.get(cv::CAP_PROP_FPS);
+  if (fps > 0 && fps < 1000) fps_ = fps;
+  const double n = impl_->video.get(cv::CAP_PROP_FRAME_COUNT);
+  if (n > 0) count_ = static_cast<int>(n);
+}
+
+FrameSource::~FrameSource() = default;
+
+bool FrameSource::next(cv::Mat& frame) {
+  Impl& s = *impl_;
+  if (!s.files.empty()) {
+    if (s.next >= s.files.size()) return false;
+    frame = cv::imread(s.files[s.next].string(), cv::IMREAD_COLOR);
+    if (frame.empty()) throw Error("not an image OpenCV can read", s.files[s.next].string());
+    ++s.next;
+    ++s.index;
+    return true;
+  }
+  if (!s.video.read(frame) || frame.empty()) return false;
+  ++s.index;
+  return true;
+}
+
+std::string FrameSource::current_name() const {
+  if (!impl_->files.empty() && impl_->next > 0) return impl_->files[impl_->next - 1].filename().string();
+  return "frame " + std::to_string(impl_->index);
+}
+
+// ---------------------------------------------------------------------------------------
+// Tracking
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace& init, const TrackOptions& o,
+                   TrackSummary* summary, const Progress& progress) {
+  check_matches(init, model, init.image);
+  const int n = model.vertex_count();
+  DynamicModel out;
+  out.model = init.model;
+  out.fps = frames.fps();
+  out.image_width = init.image_width;
+  out.image_height = init.image_height;
+  TrackSummary local;
+  TrackSummary& sum = summary ? *summary : local;
+  sum = {};
+
+  cv::Mat frame, grey, prev_grey;
+  if (!frames.next(frame)) throw Error("the video has no frames");
+  if (frame.cols != init.image_width || frame.rows != init.image_height)
+    throw Error("the fitted face was fitted on a " + std::to_string(init.image_width) + "x" +
+                std::to_string(init.image_height) + " photo, the video is " + std::to_string(frame.cols) + "x" +
+                std::to_string(frame.rows));
+  cv::cvtColor(frame, prev_grey, cv::COLOR_BGR2GRAY);
+
+  std::vector<cv::Point2f> prev(n), next, back;
+  Points2 pos(n, 2);
+  for (int v = 0; v < n; ++v) {
+    pos(v, 0) = init.positions(v, 0);
+    pos(v, 1) = init.positions(v, 1);
+    prev[v] = {static_cast<float>(pos(v, 0)), static_cast<float>(pos(v, 1))};
+  }
+  out.frames.push_back(pos);
+  out.lost.emplace_back(n, 0);
+
+  // The spring mesh at the neutral (fitted) configuration; neighbours for the robust test.
+  Vertices rest = Vertices::Zero(n, 3);
+  rest.leftCols(2) = pos;
+  const SpringMesh mesh(rest, model.triangles);
+  std::vector<std::vector<int>> neighbours(n);
+  for (const auto& e : mesh.edges()) neighbours[e[0]].push_back(e[1]), neighbours[e[1]].push_back(e[0]);
+
+  const cv::Size win(o.window, o.window);
+  std::vector<cv::Mat> prev_pyr, next_pyr;
+  cv::buildOpticalFlowPyramid(prev_grey, prev_pyr, win, o.levels);
+  const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  double lost_total = 0;
+  int index = 0;
+  const int total = frames.count();
+  while (frames.next(frame)) {
+    ++index;
+    if (frame.size() != prev_grey.size())
+      throw Error(frames.current_name() + " is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                  ", earlier frames " + std::to_string(prev_grey.cols) + "x" + std::to_string(prev_grey.rows));
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    if (cv::mean(grey)[0] < 4) sum.warnings.push_back(frames.current_name() + ": black frame");
+    if (cv::norm(grey, prev_grey, cv::NORM_L1) == 0)
+      sum.warnings.push_back(frames.current_name() + ": same as the previous frame (duplicated?)");
+    cv::buildOpticalFlowPyramid(grey, next_pyr, win, o.levels);
+    std::vector<unsigned char> status, status_back;
+    std::vector<float> err;
+    cv::calcOpticalFlowPyrLK(prev_pyr, next_pyr, prev, next, status, err, win, o.levels, term);
+    cv::calcOpticalFlowPyrLK(next_pyr, prev_pyr, next, back, status_back, err, win, o.levels, term);
+
+    std::vector<unsigned char> lost(n, 0);
+    std::vector<Eigen::Vector2d> d(n);
+    for (int v = 0; v < n; ++v) {
+      d[v] = {next[v].x - prev[v].x, next[v].y - prev[v].y};
+      const double fb = std::hypot(back[v].x - prev[v].x, back[v].y - prev[v].y);
+      const bool inside = next[v].x >= 0 && next[v].y >= 0 && next[v].x < static_cast<float>(grey.cols) &&
+                          next[v].y < static_cast<float>(grey.rows);
+      lost[v] = !status[v] || !status_back[v] || fb > o.fb_max_px || !inside;
+    }
+    // Robust test: a node whose displacement departs from its well-tracked neighbours'
+    // median by more than k·MAD (over all such departures) is lost.
+    std::vector<double> dev(n, 0);
+    std::vector<double> all;
+    for (int v = 0; v < n; ++v) {
+      if (lost[v]) continue;
+      std::vector<double> xs, ys;
+      for (int u : neighbours[v])
+        if (!lost[u]) xs.push_back(d[u].x()), ys.push_back(d[u].y());
+      if (xs.size() < 2) continue;
+      dev[v] = (d[v] - Eigen::Vector2d(median(xs), median(ys))).norm();
+      all.push_back(dev[v]);
+    }
+    const double mad = median(all);
+    const double limit = std::max(o.robust_k * 1.4826 * mad, 1.5);
+    for (int v = 0; v < n; ++v)
+      if (!lost[v] && dev[v] > limit) lost[v] = 1;
+
+    if (o.deform) {
+      std::vector<Pull> pulls;
+      Vertices targets(n, 3);
+      for (int v = 0; v < n; ++v) {
+        if (lost[v]) continue;
+        targets.row(static_cast<Eigen::Index>(pulls.size())) << d[v].x(), d[v].y(), 0;
+        pulls.push_back({v, o.pull_weight});
+      }
+      if (pulls.empty()) {
+        sum.warnings.push_back(frames.current_name() + ": every node lost; the face is held where it was");
+      } else {
+        const Deformer deformer(mesh, pulls);
+        const Vertices u = deformer.solve(targets.topRows(static_cast<Eigen::Index>(pulls.size())));
+        pos += u.leftCols(2);
+      }
+    } else {
+      for (int v = 0; v < n; ++v)
+        if (status[v]) pos.row(v) << next[v].x, next[v].y;
+    }
+    for (int v = 0; v < n; ++v) prev[v] = {static_cast<float>(pos(v, 0)), static_cast<float>(pos(v, 1))};
+    lost_total += static_cast<double>(std::count(lost.begin(), lost.end(), 1)) / n;
+    out.frames.push_back(pos);
+    out.lost.push_back(std::move(lost));
+    std::swap(prev_pyr, next_pyr);
+    std::swap(prev_grey, grey);
+    if (progress) progress(index + 1, total);
+  }
+  sum.frames = static_cast<int>(out.frames.size());
+  sum.lost_fraction = index > 0 ? lost_total / index : 0;
+  return out;
+}
+
+std::vector<double> tracking_error(const DynamicModel& tracked, const DynamicModel& truth) {
+  if (tracked.node_count() != truth.node_count())
+    throw Error("tracked model has " + std::to_string(tracked.node_count()) + " nodes, the ground truth " +
+                std::to_string(truth.node_count()));
+  std::vector<double> e;
+  const std::size_t frames = std::min(tracked.frames.size(), truth.frames.size());
+  for (std::size_t f = 0; f < frames; ++f) {
+    // Eq. (1): ε = (1/N) Σ_i ‖x_i^m − x_i‖.
+    e.push_back((tracked.frames[f] - truth.frames[f]).rowwise().norm().mean());
+  }
+  return e;
+}
+
+cv::Mat plot_series(const std::vector<std::vector<double>>& series, const std::vector<std::string>& labels,
+                    const std::string& title, const std::string& y_label, cv::Size size) {
+  cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int left = 64, right = 16, top = 36, bottom = 44;
+  const cv::Rect area(left, top, size.width - left - right, size.height - top - bottom);
+  std::size_t n = 1;
+  double ymax = 0;
+  for (const auto& s : series) {
+    n = std::max(n, s.size());
+    for (double v : s) ymax = std::max(ymax, v);
+  }
+  ymax = ymax > 0 ? ymax * 1.1 : 1;
+  const cv::Scalar ink(40, 40, 40), grid(225, 225, 225);
+  for (int k = 0; k <= 5; ++k) {
+    const int y = area.y + area.height - k * area.height / 5;
+    cv::line(img, {area.x, y}, {area.x + area.width, y}, grid);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", ymax * k / 5);
+    cv::putText(img, buf, {4, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+  }
+  const auto last = static_cast<double>(std::max<std::size_t>(1, n - 1));
+  for (int k = 0; k <= 5; ++k) {
+    const int x = area.x + k * area.width / 5;
+    cv::putText(img, std::to_string(static_cast<int>(std::lround(last * k / 5))), {x - 6, area.y + area.height + 16},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+  }
+  cv::rectangle(img, area, ink);
+  cv::putText(img, title, {left, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, ink, 1, cv::LINE_AA);
+  cv::putText(img, "frame", {area.x + area.width / 2 - 20, size.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+              cv::LINE_AA);
+  cv::putText(img, y_label, {4, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+  const cv::Scalar colours[] = {{200, 90, 30}, {40, 40, 210}, {40, 160, 40}, {160, 40, 160}, {0, 140, 220}, {120, 120, 0}};
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    std::vector<cv::Point> pts;
+    for (std::size_t i = 0; i < series[s].size(); ++i)
+      pts.emplace_back(area.x + static_cast<int>(std::lround(area.width * static_cast<double>(i) / last)),
+                       area.y + area.height - static_cast<int>(std::lround(area.height * series[s][i] / ymax)));
+    const cv::Scalar c = colours[s % 6];
+    cv::polylines(img, pts, false, c, 2, cv::LINE_AA);
+    const int ly = top + 16 + static_cast<int>(s) * 18;
+    cv::line(img, {area.x + 10, ly - 4}, {area.x + 35, ly - 4}, c, 2, cv::LINE_AA);
+    if (s < labels.size())
+      cv::putText(img, labels[s], {area.x + 40, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  }
+  return img;
+}
+
+}  // namespace fapkit

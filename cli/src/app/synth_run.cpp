@@ -1,0 +1,148 @@
+#include "fapkit/app/synth_run.h"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/fitted_face.h"
+#include "fapkit/face/animate.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/player/renderer.h"
+#include "fapkit/player/sinks.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+
+RenderOptions synth_camera(cv::Size size) {
+  RenderOptions o;
+  o.width = size.width;
+  o.height = size.height;
+  o.view_center = {0, -0.16};
+  o.view_half_height = 2.2;
+  o.background = {0.32f, 0.34f, 0.38f};
+  return o;
+}
+
+SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::error_code ec;
+  fs::create_directories(o.dir, ec);
+  if (ec) throw Error("cannot create the output folder", o.dir.string());
+  const auto persons = make_persons(o.synth);
+  const auto sequences = plan_sequences(persons, o.synth);
+  int total_frames = 0;
+  for (const Sequence& s : sequences) total_frames += s.frames;
+
+  SynthRunSummary summary;
+  Dataset dataset;
+  dataset.fps = o.fps;
+  dataset.size = o.size;
+  std::mt19937 rng(o.synth.seed + 99u);
+  const FaceModel& base = builtin_face();
+  int done = 0;
+  for (const Person& p : persons) {
+    const FaceModel model = person_model(base, p);
+    const FaceAnimator animator(model);
+    Renderer renderer(model, synth_camera(o.size));
+    std::vector<Eigen::Vector2d> uv;
+    for (const auto& t : model.uvs) uv.emplace_back(t.x(), 1 - t.y());
+    renderer.set_texture(skin_texture(model, p, o.texture_size), uv);
+    for (const Sequence& s : sequences) {
+      if (s.person != p.id) continue;
+      const fs::path dir = o.dir / s.id();
+      fs::create_directories(dir, ec);
+      const FapStream stream = sequence_stream(s, o.fps);
+      auto sink = make_png_sink(dir / "frames");
+      DynamicModel truth;
+      truth.person = "p" + std::to_string(p.id);
+      truth.expression = s.expression;
+      truth.sequence = s.id();
+      truth.fps = o.fps;
+      truth.image_width = o.size.width;
+      truth.image_height = o.size.height;
+      for (const FapFrame& f : stream.frames) {
+        const Vertices shape = animator.shape(f);
+        cv::Mat img = renderer.render(shape);
+        add_camera_noise(img, o.noise_sigma, rng);
+        sink->write(img);
+        Points2 px(shape.rows(), 2);
+        for (Eigen::Index v = 0; v < shape.rows(); ++v) px.row(v) = renderer.project(shape.row(v).transpose()).transpose();
+        truth.frames.push_back(px);
+        truth.lost.emplace_back(static_cast<std::size_t>(px.rows()), 0);
+        if (progress) progress(++done, total_frames);
+      }
+      sink->close();
+      write_file_atomic(dir / "truth.json", write_dynamic_model(truth, &base));
+      // The true neutral placement: frame 0's positions, depth scaled like x.
+      FittedFace fitted;
+      fitted.image = (dir / "frames" / "frame_00000.png").string();
+      fitted.image_width = o.size.width;
+      fitted.image_height = o.size.height;
+      fitted.scale = o.size.height / (2 * synth_camera(o.size).view_half_height);
+      fitted.positions.resize(truth.frames[0].rows(), 3);
+      fitted.positions.leftCols(2) = truth.frames[0];
+      fitted.positions.col(2) = model.vertices.col(2) * fitted.scale;
+      write_file_atomic(dir / "fitted_truth.json", write_fitted_face(fitted));
+      dataset.items.push_back({s.id(), truth.person, s.expression, s.outlier, s.id() + "/frames",
+                               s.id() + "/truth.json", s.id() + "/fitted_truth.json", ""});
+      ++summary.sequences;
+      summary.frames += static_cast<int>(stream.frames.size());
+      summary.outliers += s.outlier;
+    }
+  }
+  write_dataset(o.dir / "manifest.json", dataset);
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+Dataset read_dataset(const fs::path& manifest) {
+  const std::string src = manifest.string();
+  const nlohmann::json j = nlohmann::json::parse(read_file(manifest), nullptr, false);
+  if (j.is_discarded()) throw Error("not valid JSON", src);
+  try {
+    if (!j.is_object() || j.value("format", "") != "fapkit.dataset")
+      throw Error("expected a JSON object with \"format\": \"fapkit.dataset\" (a manifest from fapkit synth)", src);
+    Dataset d;
+    d.root = manifest.parent_path();
+    d.fps = j.value("fps", 25.0);
+    if (j.contains("image_size")) d.size = {j["image_size"].at(0).get<int>(), j["image_size"].at(1).get<int>()};
+    for (const auto& it : j.at("items")) {
+      DatasetItem i;
+      i.id = it.value("id", "");
+      i.person = it.value("person", "");
+      i.expression = it.value("expression", "");
+      if (i.expression.empty()) throw Error("item '" + i.id + "' has no expression label", src);
+      i.outlier = it.value("outlier", false);
+      i.frames = it.value("frames", "");
+      i.truth = it.value("truth", "");
+      i.fitted_truth = it.value("fitted_truth", "");
+      i.track = it.value("track", "");
+      d.items.push_back(i);
+    }
+    return d;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+  }
+}
+
+void write_dataset(const fs::path& manifest, const Dataset& d) {
+  nlohmann::ordered_json j;
+  j["format"] = "fapkit.dataset";
+  j["version"] = 1;
+  j["fps"] = d.fps;
+  j["image_size"] = {d.size.width, d.size.height};
+  auto& items = j["items"] = nlohmann::ordered_json::array();
+  for (const DatasetItem& i : d.items) {
+    nlohmann::ordered_json ji = {{"id", i.id}, {"person", i.person}, {"expression", i.expression},
+                                 {"outlier", i.outlier}, {"frames", i.frames}, {"truth", i.truth},
+                                 {"fitted_truth", i.fitted_truth}};
+    if (!i.track.empty()) ji["track"] = i.track;
+    items.push_back(ji);
+  }
+  write_file_atomic(manifest, j.dump(1) + "\n");
+}
+
+}  // namespace fapkit

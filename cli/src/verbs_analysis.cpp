@@ -1,0 +1,156 @@
+// fapkit fit | track | synth — the paper's §2–§3 and the synthetic population.
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+#include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/track.h"
+#include "fapkit/app/synth_run.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/player/sinks.h"
+#include "progress.h"
+
+namespace fapkit::cli {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t b = 0;
+  while (b <= s.size()) {
+    const std::size_t e = s.find(',', b);
+    out.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  return out;
+}
+
+// An overlay output: a video file by extension, else a folder of frames.
+void write_overlay(const std::string& video, const FaceModel& model, const DynamicModel& tracked,
+                   const std::string& output) {
+  FrameSource frames(video);
+  cv::Mat frame;
+  std::unique_ptr<FrameSink> sink;
+  for (std::size_t f = 0; f < tracked.frames.size() && frames.next(frame); ++f) {
+    if (!sink) sink = make_sink(output, frames.fps(), frame.size());
+    sink->write(draw_wireframe(frame, model, tracked.frames[f], tracked.lost[f]));
+  }
+  if (sink) sink->close();
+}
+
+}  // namespace
+
+void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
+  {
+    auto* cmd = app.add_subcommand("fit", "Fit the face wireframe to a neutral photo (clicked points or --auto)");
+    static std::string image, points, model = "builtin", fdp_map, output, overlay;
+    static std::string cascades = "/usr/share/opencv4/haarcascades";
+    static bool automatic = false;
+    cmd->add_option("--image", image, "the neutral photo")->required();
+    cmd->add_option("--points", points, "correspondences JSON {\"8.3\": [x, y], \"12\": [x, y], ...}");
+    cmd->add_flag("--auto", automatic, "find the correspondences with OpenCV's Haar cascades");
+    cmd->add_option("--cascades", cascades, "folder of the Haar cascades (Debian opencv-data)")->capture_default_str();
+    cmd->add_option("--model", model, "builtin, a fapkit .json model, or a Candide-3 .wfm")->capture_default_str();
+    cmd->add_option("--fdp-map", fdp_map, "FDP map TSV for a .wfm");
+    cmd->add_option("--overlay", overlay, "also draw the fitted wireframe on the photo (PNG)");
+    cmd->add_option("-o,--output", output, "fitted face JSON")->required();
+    verbs.push_back({cmd, [] {
+      if (points.empty() == !automatic) throw Error("give either --points CLICKS.json or --auto");
+      const FaceModel m = load_face_model(model, fdp_map);
+      const cv::Mat photo = read_image(image);
+      double confidence = 1;
+      const std::vector<Correspondence> clicks =
+          automatic ? detect_correspondences(photo, cascades, &confidence)
+                    : read_correspondences(read_file(points), points);
+      FitSummary summary;
+      FittedFace face = fit_face(m, clicks, photo.size(), {}, &summary);
+      face.model = model;
+      face.image = image;
+      face.confidence = confidence;
+      write_file_atomic(output, write_fitted_face(face));
+      if (!overlay.empty()) write_image(overlay, draw_wireframe(photo, m, face.positions.leftCols(2)));
+      std::printf("fitted %s to %s from %d correspondences%s: similarity residual %.2f px, after deformation "
+                  "%.2f px, scale %.1f px/unit%s -> %s\n",
+                  m.name.c_str(), image.c_str(), summary.correspondences, automatic ? " (auto)" : "",
+                  summary.similarity_rms_px, summary.final_rms_px, face.scale,
+                  automatic ? (", confidence " + std::to_string(confidence).substr(0, 4)).c_str() : "",
+                  output.c_str());
+      return 0;
+    }});
+  }
+  {
+    auto* cmd = app.add_subcommand("track", "Track a fitted face through a video (pyramidal KLT + deformation)");
+    static std::string video, init, model, fdp_map, output, overlay, truth, plot;
+    static bool no_deform = false;
+    static TrackOptions options;
+    cmd->add_option("--video", video, "a video file or a folder of frames")->required();
+    cmd->add_option("--init", init, "fitted face of the first frame (fapkit fit)")->required();
+    cmd->add_option("--model", model, "model (default: the one the face was fitted with)");
+    cmd->add_option("--fdp-map", fdp_map, "FDP map TSV for a .wfm");
+    cmd->add_flag("--no-deform", no_deform, "plain KLT, without the deformation (the paper's baseline)");
+    cmd->add_option("--window", options.window, "KLT window (pixels)")->capture_default_str();
+    cmd->add_option("--levels", options.levels, "pyramid levels")->capture_default_str();
+    cmd->add_option("--overlay", overlay, "the tracked wireframe on the video (.mkv/.mp4/.avi or a folder)");
+    cmd->add_option("--truth", truth, "ground truth (fapkit.track JSON): print eq. (1) errors and plot them");
+    cmd->add_option("--plot", plot, "error plot PNG (with --truth; default: beside the output)");
+    cmd->add_option("-o,--output", output, "dynamic model JSON")->required();
+    verbs.push_back({cmd, [] {
+      const FittedFace face = read_fitted_face_file(init);
+      const FaceModel m = load_face_model(model.empty() ? face.model : model, fdp_map);
+      check_matches(face, m, init);
+      TrackOptions o = options;
+      o.deform = !no_deform;
+      FrameSource frames(video);
+      ProgressBar bar("track");
+      TrackSummary summary;
+      const DynamicModel tracked = track(frames, m, face, o, &summary, std::ref(bar));
+      write_file_atomic(output, write_dynamic_model(tracked, &m));
+      for (const std::string& w : summary.warnings) std::fprintf(stderr, "track: warning: %s\n", w.c_str());
+      if (!overlay.empty()) write_overlay(video, m, tracked, overlay);
+      std::printf("tracked %d frames, %.1f%% of nodes lost per frame on average%s -> %s (%.2f s)\n", summary.frames,
+                  100 * summary.lost_fraction, o.deform ? "" : " (no deformation)", output.c_str(), bar.seconds());
+      if (!truth.empty()) {
+        const DynamicModel gt = read_dynamic_model_file(truth);
+        FrameSource again(video);
+        TrackOptions other = o;
+        other.deform = !o.deform;
+        const DynamicModel alt = track(again, m, face, other);
+        const auto e = tracking_error(tracked, gt), e_alt = tracking_error(alt, gt);
+        const auto& with = o.deform ? e : e_alt;
+        const auto& without = o.deform ? e_alt : e;
+        std::printf("frame  error_deform_px  error_klt_only_px   (eq. 1)\n");
+        for (std::size_t f = 0; f < with.size(); ++f) std::printf("%5zu  %15.3f  %17.3f\n", f, with[f], without[f]);
+        const std::string plot_path = plot.empty() ? std::filesystem::path(output).replace_extension(".error.png").string() : plot;
+        write_image(plot_path, plot_series({with, without}, {"KLT + deformation", "KLT only"},
+                                           "Tracking error, eq. (1)", "pixels"));
+        std::printf("error plot -> %s\n", plot_path.c_str());
+      }
+      return 0;
+    }});
+  }
+  {
+    auto* cmd = app.add_subcommand("synth", "Generate the synthetic population: rendered sequences with ground truth");
+    static SynthRunOptions o;
+    static std::string dir, expressions, size = "640x480";
+    cmd->add_option("-o,--output", dir, "output folder")->required();
+    cmd->add_option("--persons", o.synth.persons, "number of persons")->capture_default_str();
+    cmd->add_option("--expressions", expressions, "comma-separated subset of anger,disgust,fear,joy,sadness,surprise");
+    cmd->add_option("--seed", o.synth.seed, "random seed")->capture_default_str();
+    cmd->add_option("--outliers", o.synth.outlier_share, "share of deliberate outlier sequences")->capture_default_str();
+    cmd->add_option("--noise", o.noise_sigma, "camera noise (grey levels)")->capture_default_str();
+    verbs.push_back({cmd, [] {
+      o.dir = dir;
+      if (!expressions.empty()) o.synth.expressions = split_commas(expressions);
+      if (o.synth.persons < 1 || o.synth.persons > 1000) throw Error("--persons must be within 1..1000");
+      ProgressBar bar("synth");
+      const SynthRunSummary s = run_synth(o, std::ref(bar));
+      std::printf("%d sequences (%d outliers), %d frames -> %s/manifest.json (%.1f s)\n", s.sequences, s.outliers,
+                  s.frames, dir.c_str(), s.seconds);
+      return 0;
+    }});
+  }
+}
+
+}  // namespace fapkit::cli
