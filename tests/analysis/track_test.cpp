@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -18,7 +20,8 @@ namespace fs = std::filesystem;
 class TrackTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "fapkit_track_test";
+    // One folder per process: ctest runs each test in its own process, in parallel.
+    dir_ = fs::temp_directory_path() / ("fapkit_track_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     SynthRunOptions o;
     o.dir = dir_;
@@ -92,7 +95,7 @@ TEST(Track, ErrorIsEquationOne) {
 
 TEST(Track, BadInputsAreNamed) {
   EXPECT_THROW(FrameSource("/nonexistent/video.mp4"), Error);
-  const fs::path empty = fs::temp_directory_path() / "fapkit_empty_frames";
+  const fs::path empty = fs::temp_directory_path() / ("fapkit_empty_frames_" + std::to_string(::getpid()));
   fs::create_directories(empty);
   EXPECT_THROW(FrameSource(empty.string()), Error);
   fs::remove_all(empty);

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -71,7 +72,7 @@ TEST(FapWriter, SanitisesNewlinesInTheName) {
 }
 
 TEST(FapWriter, FileWriteIsAtomicAndFailsCleanly) {
-  const auto dir = std::filesystem::temp_directory_path() / "fapkit_writer_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("fapkit_writer_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const FapStream s = random_stream(7, 3);
