@@ -7,7 +7,7 @@
 
 namespace fapkit {
 
-FapStream resample(const FapStream& in, double fps, double duration_s) {
+FapStream resample(const FapStream& in, double fps, double duration_s, Interpolation interpolation) {
   if (!(fps > 0)) throw Error("resample: fps must be > 0");
   if (!(in.fps > 0)) throw Error("resample: the input stream has no frame rate");
   FapStream out;
@@ -30,19 +30,47 @@ FapStream resample(const FapStream& in, double fps, double duration_s) {
       if (in.frames[i].has(fap)) keys.push_back(i);
     if (keys.empty()) continue;
     const bool held_to_end = keys.back() + 1 == in.frames.size();
+    // PCHIP slopes at the keys (Fritsch–Carlson), in value per input frame.
+    std::vector<double> slope(keys.size(), 0);
+    if (interpolation == Interpolation::Pchip && keys.size() > 1) {
+      const std::size_t n = keys.size();
+      std::vector<double> h(n - 1), delta(n - 1);
+      for (std::size_t j = 0; j + 1 < n; ++j) {
+        h[j] = static_cast<double>(keys[j + 1] - keys[j]);
+        delta[j] = (in.frames[keys[j + 1]].get(fap) - in.frames[keys[j]].get(fap)) / h[j];
+      }
+      slope[0] = delta[0];
+      slope[n - 1] = delta[n - 2];
+      for (std::size_t j = 1; j + 1 < n; ++j) {
+        if (delta[j - 1] * delta[j] <= 0) continue;
+        const double w1 = 2 * h[j] + h[j - 1], w2 = h[j] + 2 * h[j - 1];
+        slope[j] = (w1 + w2) / (w1 / delta[j - 1] + w2 / delta[j]);
+      }
+      // Monotone ends: no slope against the first or last secant.
+      for (std::size_t e : {std::size_t{0}, n - 1}) {
+        const double d = delta[e == 0 ? 0 : n - 2];
+        if (slope[e] * d <= 0) slope[e] = 0;
+      }
+    }
     std::size_t j = 0;  // keys[j] <= t < keys[j + 1]
     for (std::size_t k = 0; k < n_out; ++k) {
       const double t = input_index(k);
       if (t < static_cast<double>(keys.front())) continue;
       if (t > static_cast<double>(keys.back()) && !held_to_end) continue;
       while (j + 1 < keys.size() && static_cast<double>(keys[j + 1]) <= t) ++j;
-      float v = in.frames[keys[j]].get(fap);
+      double v = in.frames[keys[j]].get(fap);
       if (j + 1 < keys.size()) {
         const double a = static_cast<double>(keys[j]), b = static_cast<double>(keys[j + 1]);
-        const double w = (t - a) / (b - a);
-        v = static_cast<float>((1 - w) * v + w * in.frames[keys[j + 1]].get(fap));
+        const double y1 = in.frames[keys[j + 1]].get(fap), hj = b - a, w = (t - a) / hj;
+        if (interpolation == Interpolation::Pchip) {
+          const double w2 = w * w, w3 = w2 * w;
+          v = (2 * w3 - 3 * w2 + 1) * v + (w3 - 2 * w2 + w) * hj * slope[j] + (-2 * w3 + 3 * w2) * y1 +
+              (w3 - w2) * hj * slope[j + 1];
+        } else {
+          v = (1 - w) * v + w * y1;
+        }
       }
-      out.frames[k].set(fap, v);
+      out.frames[k].set(fap, static_cast<float>(v));
     }
   }
   // FAP 1 and 2: the latest carrying input frame at or before t.

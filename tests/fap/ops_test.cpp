@@ -82,3 +82,28 @@ TEST(FillFromCounterparts, PrefersTheOtherLipContourThenTheMirror) {
 
 }  // namespace
 }  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+TEST(Resample, PchipIsSmoothMonotoneAndHitsTheKeys) {
+  FapStream s;
+  s.fps = 1;
+  for (float v : {0.f, 100.f, 100.f, 400.f}) {
+    FapFrame f;
+    f.set(3, v);
+    s.frames.push_back(f);
+  }
+  const FapStream out = resample(s, 10, 0, Interpolation::Pchip);
+  ASSERT_EQ(out.frames.size(), 40u);
+  EXPECT_FLOAT_EQ(out.frames[10].get(3), 100);   // keys are hit
+  EXPECT_FLOAT_EQ(out.frames[30].get(3), 400);
+  for (int k = 10; k <= 20; ++k) EXPECT_NEAR(out.frames[k].get(3), 100, 1e-3) << k;  // flat stays flat
+  for (int k = 1; k < 40; ++k) EXPECT_GE(out.frames[k].get(3), out.frames[k - 1].get(3) - 1e-3);  // monotone
+  // Smooth: unlike linear, the curve eases into the plateau.
+  const FapStream lin = resample(s, 10);
+  EXPECT_GT(out.frames[8].get(3), lin.frames[8].get(3));
+}
+
+}  // namespace
+}  // namespace fapkit

@@ -1,0 +1,42 @@
+// FAP extraction: dynamic models → MPEG-4 FAP streams.
+//
+// Each FAP's effect on the model is linear: the model's drives give, per FAP unit, the
+// displacement of the FDP points (and other driven vertices) it moves, times the FAPU
+// measured on the neutral frame. The frame's observed displacement of those points
+// from the neutral is then explained by the FAP values in the least-squares sense. For
+// FAPs that move only their own point this is "displacement projected on the FAP's
+// axis and sign, divided by the FAPU"; where FAPs share points (the jaw carries the
+// lower lip), the joint solve keeps encode and apply exact inverses. Only FAPs that a
+// frontal 2-D view can see are solved and masked: x/y translations and the eyeball
+// rotations (seen as pupil motion); not depth (14, 16, 17, 27, 28), pupil size, head
+// rotation, tongue or ears. Values are rounded to integers, unidirectional ones ≥ 0.
+#pragma once
+
+#include <vector>
+
+#include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/statistics.h"
+#include "fapkit/face/model.h"
+#include "fapkit/fap/stream.h"
+
+namespace fapkit {
+
+// The FAPs encode_faps solves for on this model.
+std::vector<int> observable_faps(const FaceModel& topology);
+
+// `frames_up`: N × 2 shapes with +y up (frame 0 the neutral). One FAP frame per shape.
+FapStream encode_faps(const std::vector<Points2>& frames_up, const FaceModel& topology, double fps);
+
+struct EncodeOptions {
+  double fps = 25;
+  // > 0: the key frames are spread over this many seconds and resampled to `fps` with
+  // monotone cubic (PCHIP) interpolation; 0: one FAP frame per input frame.
+  double duration_s = 0;
+};
+
+// A tracked (pixel) dynamic model: turned upright about its neutral eye line, then encoded.
+FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology, const EncodeOptions& options = {});
+// A normalised model (e.g. a representative one): its 5 key frames.
+FapStream encode_normalized(const NormalizedModel& m, const FaceModel& topology, const EncodeOptions& options = {});
+
+}  // namespace fapkit

@@ -1,0 +1,118 @@
+#include "fapkit/analysis/synthesis.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "fapkit/analysis/statistics.h"
+#include "fapkit/face/animate.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fapkit {
+
+std::string write_animation(const Animation& a) {
+  nlohmann::ordered_json j;
+  j["format"] = "fapkit.anim";
+  j["version"] = 1;
+  j["model"] = a.model;
+  j["face"] = a.face;
+  j["image"] = a.image;
+  j["image_size"] = {a.image_width, a.image_height};
+  j["fps"] = a.fps;
+  auto& frames = j["frames"] = nlohmann::ordered_json::array();
+  auto r = [](double v) { return std::round(v * 1000) / 1000; };
+  for (const Vertices& f : a.frames) {
+    auto jf = nlohmann::ordered_json::array();
+    for (Eigen::Index i = 0; i < f.rows(); ++i) jf.push_back({r(f(i, 0)), r(f(i, 1)), r(f(i, 2))});
+    frames.push_back(std::move(jf));
+  }
+  return j.dump() + "\n";
+}
+
+Animation read_animation(std::string_view text, std::string_view source) {
+  const std::string src(source);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw Error("not valid JSON", src);
+  try {
+    if (!j.is_object() || j.value("format", "") != "fapkit.anim")
+      throw Error("expected a JSON object with \"format\": \"fapkit.anim\" (from fapkit apply or clone)", src);
+    Animation a;
+    a.model = j.value("model", "builtin");
+    a.face = j.value("face", "");
+    a.image = j.value("image", "");
+    a.image_width = j.at("image_size").at(0).get<int>();
+    a.image_height = j.at("image_size").at(1).get<int>();
+    a.fps = j.value("fps", 25.0);
+    if (!(a.fps > 0) || a.fps > 1e4) throw Error("fps must be within 0..10000", src);
+    if (a.image_width <= 0 || a.image_height <= 0 || a.image_width > 65536 || a.image_height > 65536)
+      throw Error("image_size must be within 1..65536", src);
+    for (const auto& jf : j.at("frames")) {
+      Vertices f(static_cast<Eigen::Index>(jf.size()), 3);
+      for (std::size_t i = 0; i < jf.size(); ++i) {
+        if (jf[i].size() != 3) throw Error("a vertex is [x, y, z]", src);
+        for (int c = 0; c < 3; ++c) {
+          const double v = jf[i][c].get<double>();
+          if (!std::isfinite(v)) throw Error("a vertex is not finite", src);
+          f(static_cast<Eigen::Index>(i), c) = v;
+        }
+      }
+      if (!a.frames.empty() && f.rows() != a.frames[0].rows()) throw Error("frames differ in vertex count", src);
+      a.frames.push_back(std::move(f));
+    }
+    return a;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+  }
+}
+
+Animation read_animation_file(const std::filesystem::path& path) {
+  return read_animation(read_file(path), path.string());
+}
+
+namespace {
+
+Animation empty_like(const FittedFace& target, double fps) {
+  Animation a;
+  a.model = target.model;
+  a.image = target.image;
+  a.image_width = target.image_width;
+  a.image_height = target.image_height;
+  a.fps = fps;
+  return a;
+}
+
+}  // namespace
+
+Animation apply_stream(const FapStream& stream, const FaceModel& base, const FittedFace& target) {
+  const FaceAnimator animator(target.as_model(base));
+  Animation a = empty_like(target, stream.fps);
+  for (const FapFrame& f : stream.frames) a.frames.push_back(up_to_pixels(animator.shape(f)));
+  return a;
+}
+
+Animation clone_expression(const DynamicModel& source, const FaceModel& base, const FittedFace& target) {
+  if (source.frames.empty()) throw Error("the source dynamic model has no frames");
+  check_matches(target, base, target.image);
+  if (source.node_count() != base.vertex_count())
+    throw Error("the source has " + std::to_string(source.node_count()) + " nodes, model '" + base.name + "' has " +
+                std::to_string(base.vertex_count()));
+  const Points2 src0 = flip_y(source.frames[0]);
+  Points2 tgt0(target.positions.rows(), 2);
+  tgt0.col(0) = target.positions.col(0);
+  tgt0.col(1) = -target.positions.col(1);
+  const Normalization ns = neutral_normalization(src0, base), nt = neutral_normalization(tgt0, base);
+  Animation a = empty_like(target, source.fps);
+  for (const Points2& f : source.frames) {
+    const Points2 up = flip_y(f);
+    Vertices out = pixels_to_up(target.positions);
+    for (Eigen::Index v = 0; v < up.rows(); ++v) {
+      const Eigen::Vector2d d = nt.invert_vector(ns.apply_vector((up.row(v) - src0.row(v)).transpose()));
+      out(v, 0) += d.x();
+      out(v, 1) += d.y();
+    }
+    a.frames.push_back(up_to_pixels(out));
+  }
+  return a;
+}
+
+}  // namespace fapkit
