@@ -2,10 +2,12 @@
 #include <cstdio>
 
 #include "cli.h"
+#include "fapkit/analysis/synthesis.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/ops.h"
 #include "fapkit/player/play.h"
 #include "progress.h"
 
@@ -13,7 +15,7 @@ namespace fapkit::cli {
 namespace {
 
 struct PlayArgs {
-  std::string fap, model = "builtin", fdp_map, texture, background, size = "512x512", output;
+  std::string fap, anim, face, model = "builtin", fdp_map, texture, background, size = "512x512", output;
   std::string contact_sheet, camera = "ortho";
   double fps = 0;
   int every = 0;
@@ -42,7 +44,10 @@ std::array<float, 3> parse_colour(const std::string& s) {
 void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   auto* cmd = app.add_subcommand("play", "Play a FAP stream headlessly to PNG frames or a video (OSMesa)");
   static PlayArgs a;
-  cmd->add_option("--fap", a.fap, "the .fap (or .csv/.json) stream to play")->required();
+  auto* fap_opt = cmd->add_option("--fap", a.fap, "the .fap (or .csv/.json) stream to play");
+  auto* anim_opt = cmd->add_option("--anim", a.anim, "an animation from fapkit apply or clone");
+  fap_opt->excludes(anim_opt);
+  cmd->add_option("--face", a.face, "a fitted face (fapkit fit): play the stream on it, over its photo");
   cmd->add_option("--model", a.model, "builtin, a fapkit .json model, or a Candide-3 .wfm")->capture_default_str();
   cmd->add_option("--fdp-map", a.fdp_map, "FDP map TSV for a .wfm (default: <stem>_fdp.tsv beside it)");
   cmd->add_option("--texture", a.texture, "photo that textures the face (through the model's UVs)");
@@ -60,42 +65,82 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   verbs.push_back({cmd, [] {
     const cv::Size size = parse_size(a.size);
     if (a.camera != "ortho" && a.camera != "persp") throw Error("--camera must be ortho or persp");
-    FapReadOptions ro;
-    ro.values_x20 = a.x20;
-    const std::filesystem::path fp(a.fap);
-    const FapStream stream = fp.extension() == ".csv" || fp.extension() == ".json" ? read_fap_any(fp)
-                                                                                     : read_fap_file(fp, ro);
-    if (stream.frames.empty()) throw Error("the stream has no frames", a.fap);
-    const FaceModel model = load_face_model(a.model, a.fdp_map);
-    const FaceAnimator animator(model, a.units ? AnimationMode::AnimationUnits : AnimationMode::Deformation);
-
+    if (a.fap.empty() == a.anim.empty()) throw Error("give either --fap X.fap or --anim anim.json");
     RenderOptions ro2;
     ro2.width = size.width;
     ro2.height = size.height;
     ro2.perspective = a.camera == "persp";
     ro2.wireframe = a.wireframe;
     ro2.fdp_points = a.fdp_points;
-    cv::Mat background;
+    cv::Mat background, texture;
     if (!a.background.empty()) {
       if (a.background[0] == '#') ro2.background = parse_colour(a.background);
       else background = read_image(a.background);
     }
+    if (!a.texture.empty()) texture = read_image(a.texture);
+
+    // Either the model in its own space, or a fitted face in its photo's pixels.
+    std::vector<Vertices> shapes;
+    FaceModel model;
+    std::vector<Eigen::Vector2d> uv;
+    double fps = a.fps;
+    if (a.anim.empty() && a.face.empty()) {
+      FapReadOptions ro;
+      ro.values_x20 = a.x20;
+      const std::filesystem::path fp(a.fap);
+      FapStream stream = fp.extension() == ".csv" || fp.extension() == ".json" ? read_fap_any(fp) : read_fap_file(fp, ro);
+      if (stream.frames.empty()) throw Error("the stream has no frames", a.fap);
+      if (fps > 0 && fps != stream.fps) stream = resample(stream, fps);
+      fps = stream.fps;
+      model = load_face_model(a.model, a.fdp_map);
+      const FaceAnimator animator(model, a.units ? AnimationMode::AnimationUnits : AnimationMode::Deformation);
+      for (const FapFrame& f : stream.frames) shapes.push_back(animator.shape(f));
+      for (const auto& t : model.uvs) uv.emplace_back(t.x(), 1 - t.y());
+    } else {
+      Animation anim;
+      FittedFace face;
+      if (!a.anim.empty()) {
+        anim = read_animation_file(a.anim);
+        if (!anim.face.empty() && std::filesystem::exists(anim.face)) face = read_fitted_face_file(anim.face);
+      } else {
+        face = read_fitted_face_file(a.face);
+        FapReadOptions ro;
+        ro.values_x20 = a.x20;
+        const std::filesystem::path fp(a.fap);
+        const FapStream stream = fp.extension() == ".csv" || fp.extension() == ".json" ? read_fap_any(fp) : read_fap_file(fp, ro);
+        anim = apply_stream(stream, load_face_model(face.model, a.fdp_map), face);
+      }
+      if (anim.frames.empty()) throw Error("the animation has no frames", a.anim.empty() ? a.fap : a.anim);
+      const FaceModel base = load_face_model(anim.model, a.fdp_map);
+      if (face.positions.rows() == 0) {  // no fitted face: its first frame stands in
+        face.model = anim.model;
+        face.image = anim.image;
+        face.image_width = anim.image_width;
+        face.image_height = anim.image_height;
+        face.positions = anim.frames[0];
+      }
+      model = face.as_model(base);
+      ro2.image_width = face.image_width;
+      ro2.image_height = face.image_height;
+      uv = face.photo_uvs();
+      if (texture.empty() && !face.image.empty() && std::filesystem::exists(face.image)) texture = read_image(face.image);
+      if (background.empty() && a.background.empty() && !texture.empty()) background = texture;
+      for (const Vertices& f : anim.frames) shapes.push_back(pixels_to_up(f));
+      if (fps > 0 && fps != anim.fps) std::fprintf(stderr, "play: note: --fps is ignored for animations (they play at %g)\n", anim.fps);
+      fps = anim.fps;
+    }
     Renderer renderer(model, ro2);
     if (!background.empty()) renderer.set_background(background);
-    if (!a.texture.empty()) {
-      if (model.uvs.empty()) throw Error("the model has no UVs to map a texture with", a.model);
-      std::vector<Eigen::Vector2d> uv;
-      for (const auto& t : model.uvs) uv.emplace_back(t.x(), 1 - t.y());
-      renderer.set_texture(read_image(a.texture), uv);
+    if (!texture.empty()) {
+      if (uv.empty()) throw Error("the model has no UVs to map a texture with", a.model);
+      renderer.set_texture(texture, uv);
     }
-    const double fps = a.fps > 0 ? a.fps : stream.fps;
-    const int n = static_cast<int>(std::lround(stream.duration_s() * fps));
+    const int n = static_cast<int>(shapes.size());
     PlayOptions po;
-    po.fps = fps;
     if (!a.contact_sheet.empty()) po.contact_every = a.every > 0 ? a.every : std::max(1, (n + 23) / 24);
     auto sink = make_sink(a.output, fps, size);
     ProgressBar bar("play");
-    const PlaySummary s = play(stream, animator, renderer, *sink, po, std::ref(bar));
+    const PlaySummary s = play_shapes(shapes, renderer, *sink, po, std::ref(bar));
     if (!a.contact_sheet.empty()) write_image(a.contact_sheet, contact_sheet(s.kept, s.kept_numbers));
     std::printf("played %d frames at %.4g fps to %s in %.2f s (%.1f frames/s rendered)\n", s.frames, fps,
                 sink->description().c_str(), s.seconds, s.fps_achieved);

@@ -1,0 +1,46 @@
+// `fapkit analyze`: a dataset's dynamic models → per expression the representative
+// (generalized median) model, its .fap stream, a Fig. 5-like picture, and the
+// dispersion table (paper Table 1) with and without trimming.
+//
+// OUT/<expression>/representative.json  the representative as a fapkit.track file, in a
+//                                       nominal 640×480 frame (ES0 = 100 px)
+// OUT/<expression>.fap                  its FAP stream (PCHIP over `duration_s` at `fps`)
+// OUT/<expression>_frames.png           its 5 frames as wireframes
+// OUT/dispersion.csv, dispersion.md     the table; OUT/analysis.json everything else
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fapkit/analysis/statistics.h"
+#include "fapkit/app/synth_run.h"
+
+namespace fapkit {
+
+struct AnalyzeRunOptions {
+  std::filesystem::path manifest, out;
+  AnalysisOptions analysis;
+  double fps = 25, duration_s = 2;
+};
+
+struct ExpressionResult {
+  ClassAnalysis analysis;
+  std::vector<std::string> ids;           // model ids in the class, in analysis order
+  std::vector<std::string> trimmed_ids;   // trimmed in at least one displacement set
+  std::vector<std::string> planted_outliers;
+  std::filesystem::path fap, picture, representative;
+};
+
+struct AnalyzeRunSummary {
+  std::vector<ExpressionResult> expressions;
+  int models = 0, from_truth = 0;         // items analysed from ground truth (no track)
+  double seconds = 0;
+};
+
+AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& options, const Progress& progress = {});
+
+// The representative in the nominal frame, as a track file's dynamic model.
+DynamicModel to_nominal(const NormalizedModel& m);
+
+}  // namespace fapkit

@@ -1,0 +1,142 @@
+#include "fapkit/app/analyze_run.h"
+
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/fit.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/player/sinks.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+namespace {
+
+constexpr double kNominalEs = 100;    // pixels per normalised x unit
+constexpr double kNominalY = 108;     // pixels per normalised y unit (ENS0 + MNS0 ≈ 1.08 ES0)
+
+}  // namespace
+
+DynamicModel to_nominal(const NormalizedModel& m) {
+  DynamicModel d;
+  d.sequence = m.id;
+  d.expression = m.expression;
+  d.person = "representative";
+  d.fps = 25;
+  d.image_width = 640;
+  d.image_height = 480;
+  for (const Points2& f : m.frames) {
+    Points2 p(f.rows(), 2);
+    p.col(0) = (320 + kNominalEs * f.col(0).array()).matrix();
+    p.col(1) = (170 - kNominalY * f.col(1).array()).matrix();
+    d.frames.push_back(p);
+    d.lost.emplace_back(static_cast<std::size_t>(f.rows()), 0);
+  }
+  return d;
+}
+
+AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Dataset d = read_dataset(o.manifest);
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw Error("cannot create the output folder", o.out.string());
+  AnalyzeRunSummary summary;
+  std::map<std::string, std::vector<NormalizedModel>> classes;
+  std::map<std::string, std::vector<bool>> planted;
+  std::map<std::string, FaceModel> topologies;
+  int done = 0;
+  for (const DatasetItem& item : d.items) {
+    std::string file = item.track;
+    if (file.empty()) {
+      file = item.truth;
+      ++summary.from_truth;
+    }
+    if (file.empty()) throw Error("item '" + item.id + "' has neither a track nor a truth file", o.manifest.string());
+    DynamicModel m = read_dynamic_model_file(d.root / file);
+    if (m.sequence.empty()) m.sequence = item.id;
+    m.expression = item.expression;
+    m.person = item.person;
+    auto topo = topologies.find(m.model);
+    if (topo == topologies.end()) topo = topologies.emplace(m.model, load_face_model(m.model)).first;
+    classes[item.expression].push_back(normalize(m, topo->second));
+    planted[item.expression].push_back(item.outlier);
+    ++summary.models;
+    if (progress) progress(++done, static_cast<int>(d.items.size()) + static_cast<int>(classes.size()));
+  }
+  const FaceModel& topology = topologies.begin()->second;
+  nlohmann::ordered_json report;
+  report["format"] = "fapkit.analysis";
+  report["version"] = 1;
+  report["alpha"] = o.analysis.alpha;
+  auto& jexpr = report["expressions"] = nlohmann::ordered_json::array();
+  std::ostringstream csv, md;
+  csv << "expression,models,trimmed,mad_untrimmed,mad_trimmed,objective_exact,objective_greedy,objective_set_median\n";
+  md << "| expression | models | trimmed | MAD (no trimming) | MAD (trimmed) | eq. 7 exact | eq. 7 greedy |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (auto& [expression, models] : classes) {
+    ExpressionResult r;
+    r.analysis = analyze_class(models, o.analysis);
+    for (const auto& m : models) r.ids.push_back(m.id);
+    for (int i : r.analysis.trimmed_models) r.trimmed_ids.push_back(models[i].id);
+    for (std::size_t i = 0; i < models.size(); ++i)
+      if (planted[expression][i]) r.planted_outliers.push_back(models[i].id);
+    const fs::path dir = o.out / expression;
+    fs::create_directories(dir, ec);
+    r.representative = dir / "representative.json";
+    const DynamicModel nominal = to_nominal(r.analysis.median);
+    write_file_atomic(r.representative, write_dynamic_model(nominal, &topology));
+    EncodeOptions eo;
+    eo.fps = o.fps;
+    eo.duration_s = o.duration_s;
+    FapStream stream = encode_normalized(r.analysis.median, topology, eo);
+    stream.name = expression;
+    r.fap = o.out / (expression + ".fap");
+    write_fap_file(r.fap, stream);
+    // Fig. 5: the representative's frames as wireframes.
+    cv::Mat strip;
+    for (const Points2& f : nominal.frames) {
+      const cv::Mat canvas(480, 640, CV_8UC3, cv::Scalar(255, 255, 255));
+      cv::Mat tile = draw_wireframe(canvas, topology, f)(cv::Rect(160, 0, 320, 480)).clone();
+      strip = strip.empty() ? tile : (cv::hconcat(strip, tile, strip), strip);
+    }
+    cv::putText(strip, expression + " (generalized median, 5 frames)", {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7,
+                cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    r.picture = o.out / (expression + "_frames.png");
+    write_image(r.picture, strip);
+
+    const ClassAnalysis& a = r.analysis;
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%d,%zu,%.5f,%.5f,%.6f,%.6f,%.6f\n", expression.c_str(), a.models,
+                  a.trimmed_models.size(), a.mad_untrimmed, a.mad, a.objective_exact, a.objective_greedy,
+                  a.objective_set_median);
+    csv << line;
+    std::snprintf(line, sizeof line, "| %s | %d | %zu | %.4f | %.4f | %.5f | %.5f |\n", expression.c_str(), a.models,
+                  a.trimmed_models.size(), a.mad_untrimmed, a.mad, a.objective_exact, a.objective_greedy);
+    md << line;
+    jexpr.push_back({{"expression", expression}, {"models", a.models}, {"ids", r.ids}, {"trimmed", r.trimmed_ids},
+                     {"planted_outliers", r.planted_outliers}, {"mad_untrimmed", a.mad_untrimmed}, {"mad", a.mad},
+                     {"objective_exact", a.objective_exact}, {"objective_greedy", a.objective_greedy},
+                     {"objective_set_median", a.objective_set_median}, {"fap", r.fap.filename().string()},
+                     {"picture", r.picture.filename().string()},
+                     {"representative", fs::relative(r.representative, o.out).string()}});
+    summary.expressions.push_back(std::move(r));
+    if (progress) progress(++done, static_cast<int>(d.items.size()) + static_cast<int>(classes.size()));
+  }
+  md << "\nMAD: eq. (8), in normalised units (x per ES0, y per ENS0 + MNS0); trimming α = "
+     << o.analysis.alpha << " per displacement set (eq. 6).\n";
+  write_file_atomic(o.out / "dispersion.csv", csv.str());
+  write_file_atomic(o.out / "dispersion.md", md.str());
+  write_file_atomic(o.out / "analysis.json", report.dump(1) + "\n");
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace fapkit
