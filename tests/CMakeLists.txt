@@ -38,5 +38,6 @@ fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_
 fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
 fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
+  analysis/statistics_test.cpp
   LIBS fapkit::analysis fapkit::app)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)
