@@ -8,7 +8,7 @@ fapkit_warnings(fapkit_app)
 
 # The one fapkit binary: parsing and printing only; the work is in the libraries.
 add_executable(fapkit src/main.cpp src/verbs_fap.cpp src/verbs_model.cpp src/verbs_play.cpp
-  src/verbs_analysis.cpp src/verbs_synthesis.cpp)
+  src/verbs_analysis.cpp src/verbs_synthesis.cpp src/verbs_export.cpp)
 target_link_libraries(fapkit PRIVATE fapkit::app fapkit::fap fapkit::face fapkit::player fapkit::analysis
   fapkit::converters CLI11::CLI11 nlohmann_json::nlohmann_json)
 fapkit_warnings(fapkit)

@@ -20,7 +20,7 @@ fapkit_test(fap_tests
   fap/tables_test.cpp fap/fapu_test.cpp fap/fap_reader_test.cpp fap/fap_writer_test.cpp
   fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp
   LIBS fapkit::fap)
-fapkit_test(converters_tests converters/fap_table_io_test.cpp LIBS fapkit::converters)
+fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp LIBS fapkit::converters)
 fapkit_test(cli_tests cli/cli_test.cpp LIBS fapkit::fap)
 add_dependencies(cli_tests fapkit)
 

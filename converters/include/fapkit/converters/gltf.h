@@ -1,0 +1,68 @@
+// glTF 2.0 export (tinygltf): the face as a mesh with one morph target per FAP
+// direction and an animation of the morph weights, for Blender, three.js and engines.
+//
+// - Base mesh: the neutral face (positions, normals, UVs, triangles), double-sided, in
+//   metres (the eye distance ES0 = 63 mm), textured with the photo — its own bytes in a
+//   GLB buffer view, not re-encoded.
+// - Targets: bidirectional FAPs split into `<name>_pos` / `<name>_neg` so that weights
+//   stay in [0, 1]; each target is the FAP's displacement field times the largest
+//   value the stream uses in that direction (or the standard's range with all_targets).
+//   Names in mesh.extras.targetNames. Sparse accessors where they are smaller.
+// - Animation: morph weights at the stream's frame times (LINEAR), every frame with
+//   `bake`, else only the keyframes needed to stay within `tolerance`; head rotation
+//   (FAPs 48–50) as a rotation channel of a pivot node at FDP 7.1.
+// - FDP points as named empty nodes ("FDP 8.3") under the face.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "fapkit/face/animate.h"
+#include "fapkit/fap/stream.h"
+
+namespace fapkit {
+
+struct MorphAnimation {
+  std::string name = "face";
+  Vertices neutral;                               // model units, +y up
+  std::vector<Triangle> triangles;
+  std::vector<Eigen::Vector2d> uv_top_down;       // per vertex, may be empty
+  std::vector<std::string> target_names;
+  std::vector<Vertices> targets;                  // displacements at weight 1
+  double fps = 25;
+  std::vector<std::vector<float>> weights;        // frames × targets, in [0, 1]
+  std::vector<Eigen::Quaterniond> rotations;      // per frame; empty: no head motion
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  std::map<std::string, Eigen::Vector3d> points;  // FDP points of the neutral
+  double units_per_es0 = 1;                       // the neutral's ES0, for metres
+};
+
+// From a FAP stream on an animator's model (stream null: the static model, no animation).
+MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream* stream, bool all_targets = false);
+// From explicit per-frame shapes (fapkit.anim): one target per frame, weights one-hot.
+MorphAnimation frame_morph_animation(const FaceModel& model, const std::vector<Vertices>& frames, double fps);
+
+struct GltfOptions {
+  bool bake = false;          // one keyframe per frame
+  double tolerance = 0.002;   // keyframe reduction: max weight error
+  double metres_per_es0 = 0.063;
+  std::string texture;        // a PNG or JPEG photo; empty: a skin-coloured material
+};
+
+struct GltfSummary {
+  int vertices = 0, triangles = 0, targets = 0, frames = 0, keyframes = 0, sparse_targets = 0;
+  std::uintmax_t bytes = 0;
+};
+
+// Writes `.glb` (binary) or `.gltf` (JSON, buffers as data URIs) by extension, atomically.
+GltfSummary write_gltf(const std::filesystem::path& path, const MorphAnimation& animation, const GltfOptions& options = {});
+
+// Keyframe reduction: the frames to keep so that linear interpolation between them
+// reproduces every weight within `tolerance` (first and last always kept).
+std::vector<int> reduce_keyframes(const std::vector<std::vector<float>>& weights, double tolerance);
+
+}  // namespace fapkit

@@ -1,0 +1,398 @@
+#include "fapkit/converters/gltf.h"
+
+#include <tiny_gltf.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+
+MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream* stream, bool all_targets) {
+  const FaceModel& m = animator.model();
+  MorphAnimation a;
+  a.name = m.name.empty() ? "face" : m.name;
+  a.neutral = m.vertices;
+  a.triangles = m.triangles;
+  for (const auto& t : m.uvs) a.uv_top_down.emplace_back(t.x(), 1 - t.y());
+  a.pivot = animator.pivot();
+  a.units_per_es0 = animator.fapu().es0;
+  for (const auto& [name, vs] : m.fdp) a.points[name] = *m.fdp_position(name);
+  if (stream) a.fps = stream->fps;
+  // Per FAP direction: the largest value used (or the standard's range).
+  struct Direction {
+    int fap;
+    int sign;
+    double scale;
+  };
+  std::vector<Direction> dirs;
+  for (int fap = 3; fap <= kNumFaps; ++fap) {
+    if (!animator.has_field(fap)) continue;
+    const FapInfo& info = fap_info(fap);
+    double pos = 0, neg = 0;
+    if (stream)
+      for (const FapFrame& f : stream->frames)
+        if (f.has(fap)) {
+          pos = std::max(pos, static_cast<double>(f.get(fap)));
+          neg = std::max(neg, -static_cast<double>(f.get(fap)));
+        }
+    if (all_targets) {
+      pos = std::max(pos, static_cast<double>(info.i_max));
+      if (info.bidirectional) neg = std::max(neg, static_cast<double>(-info.i_min));
+    }
+    const std::string base(info.name);
+    if (pos > 0) {
+      dirs.push_back({fap, +1, pos});
+      a.target_names.push_back(info.bidirectional ? base + "_pos" : base);
+    }
+    if (neg > 0 && info.bidirectional) {
+      dirs.push_back({fap, -1, neg});
+      a.target_names.push_back(base + "_neg");
+    }
+  }
+  for (const Direction& d : dirs) a.targets.push_back(d.sign * d.scale * animator.field(d.fap));
+  if (!stream) return a;
+  bool rotates = false;
+  for (const FapFrame& f : stream->frames) {
+    std::vector<float> w(dirs.size(), 0.f);
+    for (std::size_t t = 0; t < dirs.size(); ++t) {
+      if (!f.has(dirs[t].fap)) continue;
+      const double v = static_cast<double>(f.get(dirs[t].fap)) * dirs[t].sign;
+      if (v > 0) w[t] = static_cast<float>(std::min(1.0, v / dirs[t].scale));
+    }
+    a.weights.push_back(std::move(w));
+    a.rotations.emplace_back(animator.head_rotation(f));
+    rotates |= f.has(48) || f.has(49) || f.has(50);
+  }
+  if (!rotates) a.rotations.clear();
+  return a;
+}
+
+MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Vertices>& frames, double fps) {
+  if (frames.empty()) throw Error("the animation has no frames");
+  MorphAnimation a;
+  a.name = m.name.empty() ? "face" : m.name;
+  a.neutral = frames[0];
+  a.triangles = m.triangles;
+  for (const auto& t : m.uvs) a.uv_top_down.emplace_back(t.x(), 1 - t.y());
+  a.fps = fps;
+  a.units_per_es0 = m.fapu().es0;
+  for (const auto& [name, vs] : m.fdp) a.points[name] = *m.fdp_position(name, frames[0]);
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    a.targets.push_back(frames[k] - frames[0]);
+    a.target_names.push_back("frame_" + std::to_string(k));
+  }
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    std::vector<float> w(a.targets.size(), 0.f);
+    if (k > 0) w[k - 1] = 1.f;
+    a.weights.push_back(std::move(w));
+  }
+  return a;
+}
+
+std::vector<int> reduce_keyframes(const std::vector<std::vector<float>>& w, double tol) {
+  std::vector<int> keep;
+  const int n = static_cast<int>(w.size());
+  if (n == 0) return keep;
+  keep.push_back(0);
+  int anchor = 0;
+  for (int k = 2; k < n; ++k) {
+    // Can the segment anchor → k stand in for every frame between?
+    bool ok = true;
+    for (int j = anchor + 1; j < k && ok; ++j) {
+      const double t = static_cast<double>(j - anchor) / (k - anchor);
+      for (std::size_t c = 0; c < w[j].size() && ok; ++c)
+        ok = std::abs((1 - t) * w[anchor][c] + t * w[k][c] - w[j][c]) <= tol;
+    }
+    if (!ok) {
+      keep.push_back(k - 1);
+      anchor = k - 1;
+    }
+  }
+  if (n > 1) keep.push_back(n - 1);
+  return keep;
+}
+
+namespace {
+
+// Appends bytes to the one buffer, 4-byte aligned, and returns a new buffer view.
+int add_view(tinygltf::Model& g, const void* data, std::size_t bytes, int target = 0) {
+  auto& buf = g.buffers[0].data;
+  while (buf.size() % 4) buf.push_back(0);
+  tinygltf::BufferView v;
+  v.buffer = 0;
+  v.byteOffset = buf.size();
+  v.byteLength = bytes;
+  if (target) v.target = target;
+  const auto* p = static_cast<const unsigned char*>(data);
+  buf.insert(buf.end(), p, p + bytes);
+  g.bufferViews.push_back(v);
+  return static_cast<int>(g.bufferViews.size() - 1);
+}
+
+int add_accessor(tinygltf::Model& g, int view, int component, int type, std::size_t count,
+                 std::vector<double> min = {}, std::vector<double> max = {}) {
+  tinygltf::Accessor a;
+  a.bufferView = view;
+  a.componentType = component;
+  a.type = type;
+  a.count = count;
+  a.minValues = std::move(min);
+  a.maxValues = std::move(max);
+  g.accessors.push_back(a);
+  return static_cast<int>(g.accessors.size() - 1);
+}
+
+void bounds(const std::vector<float>& xyz, std::vector<double>& lo, std::vector<double>& hi) {
+  lo.assign(3, std::numeric_limits<double>::infinity());
+  hi.assign(3, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < xyz.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], static_cast<double>(xyz[i]));
+    hi[i % 3] = std::max(hi[i % 3], static_cast<double>(xyz[i]));
+  }
+  if (xyz.empty()) lo.assign(3, 0), hi.assign(3, 0);
+}
+
+}  // namespace
+
+GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const GltfOptions& o) {
+  const std::string ext = path.extension().string();
+  if (ext != ".glb" && ext != ".gltf") throw Error("unknown glTF file type '" + ext + "' (expected .glb or .gltf)", path.string());
+  if (a.neutral.rows() == 0) throw Error("nothing to export: the mesh has no vertices");
+  const int n = static_cast<int>(a.neutral.rows());
+  const double k = o.metres_per_es0 / (a.units_per_es0 > 0 ? a.units_per_es0 : 1);
+  tinygltf::Model g;
+  g.asset.version = "2.0";
+  g.asset.generator = "fapkit 0.1.0";
+  g.buffers.resize(1);
+
+  // Base mesh: positions relative to the pivot (the pivot node carries it back).
+  std::vector<float> pos(3 * n), nrm(3 * n, 0.f), uv;
+  for (int v = 0; v < n; ++v)
+    for (int c = 0; c < 3; ++c) pos[3 * v + c] = static_cast<float>(k * (a.neutral(v, c) - a.pivot[c]));
+  for (const Triangle& t : a.triangles) {
+    const Eigen::Vector3d p0 = a.neutral.row(t[0]), p1 = a.neutral.row(t[1]), p2 = a.neutral.row(t[2]);
+    const Eigen::Vector3d fn = (p1 - p0).cross(p2 - p0);
+    for (int v : t)
+      for (int c = 0; c < 3; ++c) nrm[3 * v + c] += static_cast<float>(fn[c]);
+  }
+  for (int v = 0; v < n; ++v) {
+    const float len = std::sqrt(nrm[3 * v] * nrm[3 * v] + nrm[3 * v + 1] * nrm[3 * v + 1] + nrm[3 * v + 2] * nrm[3 * v + 2]);
+    if (len > 0) {
+      for (int c = 0; c < 3; ++c) nrm[3 * v + c] /= len;
+    } else {
+      nrm[3 * v + 2] = 1;
+    }
+  }
+  std::vector<double> lo, hi;
+  bounds(pos, lo, hi);
+  tinygltf::Primitive prim;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  prim.attributes["POSITION"] = add_accessor(g, add_view(g, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                             TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, lo, hi);
+  prim.attributes["NORMAL"] = add_accessor(g, add_view(g, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  if (static_cast<int>(a.uv_top_down.size()) == n) {
+    for (const auto& t : a.uv_top_down) uv.push_back(static_cast<float>(t.x())), uv.push_back(static_cast<float>(t.y()));
+    prim.attributes["TEXCOORD_0"] = add_accessor(g, add_view(g, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
+  }
+  std::vector<std::uint32_t> idx;
+  for (const Triangle& t : a.triangles) idx.insert(idx.end(), {static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]), static_cast<std::uint32_t>(t[2])});
+  prim.indices = add_accessor(g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(),
+                              {0}, {static_cast<double>(n - 1)});
+
+  GltfSummary summary;
+  // Morph targets: dense or sparse, whichever is smaller.
+  for (const Vertices& t : a.targets) {
+    std::vector<std::uint32_t> which;
+    std::vector<float> values, dense(3 * n);
+    for (int v = 0; v < n; ++v) {
+      const Eigen::Vector3d d = k * t.row(v).transpose();
+      for (int c = 0; c < 3; ++c) dense[3 * v + c] = static_cast<float>(d[c]);
+      if (d.norm() > 1e-9) {
+        which.push_back(static_cast<std::uint32_t>(v));
+        for (int c = 0; c < 3; ++c) values.push_back(static_cast<float>(d[c]));
+      }
+    }
+    std::vector<double> tlo, thi;
+    bounds(dense, tlo, thi);
+    std::map<std::string, int> target;
+    if (!which.empty() && which.size() * 16 < static_cast<std::size_t>(n) * 12) {
+      tinygltf::Accessor acc;
+      acc.bufferView = -1;
+      acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+      acc.type = TINYGLTF_TYPE_VEC3;
+      acc.count = static_cast<std::size_t>(n);
+      acc.minValues = tlo;
+      acc.maxValues = thi;
+      acc.sparse.isSparse = true;
+      acc.sparse.count = static_cast<int>(which.size());
+      acc.sparse.indices.bufferView = add_view(g, which.data(), which.size() * 4);
+      acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+      acc.sparse.indices.byteOffset = 0;  // tinygltf 2.7 leaves these uninitialised
+      acc.sparse.values.byteOffset = 0;
+      acc.sparse.values.bufferView = add_view(g, values.data(), values.size() * 4);
+      g.accessors.push_back(acc);
+      target["POSITION"] = static_cast<int>(g.accessors.size() - 1);
+      ++summary.sparse_targets;
+    } else {
+      target["POSITION"] = add_accessor(g, add_view(g, dense.data(), dense.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                                        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, tlo, thi);
+    }
+    prim.targets.push_back(target);
+  }
+
+  // Material: the photo, or skin.
+  tinygltf::Material mat;
+  mat.name = "skin";
+  mat.doubleSided = true;
+  mat.pbrMetallicRoughness.metallicFactor = 0;
+  mat.pbrMetallicRoughness.roughnessFactor = 0.8;
+  if (!o.texture.empty()) {
+    if (uv.empty()) throw Error("a texture needs UVs, and the mesh has none");
+    const std::string bytes = read_file(o.texture);
+    std::string mime;
+    if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0) mime = "image/png";
+    else if (bytes.size() > 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8) mime = "image/jpeg";
+    else throw Error("texture must be a PNG or JPEG file", o.texture);
+    tinygltf::Image img;
+    img.name = fs::path(o.texture).filename().string();
+    img.mimeType = mime;
+    img.bufferView = add_view(g, bytes.data(), bytes.size());
+    g.images.push_back(img);
+    tinygltf::Sampler s;
+    s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    s.wrapS = s.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    g.samplers.push_back(s);
+    tinygltf::Texture tex;
+    tex.source = 0;
+    tex.sampler = 0;
+    g.textures.push_back(tex);
+    mat.pbrMetallicRoughness.baseColorTexture.index = 0;
+  } else {
+    mat.pbrMetallicRoughness.baseColorFactor = {0.88, 0.70, 0.58, 1.0};
+  }
+  g.materials.push_back(mat);
+  prim.material = 0;
+
+  tinygltf::Mesh mesh;
+  mesh.name = a.name;
+  mesh.primitives.push_back(prim);
+  if (!a.targets.empty()) {
+    mesh.weights.assign(a.targets.size(), 0.0);
+    tinygltf::Value::Array names;
+    for (const auto& t : a.target_names) names.emplace_back(t);
+    tinygltf::Value::Object extras;
+    extras["targetNames"] = tinygltf::Value(names);
+    mesh.extras = tinygltf::Value(extras);
+  }
+  g.meshes.push_back(mesh);
+
+  // Nodes: pivot (at FDP 7.1, carries head rotation) → face mesh, FDP point nodes.
+  tinygltf::Node pivot, face;
+  pivot.name = "head";
+  pivot.translation = {k * a.pivot.x(), k * a.pivot.y(), k * a.pivot.z()};
+  face.name = a.name;
+  face.mesh = 0;
+  g.nodes.push_back(pivot);
+  g.nodes.push_back(face);
+  g.nodes[0].children.push_back(1);
+  for (const auto& [name, p] : a.points) {
+    tinygltf::Node pt;
+    pt.name = "FDP " + name;
+    pt.translation = {k * (p.x() - a.pivot.x()), k * (p.y() - a.pivot.y()), k * (p.z() - a.pivot.z())};
+    g.nodes.push_back(pt);
+    g.nodes[1].children.push_back(static_cast<int>(g.nodes.size() - 1));
+  }
+  tinygltf::Scene scene;
+  scene.name = "fapkit";
+  scene.nodes.push_back(0);
+  g.scenes.push_back(scene);
+  g.defaultScene = 0;
+
+  // Animation.
+  summary.frames = static_cast<int>(a.weights.size());
+  if (!a.weights.empty() && !a.targets.empty()) {
+    std::vector<int> keys;
+    if (o.bake) {
+      for (int f = 0; f < static_cast<int>(a.weights.size()); ++f) keys.push_back(f);
+    } else {
+      keys = reduce_keyframes(a.weights, o.tolerance);
+    }
+    summary.keyframes = static_cast<int>(keys.size());
+    std::vector<float> times, w;
+    for (int f : keys) {
+      times.push_back(static_cast<float>(f / a.fps));
+      w.insert(w.end(), a.weights[f].begin(), a.weights[f].end());
+    }
+    tinygltf::Animation anim;
+    anim.name = a.name + " expression";
+    const int input = add_accessor(g, add_view(g, times.data(), times.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                   TINYGLTF_TYPE_SCALAR, times.size(), {times.front()}, {times.back()});
+    const int output = add_accessor(g, add_view(g, w.data(), w.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                                    TINYGLTF_TYPE_SCALAR, w.size());
+    tinygltf::AnimationSampler s;
+    s.input = input;
+    s.output = output;
+    s.interpolation = "LINEAR";
+    anim.samplers.push_back(s);
+    tinygltf::AnimationChannel c;
+    c.sampler = 0;
+    c.target_node = 1;
+    c.target_path = "weights";
+    anim.channels.push_back(c);
+    if (!a.rotations.empty()) {
+      std::vector<float> rt, rq;
+      for (std::size_t f = 0; f < a.rotations.size(); ++f) {
+        rt.push_back(static_cast<float>(static_cast<double>(f) / a.fps));
+        const Eigen::Quaterniond& q = a.rotations[f];
+        rq.insert(rq.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())});
+      }
+      tinygltf::AnimationSampler rs;
+      rs.input = add_accessor(g, add_view(g, rt.data(), rt.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                              TINYGLTF_TYPE_SCALAR, rt.size(), {rt.front()}, {rt.back()});
+      rs.output = add_accessor(g, add_view(g, rq.data(), rq.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                               TINYGLTF_TYPE_VEC4, a.rotations.size());
+      rs.interpolation = "LINEAR";
+      anim.samplers.push_back(rs);
+      tinygltf::AnimationChannel rc;
+      rc.sampler = 1;
+      rc.target_node = 0;
+      rc.target_path = "rotation";
+      anim.channels.push_back(rc);
+    }
+    g.animations.push_back(anim);
+  }
+  g.buffers[0].name = "fapkit";
+
+  // Write beside the target, then rename: no half-written file.
+  const fs::path tmp = path.parent_path() / ("." + path.stem().string() + ".part" + std::to_string(::getpid()) + ext);
+  tinygltf::TinyGLTF writer;
+  const bool binary = ext == ".glb";
+  if (!writer.WriteGltfSceneToFile(&g, tmp.string(), false, true, !binary, binary)) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw Error("cannot write the glTF file", path.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw Error("cannot move the glTF file into place", path.string());
+  }
+  summary.vertices = n;
+  summary.triangles = static_cast<int>(a.triangles.size());
+  summary.targets = static_cast<int>(a.targets.size());
+  summary.bytes = fs::file_size(path);
+  return summary;
+}
+
+}  // namespace fapkit

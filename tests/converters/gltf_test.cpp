@@ -1,0 +1,149 @@
+// glTF export, checked by real clients: the Khronos validator and three.js (node).
+#include "fapkit/converters/gltf.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "run_cli.h"
+#include "shared_data.h"
+
+namespace fapkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kNodeModules = test::source_dir() / "build" / "node" / "node_modules";
+
+// Runs tests/converters/check_gltf.mjs; skips when node or the npm packages are absent.
+std::string check_with_clients(const fs::path& file, int targets, int channels, int* exit_code) {
+  *exit_code = -1;
+  if (std::system("node --version > /dev/null 2>&1") != 0) return "skip: node is not installed";
+  if (!fs::exists(kNodeModules / "gltf-validator") || !fs::exists(kNodeModules / "three"))
+    return "skip: run scripts/install-deps.sh (it installs gltf-validator and three into build/node)";
+  const std::string cmd = "FAPKIT_NODE_MODULES=" + kNodeModules.string() + " node " +
+                          (test::source_dir() / "tests/converters/check_gltf.mjs").string() + " " + file.string() + " " +
+                          std::to_string(targets) + " " + std::to_string(channels) + " 2>&1";
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = ::pclose(p);
+  *exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return out;
+}
+
+#define EXPECT_CLIENTS_ACCEPT(file, targets, channels)                          \
+  do {                                                                          \
+    int rc = 0;                                                                 \
+    const std::string out = check_with_clients(file, targets, channels, &rc);  \
+    if (out.starts_with("skip:")) GTEST_SKIP() << out;                          \
+    EXPECT_EQ(rc, 0) << out;                                                    \
+  } while (0)
+
+class GltfTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("fapkit_gltf_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+FapStream smile_with_nod(int frames) {
+  FapStream s;
+  s.fps = 25;
+  for (int i = 0; i < frames; ++i) {
+    FapFrame f;
+    const float w = static_cast<float>(i) / static_cast<float>(frames - 1);
+    f.set(12, 200 * w);
+    f.set(13, 200 * w);
+    f.set(31, -100 * w);  // bidirectional, negative: a _neg target
+    f.set(3, 300 * w);
+    f.set(48, 5000 * w);  // head pitch: a rotation channel
+    s.frames.push_back(f);
+  }
+  return s;
+}
+
+TEST_F(GltfTest, AnimatedExportIsValidAndComplete) {
+  const FaceAnimator a(builtin_face());
+  const FapStream s = smile_with_nod(50);
+  const MorphAnimation m = fap_morph_animation(a, &s);
+  // 12, 13, 3 positive; 31 negative.
+  ASSERT_EQ(m.target_names.size(), 4u);
+  EXPECT_EQ(m.target_names[0], "open_jaw");           // unidirectional: no suffix
+  EXPECT_EQ(m.target_names[1], "raise_l_cornerlip_pos");
+  EXPECT_EQ(m.target_names[3], "raise_l_i_eyebrow_neg");
+  for (const auto& w : m.weights)
+    for (float x : w) EXPECT_TRUE(x >= 0 && x <= 1);
+  EXPECT_FLOAT_EQ(m.weights.back()[0], 1.f);
+  const GltfSummary g = write_gltf(dir_ / "smile.glb", m);
+  EXPECT_EQ(g.targets, 4);
+  EXPECT_EQ(g.sparse_targets, 4);  // each FAP moves part of the face
+  EXPECT_LT(g.keyframes, 5);       // linear ramps reduce to their ends
+  EXPECT_CLIENTS_ACCEPT(dir_ / "smile.glb", 4, 2);
+}
+
+TEST_F(GltfTest, BakedJsonGltfAndAllTargets) {
+  const FaceAnimator a(builtin_face());
+  const FapStream s = smile_with_nod(10);
+  GltfOptions o;
+  o.bake = true;
+  const MorphAnimation m = fap_morph_animation(a, &s, true);
+  const GltfSummary g = write_gltf(dir_ / "all.gltf", m, o);
+  EXPECT_EQ(g.keyframes, 10);
+  EXPECT_GT(g.targets, 60);
+  EXPECT_CLIENTS_ACCEPT(dir_ / "all.gltf", g.targets, 2);
+}
+
+TEST_F(GltfTest, StaticModelWithFdpNodes) {
+  const FaceAnimator a(builtin_face());
+  const GltfSummary g = write_gltf(dir_ / "static.glb", fap_morph_animation(a, nullptr));
+  EXPECT_EQ(g.targets, 0);
+  EXPECT_CLIENTS_ACCEPT(dir_ / "static.glb", 0, 0);
+}
+
+TEST_F(GltfTest, TexturedCandideExport) {
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  FAPKIT_REQUIRE_SHARED(candide);
+  const FaceModel m = load_face_model(candide.string());
+  const FaceAnimator a(m);
+  const FapStream s = read_fap_file(test::source_dir() / "samples/fap/smile.fap");
+  GltfOptions o;
+  o.texture = (test::source_dir() / "tests/golden/builtin_neutral_128.png").string();
+  const GltfSummary g = write_gltf(dir_ / "candide.glb", fap_morph_animation(a, &s), o);
+  EXPECT_GT(g.targets, 5);
+  EXPECT_GT(g.bytes, fs::file_size(o.texture));  // the photo's own bytes are inside
+  EXPECT_CLIENTS_ACCEPT(dir_ / "candide.glb", g.targets, 1);
+}
+
+TEST(Keyframes, ReductionKeepsCornersAndDropsStraightRuns) {
+  std::vector<std::vector<float>> w;
+  for (int i = 0; i <= 10; ++i) w.push_back({static_cast<float>(i) / 10});   // ramp up
+  for (int i = 9; i >= 0; --i) w.push_back({static_cast<float>(i) / 10});    // ramp down
+  EXPECT_EQ(reduce_keyframes(w, 1e-4), (std::vector<int>{0, 10, 20}));
+  EXPECT_EQ(reduce_keyframes(w, 2.0).size(), 2u);
+  EXPECT_EQ(reduce_keyframes({}, 0.1).size(), 0u);
+}
+
+TEST_F(GltfTest, BadOutputsFailCleanly) {
+  const FaceAnimator a(builtin_face());
+  EXPECT_THROW(write_gltf(dir_ / "x.obj", fap_morph_animation(a, nullptr)), Error);
+  EXPECT_THROW(write_gltf(dir_ / "missing" / "x.glb", fap_morph_animation(a, nullptr)), Error);
+  GltfOptions o;
+  o.texture = (dir_ / "nope.png").string();
+  EXPECT_THROW(write_gltf(dir_ / "x.glb", fap_morph_animation(a, nullptr), o), Error);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 0);  // nothing left behind
+}
+
+}  // namespace
+}  // namespace fapkit
