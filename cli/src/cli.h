@@ -22,5 +22,6 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs);
+void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs);
 
 }  // namespace fapkit::cli

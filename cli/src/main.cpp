@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   fapkit::cli::add_analysis_verbs(app, verbs);
   fapkit::cli::add_synthesis_verbs(app, verbs);
   fapkit::cli::add_export_verbs(app, verbs);
+  fapkit::cli::add_demo_verbs(app, verbs);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

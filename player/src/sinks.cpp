@@ -121,14 +121,26 @@ class VideoSink final : public FrameSink {
  public:
   VideoSink(fs::path file, double fps, cv::Size size) : file_(std::move(file)) {
     const std::string ext = file_.extension().string();
-    int fourcc = 0;
-    if (ext == ".mp4") fourcc = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-    else if (ext == ".avi") fourcc = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    else if (ext == ".mkv") fourcc = cv::VideoWriter::fourcc('F', 'F', 'V', '1');
-    else throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)", file_.string());
+    std::vector<int> fourccs;
+    if (ext == ".mp4") {
+      // H.264 plays in browsers; MPEG-4 Part 2 is the fallback where libx264 is missing.
+      fourccs = {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
+    } else if (ext == ".avi") {
+      fourccs = {cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
+    } else if (ext == ".mkv") {
+      fourccs = {cv::VideoWriter::fourcc('F', 'F', 'V', '1')};
+    } else {
+      throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)", file_.string());
+    }
     tmp_ = file_.parent_path() / ("." + file_.stem().string() + ".part" + std::to_string(::getpid()) + ext);
-    if (!writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size))
-      throw Error("OpenCV's FFmpeg backend cannot write this file", file_.string());
+    for (int fourcc : fourccs) {
+      if (writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size)) {
+        codec_ = std::string{static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),
+                             static_cast<char>((fourcc >> 16) & 255), static_cast<char>((fourcc >> 24) & 255)};
+        break;
+      }
+    }
+    if (codec_.empty()) throw Error("OpenCV's FFmpeg backend cannot write this file", file_.string());
   }
   ~VideoSink() override {
     if (!closed_) {
@@ -145,10 +157,11 @@ class VideoSink final : public FrameSink {
     if (ec) throw Error("cannot move the video into place", file_.string());
     closed_ = true;
   }
-  std::string description() const override { return file_.string(); }
+  std::string description() const override { return file_.string() + " (" + codec_ + ")"; }
 
  private:
   fs::path file_, tmp_;
+  std::string codec_;
   cv::VideoWriter writer_;
   bool closed_ = false;
 };

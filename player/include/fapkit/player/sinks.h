@@ -26,8 +26,8 @@ class FrameSink {
 // frame_*.png files from an earlier run). `threads` = 0: one per core.
 std::unique_ptr<FrameSink> make_png_sink(const std::filesystem::path& folder, int threads = 0);
 
-// A video through OpenCV's FFmpeg backend, codec by extension: .mp4 → mp4v (MPEG-4
-// Part 2), .avi → MJPG, .mkv → FFV1 (lossless). Throws fapkit::Error for other
+// A video through OpenCV's FFmpeg backend, codec by extension: .mp4 → avc1 (H.264,
+// plays in browsers; mp4v where libx264 is missing), .avi → MJPG, .mkv → FFV1 (lossless). Throws fapkit::Error for other
 // extensions or when the backend cannot open the file.
 std::unique_ptr<FrameSink> make_video_sink(const std::filesystem::path& file, double fps,
                                            cv::Size size);

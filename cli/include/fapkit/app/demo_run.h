@@ -1,0 +1,46 @@
+// `fapkit demo`: the whole method on the embedded default data, in one run.
+//
+//  1. synth: a population of persons × the six expressions, with ground truth;
+//  2. fit every sequence's neutral frame from ground-truth clicks with click-like
+//     noise, track it (KLT + deformation, and plain KLT for comparison), eq. (1) errors;
+//  3. analyze: normalise, trim, generalized median, MAD; six .fap streams at 25 fps;
+//  4. a target face outside the population: fit, apply each stream, play to PNG
+//     frames, a video and a contact sheet;
+//  5. export each as .glb with the target's photo;
+//  6. OUT/index.html with the table, plots, pictures, videos and links.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fapkit {
+
+struct DemoOptions {
+  std::filesystem::path out;
+  int persons = 10;
+  bool quick = false;      // 4 persons, 320×240, short sequences: about 10 s
+  unsigned seed = 1;
+};
+
+struct DemoStage {
+  std::string name;
+  double seconds = 0;
+};
+
+struct DemoSummary {
+  std::vector<DemoStage> stages;
+  int sequences = 0, frames = 0;
+  double mean_error_deform = 0, mean_error_klt = 0;  // eq. (1) at the last frame, pixels
+  std::vector<std::filesystem::path> faps, glbs, videos;
+  std::filesystem::path report;
+  double seconds = 0;
+};
+
+// (stage name, done, total)
+using StageProgress = std::function<void(const std::string&, int, int)>;
+
+DemoSummary run_demo(const DemoOptions& options, const StageProgress& progress = {});
+
+}  // namespace fapkit
