@@ -41,3 +41,6 @@ fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysi
   analysis/statistics_test.cpp
   LIBS fapkit::analysis fapkit::app)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)
+fapkit_test(app_tests app/demo_test.cpp LIBS fapkit::app fapkit::fap)
+target_link_libraries(app_tests PRIVATE opencv_imgcodecs)
+add_dependencies(app_tests fapkit)

@@ -33,8 +33,7 @@ std::vector<int> observable_faps(const FaceModel& topology) {
   std::vector<int> out;
   for (int fap = 3; fap <= kNumFaps; ++fap) {
     const FapInfo& f = fap_info(fap);
-    const bool frontal = (f.kind == FapKind::Translation && (f.axis == Axis::X || f.axis == Axis::Y)) ||
-                         (f.kind == FapKind::Rotation && fap >= 23 && fap <= 26);
+    const bool frontal = f.kind == FapKind::Translation && (f.axis == Axis::X || f.axis == Axis::Y);
     if (!frontal) continue;
     bool moves = false;
     for (const FapDrive& d : topology.drives_for(fap)) moves |= d.per_unit.head<2>().norm() > 0;

@@ -261,8 +261,12 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   if (options_.image_width > 0) {
     // Image coordinates in pixels of the photo with y negated (shape = (x, −y, z), so
     // that +y is up as FAPs expect): the photo spans x ∈ [0, W], y ∈ [−H, 0].
-    const double iw = options_.image_width, ih = options_.image_height;
-    double l = 0, r = iw, t = 0, b = -ih;
+    const double iw = options_.view_half_height > 0 ? 2 * options_.view_half_height * aspect : options_.image_width;
+    const double ih = options_.view_half_height > 0 ? 2 * options_.view_half_height : options_.image_height;
+    // The whole photo, or the window view_center ± view_half_height (y-up pixels).
+    const double x0 = options_.view_half_height > 0 ? options_.view_center[0] - iw / 2 : 0;
+    const double y0 = options_.view_half_height > 0 ? options_.view_center[1] + ih / 2 : 0;
+    double l = x0, r = x0 + iw, t = y0, b = y0 - ih;
     if (iw / ih > aspect) {
       const double extra = (iw / aspect - ih) / 2;
       t += extra, b -= extra;

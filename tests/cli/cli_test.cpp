@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 
 #include "fapkit/fap/fap_io.h"
@@ -133,6 +134,59 @@ TEST_F(CliTest, EverySampleValidatesOrReportsProblems) {
     const auto r = run_fapkit("validate '" + e.path().string() + "'");
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << e.path() << r.output;
   }
+}
+
+}  // namespace
+}  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+// Every verb: bad input → exit code 2, one message naming the file, no output left.
+TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
+  const auto garbage = write("garbage.bin", std::string("\x00\x01\xfe\xff garbage", 12));
+  const auto empty = write("empty.json", "");
+  const auto out = (dir_ / "out").string();
+  struct Case {
+    std::string args, file;
+  };
+  const std::vector<Case> cases = {
+      {"model info --model " + garbage.string(), garbage.string()},
+      {"model info --model " + empty.string(), empty.string()},
+      {"model export --model builtin " + out + ".xyz", out + ".xyz"},
+      {"play --fap " + garbage.string() + " -o " + out, garbage.string()},
+      {"play --fap " + (dir_ / "missing.fap").string() + " -o " + out, (dir_ / "missing.fap").string()},
+      {"play --anim " + empty.string() + " -o " + out, empty.string()},
+      {"fit --image " + garbage.string() + " --points " + empty.string() + " -o " + out + ".json", garbage.string()},
+      {"track --video " + (dir_ / "none.mp4").string() + " --init " + empty.string() + " -o " + out + ".json",
+       empty.string()},
+      {"analyze --manifest " + garbage.string() + " -o " + out, garbage.string()},
+      {"encode --track " + empty.string() + " -o " + out + ".fap", empty.string()},
+      {"apply --fap " + garbage.string() + " --face " + empty.string() + " -o " + out + ".json", empty.string()},
+      {"clone --source " + empty.string() + " --face " + empty.string() + " -o " + out + ".json", empty.string()},
+      {"export --fap " + garbage.string() + " -o " + out + ".glb", garbage.string()},
+      {"export -o " + out + ".stl", out + ".stl"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const auto r = test::run_fapkit(c.args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(": error: " + c.file), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+    for (const char* ext : {"", ".json", ".fap", ".glb", ".xyz", ".stl"}) EXPECT_FALSE(fs::exists(out + ext)) << ext;
+  }
+}
+
+TEST_F(CliTest, AbsurdSizesAreRefused) {
+  auto r = test::run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " --size 100000x100000 -o " +
+                            (dir_ / "o").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
+  const auto fitted = write("f.json", R"({"format":"fapkit.fitted","version":1,"image_size":[100000,100000],"positions":[]})");
+  r = test::run_fapkit("apply --fap " + write("b.fap", one_frame_fap()).string() + " --face " + fitted.string() +
+                       " -o " + (dir_ / "o.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "o.json"));
 }
 
 }  // namespace

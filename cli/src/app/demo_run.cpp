@@ -164,6 +164,11 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   ro.height = o.quick ? 240 : 384;
   ro.image_width = target.image_width;
   ro.image_height = target.image_height;
+  {  // Frame the face: its bounding box with a margin, in y-up pixels.
+    const Eigen::RowVector3d lo = target_model.vertices.colwise().minCoeff(), hi = target_model.vertices.colwise().maxCoeff();
+    ro.view_center = {(lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2};
+    ro.view_half_height = 0.6 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) * ro.height / ro.width);
+  }
   Renderer renderer(target_model, ro);
   renderer.set_texture(photo, target.photo_uvs());
   renderer.set_background(photo);

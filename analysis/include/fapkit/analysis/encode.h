@@ -7,9 +7,10 @@
 // FAPs that move only their own point this is "displacement projected on the FAP's
 // axis and sign, divided by the FAPU"; where FAPs share points (the jaw carries the
 // lower lip), the joint solve keeps encode and apply exact inverses. Only FAPs that a
-// frontal 2-D view can see are solved and masked: x/y translations and the eyeball
-// rotations (seen as pupil motion); not depth (14, 16, 17, 27, 28), pupil size, head
-// rotation, tongue or ears. Values are rounded to integers, unidirectional ones ≥ 0.
+// frontal 2-D view can see are solved and masked: the x/y translations. Not depth (14,
+// 16, 17, 27, 28), pupil size, head rotation, tongue or ears — nor the eyeball
+// rotations: a pupil node moves with the lids and brows in tracked data, and the small
+// eyeball radius turns that noise into angles far outside the standard's range. Values are rounded to integers, unidirectional ones ≥ 0.
 #pragma once
 
 #include <vector>

@@ -34,6 +34,7 @@ struct RenderOptions {
   double view_half_height = 0;
   // When > 0, the view is the photo of this size instead: shapes are in its pixels
   // with y negated, (x, −y, z), as fitted faces are animated (see analysis/fitted_face.h).
+  // A view_half_height > 0 then crops to view_center ± it, in those same coordinates.
   int image_width = 0, image_height = 0;
 
   bool IsValid(std::string* why) const;

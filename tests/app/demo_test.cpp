@@ -1,0 +1,70 @@
+// End to end: `fapkit demo --quick` and what it writes.
+#include "fapkit/app/demo_run.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <regex>
+#include <sstream>
+
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/validate.h"
+#include "run_cli.h"
+
+namespace fapkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
+  const fs::path out = fs::temp_directory_path() / ("fapkit_demo_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const auto r = test::run_fapkit("demo --quick -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("demo: 24 sequences"), std::string::npos) << r.output;
+
+  // Six .fap streams that parse and carry motion.
+  int faps = 0;
+  for (const char* e : {"anger", "disgust", "fear", "joy", "sadness", "surprise"}) {
+    SCOPED_TRACE(e);
+    const FapStream s = read_fap_file(out / "analysis" / (std::string(e) + ".fap"));
+    ASSERT_GT(s.frames.size(), 25u);
+    EXPECT_EQ(s.fps, 25);
+    float motion = 0;
+    for (int fap = 3; fap <= kNumFaps; ++fap) motion = std::max(motion, std::abs(s.frames.back().get(fap)));
+    EXPECT_GT(motion, 50) << "the representative expression moves";
+    ++faps;
+    EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".glb")) > 1000);
+    EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".mp4")) > 1000);
+    // Frames differ over time.
+    const cv::Mat first = cv::imread((out / "target" / (std::string(e) + "_frames") / "frame_00000.png").string());
+    std::vector<fs::path> frames;
+    for (const auto& f : fs::directory_iterator(out / "target" / (std::string(e) + "_frames"))) frames.push_back(f.path());
+    std::sort(frames.begin(), frames.end());
+    const cv::Mat last = cv::imread(frames.back().string());
+    ASSERT_FALSE(first.empty());
+    EXPECT_LT(cv::PSNR(first, last), 45) << "the face changes between the first and last frames";
+  }
+  EXPECT_EQ(faps, 6);
+
+  // index.html links only to files that exist.
+  std::ifstream in(out / "index.html");
+  std::stringstream html;
+  html << in.rdbuf();
+  const std::string text = html.str();
+  const std::regex link(R"re((?:href|src)="([^"]+)")re");
+  int links = 0;
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
+    ++links;
+    EXPECT_TRUE(fs::exists(out / (*it)[1].str())) << (*it)[1].str();
+  }
+  EXPECT_GT(links, 30);
+  EXPECT_NE(text.find("Table 1"), std::string::npos);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace fapkit
