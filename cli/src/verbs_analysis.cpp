@@ -67,7 +67,7 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       FitSummary summary;
       FittedFace face = fit_face(m, clicks, photo.size(), {}, &summary);
       face.model = model;
-      face.image = image;
+      face.image = std::filesystem::absolute(image).string();  // found again from any folder
       face.confidence = confidence;
       write_file_atomic(output, write_fitted_face(face));
       if (!overlay.empty()) write_image(overlay, draw_wireframe(photo, m, face.positions.leftCols(2)));

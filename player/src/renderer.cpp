@@ -84,10 +84,24 @@ out vec4 frag;
 void main() { frag = u_color; }
 )";
 
+// The background quad: a_pos in [0, 1]² (image u, v down). Full screen, or — for
+// fitted faces — the photo's own rectangle through the camera, so it lines up with the
+// face textured from the same photo.
 const char* kBackgroundVertex = R"(#version 330 core
 layout(location = 0) in vec2 a_pos;
+uniform int u_image_mode;
+uniform vec2 u_image_size;
+uniform mat4 u_mvp;
 out vec2 v_uv;
-void main() { v_uv = vec2(0.5 * (a_pos.x + 1.0), 0.5 * (1.0 - a_pos.y)); gl_Position = vec4(a_pos, 0.999, 1.0); }
+void main() {
+  v_uv = a_pos;
+  vec2 ndc = vec2(2.0 * a_pos.x - 1.0, 1.0 - 2.0 * a_pos.y);
+  if (u_image_mode == 1) {
+    vec4 p = u_mvp * vec4(a_pos.x * u_image_size.x, -a_pos.y * u_image_size.y, 0.0, 1.0);
+    ndc = p.xy / p.w;
+  }
+  gl_Position = vec4(ndc, 0.999, 1.0);
+}
 )";
 
 const char* kBackgroundFragment = R"(#version 330 core
@@ -234,7 +248,7 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   glGenBuffers(1, &s.bg_vbo);
   glBindVertexArray(s.bg_vao);
   glBindBuffer(GL_ARRAY_BUFFER, s.bg_vbo);
-  const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  const float quad[] = {0, 0, 1, 0, 0, 1, 1, 1};
   glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
@@ -409,6 +423,10 @@ cv::Mat Renderer::render(const Vertices& shape) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, s.background_texture);
     glUniform1i(glGetUniformLocation(s.background_program, "u_texture"), 0);
+    glUniform1i(glGetUniformLocation(s.background_program, "u_image_mode"), options_.image_width > 0 ? 1 : 0);
+    glUniform2f(glGetUniformLocation(s.background_program, "u_image_size"), static_cast<float>(options_.image_width),
+                static_cast<float>(options_.image_height));
+    glUniformMatrix4fv(glGetUniformLocation(s.background_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
     glBindVertexArray(s.bg_vao);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
