@@ -48,7 +48,7 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     static std::string image, points, model = "builtin", fdp_map, output, overlay;
     static std::string cascades = "/usr/share/opencv4/haarcascades";
     static bool automatic = false;
-    cmd->add_option("--image", image, "the neutral photo")->required();
+    cmd->add_option("--image", image, "the neutral photo (or a video: its first frame)")->required();
     cmd->add_option("--points", points, "correspondences JSON {\"8.3\": [x, y], \"12\": [x, y], ...}");
     cmd->add_flag("--auto", automatic, "find the correspondences with OpenCV's Haar cascades");
     cmd->add_option("--cascades", cascades, "folder of the Haar cascades (Debian opencv-data)")->capture_default_str();
@@ -59,7 +59,18 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     verbs.push_back({cmd, [] {
       if (points.empty() == !automatic) throw Error("give either --points CLICKS.json or --auto");
       const FaceModel m = load_face_model(model, fdp_map);
-      const cv::Mat photo = read_image(image);
+      std::string photo_path = image;
+      cv::Mat photo;
+      const std::string ext = std::filesystem::path(image).extension().string();
+      if (ext == ".mp4" || ext == ".avi" || ext == ".mkv" || ext == ".webm" || ext == ".mov") {
+        // A video: fit its first frame, saved beside the output so the face can find it.
+        FrameSource frames(image);
+        if (!frames.next(photo)) throw Error("the video has no frames", image);
+        photo_path = std::filesystem::path(output).replace_extension(".frame0.png").string();
+        write_image(photo_path, photo);
+      } else {
+        photo = read_image(image);
+      }
       double confidence = 1;
       const std::vector<Correspondence> clicks =
           automatic ? detect_correspondences(photo, cascades, &confidence)
@@ -67,7 +78,7 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       FitSummary summary;
       FittedFace face = fit_face(m, clicks, photo.size(), {}, &summary);
       face.model = model;
-      face.image = std::filesystem::absolute(image).string();  // found again from any folder
+      face.image = std::filesystem::absolute(photo_path).string();  // found again from any folder
       face.confidence = confidence;
       write_file_atomic(output, write_fitted_face(face));
       if (!overlay.empty()) write_image(overlay, draw_wireframe(photo, m, face.positions.leftCols(2)));
