@@ -1,4 +1,4 @@
 # fapkit::converters — FAP streams as CSV/JSON, OBJ, glTF/GLB export (tinygltf).
 find_package(TinyGLTF REQUIRED)
-fapkit_module(converters SOURCES src/fap_table_io.cpp src/obj.cpp src/gltf.cpp
+fapkit_module(converters SOURCES src/fap_table_io.cpp src/obj.cpp src/gltf.cpp src/arkit.cpp
   DEPS fapkit::fap fapkit::face PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF)

@@ -1,12 +1,17 @@
 # libFuzzer targets, one per parser. Build with the `fuzz` preset (clang), then e.g.
-#   build/fuzz/fuzz/fap_reader_fuzz -max_total_time=600 corpus/ ../shared/samples/fap/*/
+#   build/fuzz/fuzz/fap_reader_fuzz -max_total_time=600 fuzz/corpus/fap ../shared/samples/fap/*/
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FAPKIT_BUILD_FUZZ needs clang (use the fuzz preset)")
 endif()
-function(fapkit_fuzzer name)
-  add_executable(${name} ${ARGN})
+function(fapkit_fuzzer name source)
+  add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${name} PRIVATE fapkit::fap fapkit::converters)
+  target_link_libraries(${name} PRIVATE fapkit::app fapkit::converters)
+  target_compile_definitions(${name} PRIVATE ${ARGN})
 endfunction()
 fapkit_fuzzer(fap_reader_fuzz fap_reader_fuzz.cpp)
+foreach(t WFM FACE_JSON FITTED TRACK ANIM MANIFEST CLICKS FAP_CSV)
+  string(TOLOWER ${t} lower)
+  fapkit_fuzzer(${lower}_fuzz parsers_fuzz.cpp FAPKIT_FUZZ_${t})
+endforeach()

@@ -20,7 +20,8 @@ fapkit_test(fap_tests
   fap/tables_test.cpp fap/fapu_test.cpp fap/fap_reader_test.cpp fap/fap_writer_test.cpp
   fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp
   LIBS fapkit::fap)
-fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp LIBS fapkit::converters)
+fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp
+  converters/arkit_test.cpp LIBS fapkit::converters)
 fapkit_test(cli_tests cli/cli_test.cpp LIBS fapkit::fap)
 add_dependencies(cli_tests fapkit)
 
@@ -41,6 +42,6 @@ fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysi
   analysis/statistics_test.cpp
   LIBS fapkit::analysis fapkit::app)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)
-fapkit_test(app_tests app/demo_test.cpp LIBS fapkit::app fapkit::fap)
+fapkit_test(app_tests app/demo_test.cpp app/analyze_test.cpp LIBS fapkit::app fapkit::fap)
 target_link_libraries(app_tests PRIVATE opencv_imgcodecs)
 add_dependencies(app_tests fapkit)

@@ -4,7 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.h"
+#include "fapkit/converters/arkit.h"
 #include "fapkit/converters/fap_table_io.h"
+#include "fapkit/fap/file_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/summary.h"
@@ -119,6 +121,8 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         "convert", "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1)");
     static std::string in, out;
     static ReadFlags flags;
+    static bool arkit = false;
+    cmd->add_flag("--arkit", arkit, "write ARKit-52 blendshape weights (CSV) instead of FAPs");
     cmd->add_option("input", in, "input .fap, .csv or .json")->required();
     cmd->add_option("output", out, "output .fap, .csv or .json")->required();
     flags.add(cmd);
@@ -127,7 +131,13 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                        const FapStream s = ip.extension() == ".fap" || (ip.extension() != ".csv" && ip.extension() != ".json")
                                                ? read_fap_file(ip, flags.options())
                                                : read_fap_any(ip);
-                       write_fap_any(out, s);
+                       if (arkit) {
+                         if (std::filesystem::path(out).extension() != ".csv")
+                           throw Error("--arkit writes CSV: give an output ending in .csv", out);
+                         write_file_atomic(out, write_arkit_csv(s));
+                       } else {
+                         write_fap_any(out, s);
+                       }
                        std::printf("%s -> %s (%zu frames)\n", in.c_str(), out.c_str(), s.frames.size());
                        return 0;
                      }});

@@ -99,16 +99,22 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
 }
 
 Dataset read_dataset(const fs::path& manifest) {
-  const std::string src = manifest.string();
-  const nlohmann::json j = nlohmann::json::parse(read_file(manifest), nullptr, false);
+  return parse_dataset(read_file(manifest), manifest.parent_path(), manifest.string());
+}
+
+Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_view source) {
+  const std::string src(source);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded()) throw Error("not valid JSON", src);
   try {
     if (!j.is_object() || j.value("format", "") != "fapkit.dataset")
       throw Error("expected a JSON object with \"format\": \"fapkit.dataset\" (a manifest from fapkit synth)", src);
     Dataset d;
-    d.root = manifest.parent_path();
+    d.root = root;
     d.fps = j.value("fps", 25.0);
     if (j.contains("image_size")) d.size = {j["image_size"].at(0).get<int>(), j["image_size"].at(1).get<int>()};
+    if (d.size.width < 0 || d.size.height < 0 || d.size.width > 65536 || d.size.height > 65536)
+      throw Error("image_size must be within 0..65536", src);
     for (const auto& it : j.at("items")) {
       DatasetItem i;
       i.id = it.value("id", "");

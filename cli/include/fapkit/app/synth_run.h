@@ -49,6 +49,8 @@ struct Dataset {
   std::filesystem::path root;  // folder the paths are relative to
 };
 Dataset read_dataset(const std::filesystem::path& manifest);
+// The same from text; `root` is the folder the paths are relative to.
+Dataset parse_dataset(std::string_view text, const std::filesystem::path& root, std::string_view source);
 void write_dataset(const std::filesystem::path& manifest, const Dataset& dataset);
 
 // The camera the synthetic sequences are rendered with (ES0 ≈ 110 px at 640×480).

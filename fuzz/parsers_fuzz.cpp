@@ -1,0 +1,54 @@
+// libFuzzer targets for every parser fapkit has besides .fap. One source, one target
+// per parser (FAPKIT_FUZZ_* chosen at build time). A parser must return a value or
+// throw fapkit::Error — never crash, hang, or throw anything else.
+#include <cstdint>
+#include <string_view>
+
+#include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/fitted_face.h"
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/app/synth_run.h"
+#include "fapkit/converters/fap_table_io.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+
+namespace {
+
+// Candide's FDP map for the .wfm target: a small valid one, so the fuzzer reaches the
+// whole loader.
+constexpr std::string_view kMap = "fdp\tcandide3_vertex\n2.1\t0\n";
+
+void parse(std::string_view text) {
+#if defined(FAPKIT_FUZZ_WFM)
+  fapkit::read_candide(text, kMap, "fuzz.wfm", "map.tsv");
+  fapkit::read_candide("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n", text, "w.wfm", "fuzz.tsv");
+#elif defined(FAPKIT_FUZZ_FACE_JSON)
+  fapkit::read_face_json(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_FITTED)
+  fapkit::read_fitted_face(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_TRACK)
+  fapkit::read_dynamic_model(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_ANIM)
+  fapkit::read_animation(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_MANIFEST)
+  fapkit::parse_dataset(text, "/tmp", "fuzz.json");
+#elif defined(FAPKIT_FUZZ_CLICKS)
+  fapkit::read_correspondences(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_FAP_CSV)
+  fapkit::read_fap_csv(text, "fuzz.csv");
+  fapkit::read_fap_json(text, "fuzz.json");
+#else
+#error "choose a FAPKIT_FUZZ_* target"
+#endif
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    parse(std::string_view(reinterpret_cast<const char*>(data), size));
+  } catch (const fapkit::Error&) {
+  }
+  return 0;
+}
