@@ -1,6 +1,7 @@
 #include "fapkit/analysis/track.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -20,6 +21,7 @@ namespace fapkit {
 
 struct FrameSource::Impl {
   std::string input;
+  std::vector<std::string> warnings;
   cv::VideoCapture video;
   std::vector<fs::path> files;
   std::size_t next = 0;
@@ -35,8 +37,36 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
       std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp") impl_->files.push_back(e.path());
     }
-    std::sort(impl_->files.begin(), impl_->files.end());
     if (impl_->files.empty()) throw Error("folder holds no .png/.jpg/.bmp frames", input);
+    std::sort(impl_->files.begin(), impl_->files.end());
+    // The number at the end of each name (frame_00012.png → 12), if every name has one.
+    auto number = [](const fs::path& p) -> long long {
+      const std::string stem = p.stem().string();
+      std::size_t b = stem.size();
+      while (b > 0 && std::isdigit(static_cast<unsigned char>(stem[b - 1]))) --b;
+      return b == stem.size() || stem.size() - b > 15 ? -1 : std::stoll(stem.substr(b));
+    };
+    bool numbered = true;
+    for (const auto& f : impl_->files) numbered &= number(f) >= 0;
+    if (numbered) {
+      auto by_number = impl_->files;
+      std::stable_sort(by_number.begin(), by_number.end(),
+                       [&](const fs::path& a, const fs::path& b) { return number(a) < number(b); });
+      if (by_number != impl_->files) {
+        impl_->warnings.push_back("frames taken in the order of their numbers, not their names (e.g. " +
+                                  by_number[1].filename().string() + " after " + by_number[0].filename().string() + ")");
+        impl_->files = by_number;
+      }
+      for (std::size_t i = 1; i < impl_->files.size(); ++i) {
+        const long long gap = number(impl_->files[i]) - number(impl_->files[i - 1]);
+        if (gap > 1)
+          impl_->warnings.push_back(impl_->files[i].filename().string() + ": " + std::to_string(gap - 1) +
+                                    " frame(s) missing before it (dropped?)");
+        else if (gap == 0)
+          impl_->warnings.push_back(impl_->files[i].filename().string() + ": same frame number as " +
+                                    impl_->files[i - 1].filename().string());
+      }
+    }
     count_ = static_cast<int>(impl_->files.size());
     return;
   }
@@ -64,6 +94,8 @@ bool FrameSource::next(cv::Mat& frame) {
   ++s.index;
   return true;
 }
+
+const std::vector<std::string>& FrameSource::warnings() const { return impl_->warnings; }
 
 std::string FrameSource::current_name() const {
   if (!impl_->files.empty() && impl_->next > 0) return impl_->files[impl_->next - 1].filename().string();
@@ -96,6 +128,7 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   TrackSummary local;
   TrackSummary& sum = summary ? *summary : local;
   sum = {};
+  sum.warnings = frames.warnings();
 
   cv::Mat frame, grey, prev_grey;
   if (!frames.next(frame)) throw Error("the video has no frames");

@@ -108,3 +108,25 @@ TEST(Track, BadInputsAreNamed) {
 
 }  // namespace
 }  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+TEST(FrameSource, ReportsDroppedAndOutOfOrderFrames) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fapkit_frames_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const cv::Mat img(48, 64, CV_8UC3, cv::Scalar(90, 90, 90));
+  for (const char* n : {"f9.png", "f10.png", "f11.png", "f14.png"}) cv::imwrite((dir / n).string(), img);
+  FrameSource frames(dir.string());
+  ASSERT_EQ(frames.warnings().size(), 2u);
+  EXPECT_NE(frames.warnings()[0].find("order of their numbers"), std::string::npos) << frames.warnings()[0];
+  EXPECT_NE(frames.warnings()[1].find("f14.png: 2 frame(s) missing"), std::string::npos) << frames.warnings()[1];
+  cv::Mat f;
+  ASSERT_TRUE(frames.next(f));
+  EXPECT_EQ(frames.current_name(), "f9.png");  // by number: 9, 10, 11, 14
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fapkit

@@ -40,6 +40,9 @@ class FrameSource {
   int count() const { return count_; }  // -1 when unknown
   // Name of the frame last returned (file name, or "frame N").
   std::string current_name() const;
+  // What the folder's file names say: frames sorted by their number rather than by
+  // name ("frame_10" after "frame_9"), and gaps in the numbering (dropped frames).
+  const std::vector<std::string>& warnings() const;
 
  private:
   struct Impl;
