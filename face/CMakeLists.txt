@@ -10,4 +10,4 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS data/builtin_face
 fapkit_module(face SOURCES
   src/model.cpp src/model_io.cpp src/deform.cpp src/animate.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_face_data.cpp
-  DEPS fapkit::fap Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  DEPS fapkit::fap Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,7 +1,7 @@
 #include "fapkit/analysis/dynamic_model.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
@@ -9,9 +9,7 @@
 namespace fapkit {
 
 std::string write_dynamic_model(const DynamicModel& m, const FaceModel* model) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.track";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.track");
   j["model"] = m.model;
   j["person"] = m.person;
   j["expression"] = m.expression;
@@ -41,11 +39,7 @@ std::string write_dynamic_model(const DynamicModel& m, const FaceModel* model) {
 
 DynamicModel read_dynamic_model(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.track")
-      throw Error("expected a JSON object with \"format\": \"fapkit.track\" (a file from fapkit track)", src);
+  return read_json_document(text, source, "fapkit.track", "a file from fapkit track", [&](const nlohmann::json& j) {
     DynamicModel m;
     m.model = j.value("model", "builtin");
     m.person = j.value("person", "");
@@ -84,9 +78,7 @@ DynamicModel read_dynamic_model(std::string_view text, std::string_view source) 
       m.lost.push_back(std::move(lost));
     }
     return m;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
+  });
 }
 
 DynamicModel read_dynamic_model_file(const std::filesystem::path& path) {

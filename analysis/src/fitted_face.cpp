@@ -1,7 +1,7 @@
 #include "fapkit/analysis/fitted_face.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
@@ -54,9 +54,7 @@ void check_matches(const FittedFace& face, const FaceModel& model, const std::st
 }
 
 std::string write_fitted_face(const FittedFace& f) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.fitted";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.fitted");
   j["model"] = f.model;
   j["image"] = f.image;
   j["image_size"] = {f.image_width, f.image_height};
@@ -71,11 +69,7 @@ std::string write_fitted_face(const FittedFace& f) {
 
 FittedFace read_fitted_face(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.fitted")
-      throw Error("expected a JSON object with \"format\": \"fapkit.fitted\" (a file from fapkit fit)", src);
+  return read_json_document(text, source, "fapkit.fitted", "a file from fapkit fit", [&](const nlohmann::json& j) {
     FittedFace f;
     f.model = j.value("model", "builtin");
     f.image = j.value("image", "");
@@ -99,9 +93,7 @@ FittedFace read_fitted_face(std::string_view text, std::string_view source) {
     }
     if (!(f.scale > 0)) throw Error("scale must be > 0", src);
     return f;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
+  });
 }
 
 FittedFace read_fitted_face_file(const std::filesystem::path& path) {

@@ -1,7 +1,7 @@
 #include "fapkit/analysis/synthesis.h"
 
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/face/animate.h"
@@ -11,9 +11,7 @@
 namespace fapkit {
 
 std::string write_animation(const Animation& a) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.anim";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.anim");
   j["model"] = a.model;
   j["face"] = a.face;
   j["image"] = a.image;
@@ -31,11 +29,7 @@ std::string write_animation(const Animation& a) {
 
 Animation read_animation(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.anim")
-      throw Error("expected a JSON object with \"format\": \"fapkit.anim\" (from fapkit apply or clone)", src);
+  return read_json_document(text, source, "fapkit.anim", "from fapkit apply or clone", [&](const nlohmann::json& j) {
     Animation a;
     a.model = j.value("model", "builtin");
     a.face = j.value("face", "");
@@ -60,9 +54,7 @@ Animation read_animation(std::string_view text, std::string_view source) {
       a.frames.push_back(std::move(f));
     }
     return a;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
+  });
 }
 
 Animation read_animation_file(const std::filesystem::path& path) {

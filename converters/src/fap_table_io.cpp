@@ -2,7 +2,7 @@
 
 #include <charconv>
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
@@ -146,9 +146,7 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
 }
 
 std::string write_fap_json(const FapStream& s) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.fap";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.fap");
   j["name"] = s.name;
   j["fps"] = s.fps;
   auto& frames = j["frames"] = nlohmann::ordered_json::array();
@@ -173,11 +171,7 @@ std::string write_fap_json(const FapStream& s) {
 
 FapStream read_fap_json(std::string_view text, std::string_view source) {
   const std::string src(source);
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.fap")
-      throw Error("expected a JSON object with \"format\": \"fapkit.fap\"", src);
+  return read_json_document(text, source, "fapkit.fap", "", [&](const nlohmann::json& j) {
     FapStream s;
     s.name = j.value("name", "");
     s.fps = j.value("fps", 25.0);
@@ -207,9 +201,7 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
       s.frames.push_back(f);
     }
     return s;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
+  });
 }
 
 FapStream read_fap_any(const std::filesystem::path& path) {

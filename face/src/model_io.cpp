@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
@@ -58,12 +58,8 @@ void derive_loops(FaceModel& m) {
 
 FaceModel read_face_json(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  FaceModel m;
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.face")
-      throw Error("expected a JSON object with \"format\": \"fapkit.face\"", src);
+  FaceModel model = read_json_document(text, source, "fapkit.face", "", [&](const nlohmann::json& j) {
+    FaceModel m;
     if (j.value("version", 0) != 1) throw Error("unsupported fapkit.face version (expected 1)", src);
     m.name = j.value("name", "");
     const auto& vs = j.at("vertices");
@@ -130,18 +126,15 @@ FaceModel read_face_json(std::string_view text, std::string_view source) {
     }
     if (j.value("units_are_drivers", false)) m.has_animation_units = false;
     m.eyeball_radius = j.value("eyeball_radius", 0.0);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
-  derive_loops(m);
-  m.validate(src);
-  return m;
+    return m;
+  });
+  derive_loops(model);
+  model.validate(src);
+  return model;
 }
 
 std::string write_face_json(const FaceModel& m) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.face";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.face");
   j["name"] = m.name;
   auto& vs = j["vertices"] = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < m.vertices.rows(); ++i)

@@ -1,7 +1,7 @@
 #include "fapkit/app/synth_run.h"
 
 #include <chrono>
-#include <nlohmann/json.hpp>
+#include "fapkit/face/json_document.h"
 
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fitted_face.h"
@@ -104,11 +104,7 @@ Dataset read_dataset(const fs::path& manifest) {
 
 Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  try {
-    if (!j.is_object() || j.value("format", "") != "fapkit.dataset")
-      throw Error("expected a JSON object with \"format\": \"fapkit.dataset\" (a manifest from fapkit synth)", src);
+  return read_json_document(text, source, "fapkit.dataset", "a manifest from fapkit synth", [&](const nlohmann::json& j) {
     Dataset d;
     d.root = root;
     d.fps = j.value("fps", 25.0);
@@ -129,15 +125,11 @@ Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_v
       d.items.push_back(i);
     }
     return d;
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
-  }
+  });
 }
 
 void write_dataset(const fs::path& manifest, const Dataset& d) {
-  nlohmann::ordered_json j;
-  j["format"] = "fapkit.dataset";
-  j["version"] = 1;
+  nlohmann::ordered_json j = json_document("fapkit.dataset");
   j["fps"] = d.fps;
   j["image_size"] = {d.size.width, d.size.height};
   auto& items = j["items"] = nlohmann::ordered_json::array();
