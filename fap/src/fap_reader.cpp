@@ -162,6 +162,8 @@ class Reader {
       const char* b = tokens_[1].data();
       const char* e = tokens_[tokens_.size() - 3].data() + tokens_[tokens_.size() - 3].size();
       stream.name.assign(b, e);
+      // CR is never part of a name (FORMATS.md: drop CR), wherever a writer left one.
+      std::erase(stream.name, '\r');
     }
     // Reserve for the frames that can fit in what is left of the text, no more.
     const std::size_t fit = (text_.size() - std::min(pos_, text_.size())) / (2 * kNumFaps) + 1;

@@ -33,7 +33,7 @@ std::string write_fap(const FapStream& s) {
   out.reserve(64 + s.frames.size() * (2 * kNumFaps + 8 + 5 * kNumFaps));
   std::string name = s.name;
   for (char& c : name)
-    if (c == '\n' || c == '\r' || c == '#') c = ' ';
+    if (c == '\n' || c == '\r') c = ' ';  // the header is one line
   out += "2.1 ";
   out += name;
   out += ' ';

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -196,6 +198,37 @@ TEST(FapReader, MissingFileNamesIt) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/x.fap: cannot open for reading");
   }
+}
+
+}  // namespace
+}  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+// Inputs the fuzzer found (fuzz/fap_reader_fuzz.cpp): each must read, and round-trip.
+TEST(FapReaderRegressions, FuzzFindingsRoundTrip) {
+  const auto dir = std::filesystem::path(FAPKIT_SOURCE_DIR) / "tests" / "fap" / "regressions";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    SCOPED_TRACE(e.path().string());
+    std::ifstream in(e.path(), std::ios::binary);
+    const std::string text{std::istreambuf_iterator<char>(in), {}};
+    try {
+      const FapStream s = read_fap(text, "r");
+      EXPECT_EQ(read_fap(write_fap(s), "again"), s);
+    } catch (const Error&) {
+      // Rejecting with a clear error is fine too; crashing or a mismatch is not.
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 1);
+}
+
+TEST(FapReader, CarriageReturnsInANameAreDropped) {
+  std::string m(135, ' ');
+  for (int i = 0; i < 68; ++i) m[2 * i] = i == 2 ? '1' : '0';
+  EXPECT_EQ(read_fap("2.1 a\r\rb # c 25 1\n" + m + "\n0 1\n").name, "ab # c");
 }
 
 }  // namespace
