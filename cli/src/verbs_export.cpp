@@ -64,8 +64,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       } else {
         FapReadOptions ro;
         ro.values_x20 = x20;
-        const std::filesystem::path p(fap);
-        const FapStream s = p.extension() == ".csv" || p.extension() == ".json" ? read_fap_any(p) : read_fap_file(p, ro);
+        const FapStream s = read_fap_any(fap, ro);
         a = fap_morph_animation(animator, &s, targets == "all");
       }
     }

@@ -127,10 +127,7 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     cmd->add_option("output", out, "output .fap, .csv or .json")->required();
     flags.add(cmd);
     verbs.push_back({cmd, [] {
-                       const std::filesystem::path ip(in);
-                       const FapStream s = ip.extension() == ".fap" || (ip.extension() != ".csv" && ip.extension() != ".json")
-                                               ? read_fap_file(ip, flags.options())
-                                               : read_fap_any(ip);
+                       const FapStream s = read_fap_any(in, flags.options());
                        if (arkit) {
                          if (std::filesystem::path(out).extension() != ".csv")
                            throw Error("--arkit writes CSV: give an output ending in .csv", out);

@@ -87,15 +87,14 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     if (a.anim.empty() && a.face.empty()) {
       FapReadOptions ro;
       ro.values_x20 = a.x20;
-      const std::filesystem::path fp(a.fap);
-      FapStream stream = fp.extension() == ".csv" || fp.extension() == ".json" ? read_fap_any(fp) : read_fap_file(fp, ro);
+      FapStream stream = read_fap_any(a.fap, ro);
       if (stream.frames.empty()) throw Error("the stream has no frames", a.fap);
       if (fps > 0 && fps != stream.fps) stream = resample(stream, fps);
       fps = stream.fps;
       model = load_face_model(a.model, a.fdp_map);
       const FaceAnimator animator(model, a.units ? AnimationMode::AnimationUnits : AnimationMode::Deformation);
       for (const FapFrame& f : stream.frames) shapes.push_back(animator.shape(f));
-      for (const auto& t : model.uvs) uv.emplace_back(t.x(), 1 - t.y());
+      uv = model.uvs_top_down();
     } else {
       Animation anim;
       FittedFace face;
@@ -106,8 +105,7 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         face = read_fitted_face_file(a.face);
         FapReadOptions ro;
         ro.values_x20 = a.x20;
-        const std::filesystem::path fp(a.fap);
-        const FapStream stream = fp.extension() == ".csv" || fp.extension() == ".json" ? read_fap_any(fp) : read_fap_file(fp, ro);
+        const FapStream stream = read_fap_any(a.fap, ro);
         anim = apply_stream(stream, load_face_model(face.model, a.fdp_map), face);
       }
       if (anim.frames.empty()) throw Error("the animation has no frames", a.anim.empty() ? a.fap : a.anim);

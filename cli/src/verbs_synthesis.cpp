@@ -74,8 +74,7 @@ void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       const FaceModel base = load_face_model(target.model);
       FapReadOptions ro;
       ro.values_x20 = x20;
-      const std::filesystem::path p(fap);
-      const FapStream s = p.extension() == ".csv" || p.extension() == ".json" ? read_fap_any(p) : read_fap_file(p, ro);
+      const FapStream s = read_fap_any(fap, ro);
       Animation a = apply_stream(s, base, target);
       a.face = face;
       write_file_atomic(out, write_animation(a));

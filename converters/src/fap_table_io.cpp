@@ -204,11 +204,11 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
   });
 }
 
-FapStream read_fap_any(const std::filesystem::path& path) {
+FapStream read_fap_any(const std::filesystem::path& path, const FapReadOptions& options) {
   const std::string ext = path.extension().string();
   if (ext == ".csv") return read_fap_csv(read_file(path), path.string());
   if (ext == ".json") return read_fap_json(read_file(path), path.string());
-  return read_fap_file(path);
+  return read_fap_file(path, options);
 }
 
 void write_fap_any(const std::filesystem::path& path, const FapStream& stream) {

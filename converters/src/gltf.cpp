@@ -19,7 +19,7 @@ MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream
   a.name = m.name.empty() ? "face" : m.name;
   a.neutral = m.vertices;
   a.triangles = m.triangles;
-  for (const auto& t : m.uvs) a.uv_top_down.emplace_back(t.x(), 1 - t.y());
+  a.uv_top_down = m.uvs_top_down();
   a.pivot = animator.pivot();
   a.units_per_es0 = animator.fapu().es0;
   for (const auto& [name, vs] : m.fdp) a.points[name] = *m.fdp_position(name);
@@ -79,7 +79,7 @@ MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Verti
   a.name = m.name.empty() ? "face" : m.name;
   a.neutral = frames[0];
   a.triangles = m.triangles;
-  for (const auto& t : m.uvs) a.uv_top_down.emplace_back(t.x(), 1 - t.y());
+  a.uv_top_down = m.uvs_top_down();
   a.fps = fps;
   a.units_per_es0 = m.fapu().es0;
   for (const auto& [name, vs] : m.fdp) a.points[name] = *m.fdp_position(name, frames[0]);

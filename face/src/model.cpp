@@ -32,6 +32,13 @@ std::optional<Eigen::Vector3d> FaceModel::fdp_position(std::string_view point,
   return std::nullopt;
 }
 
+std::vector<Eigen::Vector2d> FaceModel::uvs_top_down() const {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(uvs.size());
+  for (const auto& t : uvs) out.emplace_back(t.x(), 1 - t.y());
+  return out;
+}
+
 Fapu FaceModel::fapu() const {
   Fapu f = Fapu::from_points([this](std::string_view n) -> std::optional<Point3> {
     const auto p = fdp_position(n);

@@ -131,9 +131,7 @@ TEST(Renderer, TexturesComeFromThePhoto) {
   o.width = o.height = 128;
   Renderer r(m, o);
   cv::Mat photo(64, 64, CV_8UC3, cv::Scalar(255, 0, 0));  // pure blue (BGR)
-  std::vector<Eigen::Vector2d> uv;
-  for (const auto& t : m.uvs) uv.emplace_back(t.x(), 1 - t.y());
-  r.set_texture(photo, uv);
+  r.set_texture(photo, m.uvs_top_down());
   const cv::Mat img = r.render(m.vertices);
   const cv::Vec3b c = img.at<cv::Vec3b>(img.rows / 2, img.cols / 2);
   EXPECT_GT(c[0], 240);

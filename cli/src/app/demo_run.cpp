@@ -141,9 +141,7 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   stranger.id = 99;
   const FaceModel stranger_model = person_model(base, stranger);
   Renderer photographer(stranger_model, synth_camera(so.size));
-  std::vector<Eigen::Vector2d> uv;
-  for (const auto& t : stranger_model.uvs) uv.emplace_back(t.x(), 1 - t.y());
-  photographer.set_texture(skin_texture(stranger_model, stranger, so.texture_size), uv);
+  photographer.set_texture(skin_texture(stranger_model, stranger, so.texture_size), stranger_model.uvs_top_down());
   const cv::Mat photo = photographer.render(stranger_model.vertices);
   const fs::path target_dir = o.out / "target";
   fs::create_directories(target_dir, ec);

@@ -47,9 +47,7 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
     const FaceModel model = person_model(base, p);
     const FaceAnimator animator(model);
     Renderer renderer(model, synth_camera(o.size));
-    std::vector<Eigen::Vector2d> uv;
-    for (const auto& t : model.uvs) uv.emplace_back(t.x(), 1 - t.y());
-    renderer.set_texture(skin_texture(model, p, o.texture_size), uv);
+    renderer.set_texture(skin_texture(model, p, o.texture_size), model.uvs_top_down());
     for (const Sequence& s : sequences) {
       if (s.person != p.id) continue;
       const fs::path dir = o.dir / s.id();

@@ -14,7 +14,7 @@
 #include <string>
 #include <string_view>
 
-#include "fapkit/fap/stream.h"
+#include "fapkit/fap/fap_io.h"
 
 namespace fapkit {
 
@@ -24,8 +24,9 @@ FapStream read_fap_csv(std::string_view text, std::string_view source = "<memory
 std::string write_fap_json(const FapStream& stream);
 FapStream read_fap_json(std::string_view text, std::string_view source = "<memory>");
 
-// Reads a stream from `.fap`, `.csv` or `.json` by extension; throws fapkit::Error.
-FapStream read_fap_any(const std::filesystem::path& path);
+// Reads a stream from `.csv` or `.json` by extension, anything else as `.fap` with
+// `options`; throws fapkit::Error.
+FapStream read_fap_any(const std::filesystem::path& path, const FapReadOptions& options = {});
 // Writes `.fap`, `.csv` or `.json` by extension, atomically.
 void write_fap_any(const std::filesystem::path& path, const FapStream& stream);
 

@@ -54,6 +54,9 @@ struct FaceModel {
 
   int vertex_count() const { return static_cast<int>(vertices.rows()); }
 
+  // `uvs` with v counted down from the image's top row, as textures are stored.
+  std::vector<Eigen::Vector2d> uvs_top_down() const;
+
   // Position of an FDP point on a shape with this model's topology (defaults to the
   // neutral shape), or nothing when the model lacks the point.
   std::optional<Eigen::Vector3d> fdp_position(std::string_view name) const;
