@@ -26,7 +26,9 @@ fapkit_test(cli_tests cli/cli_test.cpp LIBS fapkit::fap)
 add_dependencies(cli_tests fapkit)
 
 # The installed package, consumed the way a user would: install into the build tree,
-# then configure and build a tiny program with find_package(fapkit).
+# then configure and build a tiny program with find_package(fapkit). (Not in sanitizer
+# builds: the consumer would need the sanitizer runtime too.)
+if(NOT FAPKIT_SANITIZE)
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -34,6 +36,7 @@ add_test(NAME install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
     -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+endif()
 fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_test.cpp
   LIBS fapkit::face)
 fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
