@@ -61,6 +61,18 @@ Animation read_animation_file(const std::filesystem::path& path) {
   return read_animation(read_file(path), path.string());
 }
 
+FittedFace animation_face(const Animation& a) {
+  if (!a.face.empty() && std::filesystem::exists(a.face)) return read_fitted_face_file(a.face);
+  if (a.frames.empty()) throw Error("the animation has no frames");
+  FittedFace f;
+  f.model = a.model;
+  f.image = a.image;
+  f.image_width = a.image_width;
+  f.image_height = a.image_height;
+  f.positions = a.frames[0];
+  return f;
+}
+
 namespace {
 
 Animation empty_like(const FittedFace& target, double fps) {

@@ -38,14 +38,9 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     MorphAnimation a;
     if (!anim.empty()) {
       const Animation an = read_animation_file(anim);
-      const FaceModel base = load_face_model(an.model, fdp_map);
-      FittedFace f;
-      if (!an.face.empty() && std::filesystem::exists(an.face)) f = read_fitted_face_file(an.face);
-      if (f.positions.rows() == 0) {
-        f.model = an.model, f.image = an.image, f.image_width = an.image_width, f.image_height = an.image_height;
-        f.positions = an.frames.at(0);
-      }
-      m = f.as_model(base);
+      if (an.frames.empty()) throw Error("the animation has no frames", anim);
+      const FittedFace f = animation_face(an);
+      m = f.as_model(load_face_model(an.model, fdp_map));
       if (opts.texture.empty() && std::filesystem::exists(f.image)) opts.texture = f.image;
       std::vector<Vertices> up;
       for (const Vertices& v : an.frames) up.push_back(pixels_to_up(v));

@@ -100,7 +100,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       FittedFace face;
       if (!a.anim.empty()) {
         anim = read_animation_file(a.anim);
-        if (!anim.face.empty() && std::filesystem::exists(anim.face)) face = read_fitted_face_file(anim.face);
+        if (anim.frames.empty()) throw Error("the animation has no frames", a.anim);
+        face = animation_face(anim);
       } else {
         face = read_fitted_face_file(a.face);
         FapReadOptions ro;
@@ -108,16 +109,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         const FapStream stream = read_fap_any(a.fap, ro);
         anim = apply_stream(stream, load_face_model(face.model, a.fdp_map), face);
       }
-      if (anim.frames.empty()) throw Error("the animation has no frames", a.anim.empty() ? a.fap : a.anim);
-      const FaceModel base = load_face_model(anim.model, a.fdp_map);
-      if (face.positions.rows() == 0) {  // no fitted face: its first frame stands in
-        face.model = anim.model;
-        face.image = anim.image;
-        face.image_width = anim.image_width;
-        face.image_height = anim.image_height;
-        face.positions = anim.frames[0];
-      }
-      model = face.as_model(base);
+      if (anim.frames.empty()) throw Error("the stream has no frames", a.fap);
+      model = face.as_model(load_face_model(anim.model, a.fdp_map));
       ro2.image_width = face.image_width;
       ro2.image_height = face.image_height;
       uv = face.photo_uvs();

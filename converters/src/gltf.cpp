@@ -1,7 +1,6 @@
 #include "fapkit/converters/gltf.h"
 
 #include <tiny_gltf.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -374,7 +373,7 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   g.buffers[0].name = "fapkit";
 
   // Write beside the target, then rename: no half-written file.
-  const fs::path tmp = path.parent_path() / ("." + path.stem().string() + ".part" + std::to_string(::getpid()) + ext);
+  const fs::path tmp = temp_path_beside(path);
   tinygltf::TinyGLTF writer;
   const bool binary = ext == ".glb";
   if (!writer.WriteGltfSceneToFile(&g, tmp.string(), false, true, !binary, binary)) {

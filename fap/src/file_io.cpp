@@ -28,10 +28,13 @@ std::string read_file(const std::filesystem::path& path, std::uintmax_t max_byte
   return data;
 }
 
+std::filesystem::path temp_path_beside(const std::filesystem::path& path) {
+  return path.parent_path() /
+         ("." + path.stem().string() + ".part" + std::to_string(::getpid()) + path.extension().string());
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view data) {
-  const std::filesystem::path tmp =
-      path.parent_path() /
-      ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  const std::filesystem::path tmp = temp_path_beside(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error("cannot open for writing", path.string());

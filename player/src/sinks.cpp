@@ -1,7 +1,5 @@
 #include "fapkit/player/sinks.h"
 
-#include <unistd.h>
-
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -19,10 +17,6 @@ namespace fs = std::filesystem;
 namespace fapkit {
 namespace {
 
-fs::path temp_beside(const fs::path& path) {
-  return path.parent_path() / ("." + path.filename().string() + ".part" + std::to_string(::getpid()));
-}
-
 bool only_frames(const fs::path& folder) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(folder, ec)) {
@@ -34,7 +28,7 @@ bool only_frames(const fs::path& folder) {
 
 class PngSink final : public FrameSink {
  public:
-  PngSink(fs::path folder, int threads) : folder_(std::move(folder)), tmp_(temp_beside(folder_)) {
+  PngSink(fs::path folder, int threads) : folder_(std::move(folder)), tmp_(temp_path_beside(folder_)) {
     std::error_code ec;
     if (fs::exists(folder_, ec) && (!fs::is_directory(folder_) || !only_frames(folder_)))
       throw Error("exists and is not a folder of frame_*.png from an earlier run; choose another output",
@@ -132,7 +126,7 @@ class VideoSink final : public FrameSink {
     } else {
       throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)", file_.string());
     }
-    tmp_ = file_.parent_path() / ("." + file_.stem().string() + ".part" + std::to_string(::getpid()) + ext);
+    tmp_ = temp_path_beside(file_);
     for (int fourcc : fourccs) {
       if (writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size)) {
         codec_ = std::string{static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),

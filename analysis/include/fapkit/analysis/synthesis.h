@@ -30,6 +30,10 @@ std::string write_animation(const Animation& a);
 Animation read_animation(std::string_view text, std::string_view source = "<memory>");
 Animation read_animation_file(const std::filesystem::path& path);
 
+// The fitted face an animation plays on: its `face` file when that can be read, else
+// one made from the animation's own first frame and photo.
+FittedFace animation_face(const Animation& animation);
+
 // §5, second kind: the target's FDP points move by FAP × its own FAPU, the rest by the
 // deformation (face/animate.h).
 Animation apply_stream(const FapStream& stream, const FaceModel& base, const FittedFace& target);

@@ -13,6 +13,11 @@ namespace fapkit {
 std::string read_file(const std::filesystem::path& path,
                       std::uintmax_t max_bytes = std::uintmax_t{1} << 32);
 
+// The temporary name writers use before renaming into place: hidden, beside `path`,
+// unique to this process, keeping the extension (video and glTF writers choose the
+// format by it): dir/.name.part<pid>.ext
+std::filesystem::path temp_path_beside(const std::filesystem::path& path);
+
 // Writes `data` to a temporary file in the same folder, then renames it over `path`,
 // so readers never see a half-written file. Throws fapkit::Error on failure and leaves
 // nothing behind.
