@@ -3,7 +3,7 @@
 # FAP extraction, cloning, and the synthetic dataset's ground truth.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio video objdetect)
 fapkit_module(analysis SOURCES
-  src/fitted_face.cpp src/dynamic_model.cpp src/fit.cpp src/track.cpp src/synth.cpp
+  src/image_io.cpp src/fitted_face.cpp src/dynamic_model.cpp src/fit.cpp src/track.cpp src/synth.cpp
   src/statistics.cpp src/encode.cpp src/synthesis.cpp
   DEPS fapkit::face opencv_core PRIVATE_DEPS nlohmann_json::nlohmann_json opencv_imgproc
   opencv_imgcodecs opencv_videoio opencv_video opencv_objdetect)

@@ -6,11 +6,18 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/limits.h"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  fapkit::Limits limits;
+  limits.frames = 10'000;  // the limit itself is reached, without gigabytes per input
+  fapkit::set_limits(limits);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  fapkit::FapReadOptions options;
-  options.max_frames = 10'000;
+  const fapkit::FapReadOptions options;
   try {
     const fapkit::FapStream s = fapkit::read_fap(text, "fuzz", options);
     if (!(fapkit::read_fap(fapkit::write_fap(s), "again", options) == s)) std::abort();

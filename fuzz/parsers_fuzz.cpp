@@ -7,6 +7,7 @@
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/fitted_face.h"
+#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/app/synth_run.h"
 #include "fapkit/converters/fap_table_io.h"
@@ -35,6 +36,9 @@ void parse(std::string_view text) {
   fapkit::parse_dataset(text, "/tmp", "fuzz.json");
 #elif defined(FAPKIT_FUZZ_CLICKS)
   fapkit::read_correspondences(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_IMAGE_HEADER)
+  const auto size = fapkit::claimed_image_size(text);
+  if (size && (size->width <= 0 || size->height <= 0)) __builtin_trap();
 #elif defined(FAPKIT_FUZZ_FAP_CSV)
   fapkit::read_fap_csv(text, "fuzz.csv");
   fapkit::read_fap_json(text, "fuzz.json");

@@ -18,7 +18,7 @@ endfunction()
 
 fapkit_test(fap_tests
   fap/tables_test.cpp fap/fapu_test.cpp fap/fap_reader_test.cpp fap/fap_writer_test.cpp
-  fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp
+  fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp fap/limits_test.cpp
   LIBS fapkit::fap)
 fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp
   converters/arkit_test.cpp LIBS fapkit::converters)
@@ -41,7 +41,7 @@ fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_
   LIBS fapkit::face)
 fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
-fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
+fapkit_test(analysis_tests analysis/image_io_test.cpp analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
   analysis/statistics_test.cpp
   LIBS fapkit::analysis fapkit::app)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)

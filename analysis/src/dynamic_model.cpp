@@ -5,6 +5,7 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
@@ -50,9 +51,10 @@ DynamicModel read_dynamic_model(std::string_view text, std::string_view source) 
     if (j.contains("image_size")) {
       m.image_width = j["image_size"].at(0).get<int>();
       m.image_height = j["image_size"].at(1).get<int>();
+      check_image_size(m.image_width, m.image_height, src);
     }
     const auto& frames = j.at("frames");
-    if (frames.size() > 1'000'000) throw Error("more than a million frames", src);
+    check_frames(static_cast<std::int64_t>(frames.size()), src);
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const auto& ps = frames[f].at("positions");
       Points2 p(static_cast<Eigen::Index>(ps.size()), 2);

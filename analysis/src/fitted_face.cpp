@@ -5,6 +5,7 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
@@ -76,12 +77,11 @@ FittedFace read_fitted_face(std::string_view text, std::string_view source) {
     const auto& size = j.at("image_size");
     f.image_width = size.at(0).get<int>();
     f.image_height = size.at(1).get<int>();
-    if (f.image_width <= 0 || f.image_height <= 0 || f.image_width > 65536 || f.image_height > 65536)
-      throw Error("image_size must be within 1..65536 pixels per side", src);
+    check_image_size(f.image_width, f.image_height, src);
     f.scale = j.value("scale", 1.0);
     f.confidence = j.value("confidence", 1.0);
     const auto& ps = j.at("positions");
-    if (ps.size() > 1'000'000) throw Error("more than a million positions", src);
+    check_vertices(static_cast<std::int64_t>(ps.size()), src);
     f.positions.resize(static_cast<Eigen::Index>(ps.size()), 3);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       if (ps[i].size() != 3) throw Error("position " + std::to_string(i) + " needs [x, y, z]", src);

@@ -7,6 +7,7 @@
 #include "fapkit/face/animate.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
@@ -38,9 +39,10 @@ Animation read_animation(std::string_view text, std::string_view source) {
     a.image_height = j.at("image_size").at(1).get<int>();
     a.fps = j.value("fps", 25.0);
     if (!(a.fps > 0) || a.fps > 1e4) throw Error("fps must be within 0..10000", src);
-    if (a.image_width <= 0 || a.image_height <= 0 || a.image_width > 65536 || a.image_height > 65536)
-      throw Error("image_size must be within 1..65536", src);
+    check_image_size(a.image_width, a.image_height, src);
+    check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
     for (const auto& jf : j.at("frames")) {
+      check_vertices(static_cast<std::int64_t>(jf.size()), src);
       Vertices f(static_cast<Eigen::Index>(jf.size()), 3);
       for (std::size_t i = 0; i < jf.size(); ++i) {
         if (jf[i].size() != 3) throw Error("a vertex is [x, y, z]", src);

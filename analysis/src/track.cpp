@@ -4,13 +4,14 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "fapkit/analysis/image_io.h"
 #include "fapkit/face/deform.h"
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/limits.h"
 
 namespace fs = std::filesystem;
 
@@ -38,6 +39,7 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
       if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp") impl_->files.push_back(e.path());
     }
     if (impl_->files.empty()) throw Error("folder holds no .png/.jpg/.bmp frames", input);
+    check_frames(static_cast<std::int64_t>(impl_->files.size()), input);
     std::sort(impl_->files.begin(), impl_->files.end());
     // The number at the end of each name (frame_00012.png → 12), if every name has one.
     auto number = [](const fs::path& p) -> long long {
@@ -72,6 +74,8 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
   }
   if (!fs::exists(input, ec)) throw Error("cannot open for reading", input);
   if (!impl_->video.open(input, cv::CAP_FFMPEG)) throw Error("not a video OpenCV's FFmpeg backend can read", input);
+  check_image_size(static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_WIDTH)),
+                   static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_HEIGHT)), input);
   const double fps = impl_->video.get(cv::CAP_PROP_FPS);
   if (fps > 0 && fps < 1000) fps_ = fps;
   const double n = impl_->video.get(cv::CAP_PROP_FRAME_COUNT);
@@ -84,14 +88,14 @@ bool FrameSource::next(cv::Mat& frame) {
   Impl& s = *impl_;
   if (!s.files.empty()) {
     if (s.next >= s.files.size()) return false;
-    frame = cv::imread(s.files[s.next].string(), cv::IMREAD_COLOR);
-    if (frame.empty()) throw Error("not an image OpenCV can read", s.files[s.next].string());
+    frame = read_image(s.files[s.next]);
     ++s.next;
     ++s.index;
     return true;
   }
   if (!s.video.read(frame) || frame.empty()) return false;
   ++s.index;
+  check_frames(s.index + 1, s.input);
   return true;
 }
 

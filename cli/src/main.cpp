@@ -4,6 +4,7 @@
 
 #include "cli.h"
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/limits.h"
 
 int main(int argc, char** argv) {
   // llvmpipe page-faults megabytes per frame with glibc's default thresholds; these cut
@@ -14,6 +15,18 @@ int main(int argc, char** argv) {
                "headless playback and glTF export"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "fapkit 0.1.0");
+  // Limits on what any verb reads (fapkit/fap/limits.h); accepted before or after the verb.
+  fapkit::Limits limits;
+  const char* const group = "Limits (any verb)";
+  app.add_option("--max-frames", limits.frames, "refuse streams, tracks, animations and videos longer than this")
+      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+  app.add_option("--max-vertices", limits.vertices, "refuse face models with more vertices")
+      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+  app.add_option("--max-image-size", limits.image_side, "refuse images and videos wider or taller (pixels)")
+      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+  app.add_option("--max-file-size", limits.file_bytes, "refuse larger input files (bytes; 2GB, 512MiB …)")
+      ->transform(CLI::AsSizeValue(false))->capture_default_str()->group(group);
+  app.fallthrough();
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
   fapkit::cli::add_model_verbs(app, verbs);
@@ -34,6 +47,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;
   }
+  fapkit::set_limits(limits);
   for (const fapkit::cli::Verb& verb : verbs) {
     if (!verb.app->parsed()) continue;
     std::string name = verb.app->get_name();

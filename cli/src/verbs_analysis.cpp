@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli.h"
+#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/app/synth_run.h"

@@ -17,13 +17,10 @@ namespace {
 
 struct ReadFlags {
   bool x20 = false;
-  std::int64_t max_frames = 10'000'000;
   void add(CLI::App* app) {
     app->add_flag("--x20", x20, "divide values by 20 (one 2.0 writer stores 20x the FAP values)");
-    app->add_option("--max-frames", max_frames, "refuse files with more frames than this")
-        ->capture_default_str();
   }
-  FapReadOptions options() const { return {x20, max_frames}; }
+  FapReadOptions options() const { return {x20}; }
 };
 
 nlohmann::ordered_json summary_json(const std::string& file, const FapSummary& s,

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli.h"
+#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"

@@ -7,6 +7,7 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 namespace {
@@ -122,6 +123,7 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
       header_seen = true;
       continue;
     }
+    check_frames(static_cast<std::int64_t>(s.frames.size()) + 1, src, line_no);
     FapFrame f;
     f.number = static_cast<std::int64_t>(parse_cell(cells[0], source, line_no));
     auto group = [&](std::size_t first, int n, auto field_of, int fap) {
@@ -176,6 +178,7 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
     s.name = j.value("name", "");
     s.fps = j.value("fps", 25.0);
     if (!(s.fps > 0)) throw Error("expected fps > 0", src);
+    check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
     for (const auto& jf : j.at("frames")) {
       FapFrame f;
       f.number = jf.value("number", static_cast<std::int64_t>(s.frames.size()));

@@ -3,18 +3,18 @@
 #include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include "fapkit/face/json_document.h"
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
 extern const char kBuiltinFaceJson[];
 
 namespace {
-
-constexpr int kMaxVertices = 1'000'000;
 
 const char* region_name(Region r) {
   return r == Region::Eye ? "eye" : r == Region::Lip ? "lip" : "skin";
@@ -56,14 +56,17 @@ void derive_loops(FaceModel& m) {
 // ---------------------------------------------------------------------------------------
 // fapkit JSON
 
-FaceModel read_face_json(std::string_view text, std::string_view source) {
+namespace {
+
+// `limited`: false for fapkit's own embedded model, which the user's limits do not cover.
+FaceModel parse_face_json(std::string_view text, std::string_view source, bool limited) {
   const std::string src(source);
   FaceModel model = read_json_document(text, source, "fapkit.face", "", [&](const nlohmann::json& j) {
     FaceModel m;
     if (j.value("version", 0) != 1) throw Error("unsupported fapkit.face version (expected 1)", src);
     m.name = j.value("name", "");
     const auto& vs = j.at("vertices");
-    if (vs.size() > kMaxVertices) throw Error("more than a million vertices", src);
+    if (limited) check_vertices(static_cast<std::int64_t>(vs.size()), src);
     m.vertices.resize(static_cast<Eigen::Index>(vs.size()), 3);
     for (std::size_t i = 0; i < vs.size(); ++i) {
       if (vs[i].size() != 3) throw Error("vertex " + std::to_string(i) + " needs 3 coordinates", src);
@@ -133,6 +136,12 @@ FaceModel read_face_json(std::string_view text, std::string_view source) {
   return model;
 }
 
+}  // namespace
+
+FaceModel read_face_json(std::string_view text, std::string_view source) {
+  return parse_face_json(text, source, true);
+}
+
 std::string write_face_json(const FaceModel& m) {
   nlohmann::ordered_json j = json_document("fapkit.face");
   j["name"] = m.name;
@@ -170,7 +179,7 @@ std::string write_face_json(const FaceModel& m) {
 }
 
 const FaceModel& builtin_face() {
-  static const FaceModel model = read_face_json(kBuiltinFaceJson, "builtin_face.json");
+  static const FaceModel model = parse_face_json(kBuiltinFaceJson, "builtin_face.json", false);
   return model;
 }
 
@@ -211,6 +220,9 @@ class LineCursor {
   }
   const std::vector<std::string_view>& comments() const { return comments_; }
   [[noreturn]] void fail(const std::string& what) const { throw Error(what, source_, line_no_); }
+  const std::string& source() const { return source_; }
+  std::int64_t line_no() const { return line_no_; }
+  std::size_t bytes_left() const { return pos_ < text_.size() ? text_.size() - pos_ : 0; }
 
   std::vector<double> numbers(std::string_view line, std::size_t expected, const char* what) const {
     std::vector<double> out;
@@ -276,7 +288,10 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
   std::string_view line;
   if (!in.next(line) || !section(in.comments(), "VERTEX"))
     in.fail("expected the '# VERTEX LIST:' section first");
-  const int nv = in.count(line, "a vertex count", kMaxVertices);
+  const int nv = in.count(line, "a vertex count", std::numeric_limits<int>::max() / 4);
+  check_vertices(nv, in.source(), in.line_no());
+  // Allocate only what the rest of the file can hold ("x y z\n" is 6 bytes at least).
+  if (static_cast<std::size_t>(nv) > in.bytes_left() / 6) in.fail("file ends inside the vertex list");
   m.vertices.resize(nv, 3);
   for (int i = 0; i < nv; ++i) {
     if (!in.next(line)) in.fail("file ends inside the vertex list");
@@ -284,7 +299,7 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
     m.vertices.row(i) << v[0], v[1], v[2];
   }
   if (!in.next(line) || !section(in.comments(), "FACE")) in.fail("expected the '# FACE LIST:' section");
-  const int nf = in.count(line, "a face count", 4 * kMaxVertices);
+  const int nf = in.count(line, "a face count", std::numeric_limits<int>::max() / 4);
   for (int i = 0; i < nf; ++i) {
     if (!in.next(line)) in.fail("file ends inside the face list");
     const auto f = in.numbers(line, 3, "a face 'a b c'");

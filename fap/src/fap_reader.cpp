@@ -12,6 +12,7 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/limits.h"
 #include "fapkit/fap/file_io.h"
 
 namespace fapkit {
@@ -84,9 +85,7 @@ class Reader {
         have_mask = true;
         mask_line = line_no_;
       } else {
-        if (stream.frames.size() >= static_cast<std::size_t>(options_.max_frames))
-          fail("more than " + std::to_string(options_.max_frames) +
-               " frames (raise the frame limit to read it)");
+        check_frames(static_cast<std::int64_t>(stream.frames.size()) + 1, std::string(source_), line_no_);
         stream.frames.push_back(parse_values(mask));
         have_mask = false;
       }

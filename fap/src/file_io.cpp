@@ -6,10 +6,11 @@
 #include <system_error>
 
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
-std::string read_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error("is a folder, not a file", path.string());
   std::ifstream in(path, std::ios::binary);
@@ -17,10 +18,7 @@ std::string read_file(const std::filesystem::path& path, std::uintmax_t max_byte
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) throw Error("cannot read", path.string());
-  if (static_cast<std::uintmax_t>(size) > max_bytes)
-    throw Error("file of " + std::to_string(size) + " bytes exceeds the limit of " +
-                    std::to_string(max_bytes),
-                path.string());
+  check_file_bytes(static_cast<std::uint64_t>(size), path.string());
   std::string data(static_cast<std::size_t>(size), '\0');
   in.seekg(0);
   in.read(data.data(), size);

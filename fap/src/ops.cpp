@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
@@ -15,7 +18,12 @@ FapStream resample(const FapStream& in, double fps, double duration_s, Interpola
   out.fps = fps;
   if (in.frames.empty()) return out;
   const double duration = duration_s > 0 ? duration_s : in.duration_s();
-  const auto n_out = static_cast<std::size_t>(std::max(1.0, std::round(duration * fps)));
+  const double frames = std::max(1.0, std::round(duration * fps));
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", fps);
+  check_frames(frames < 9e18 ? static_cast<std::int64_t>(frames) : std::numeric_limits<std::int64_t>::max(),
+               "resampling '" + in.name + "' to " + rate + " fps");
+  const auto n_out = static_cast<std::size_t>(frames);
   out.frames.resize(n_out);
   for (std::size_t k = 0; k < n_out; ++k) out.frames[k].number = static_cast<std::int64_t>(k);
 

@@ -195,14 +195,6 @@ void write_image(const fs::path& path, const cv::Mat& image) {
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-cv::Mat read_image(const fs::path& path) {
-  const std::string bytes = read_file(path, std::uintmax_t{1} << 30);
-  const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
-  if (img.empty()) throw Error("not an image OpenCV can read (PNG, JPEG, …)", path.string());
-  return img;
-}
-
 cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers, int columns,
                       int thumb_width) {
   if (frames.empty()) return {};

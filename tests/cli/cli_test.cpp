@@ -189,5 +189,49 @@ TEST_F(CliTest, AbsurdSizesAreRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "o.json"));
 }
 
+// Every limit has an option on any verb, before or after the verb's name; the message
+// names the option, and raising the limit lets the same input through.
+TEST_F(CliTest, LimitsHaveOptionsThatRaiseThem) {
+  std::string three = one_frame_fap();
+  three.replace(three.find(" 1\n"), 3, " 3\n");
+  const std::string mask = three.substr(three.find('\n') + 1, 136);
+  three += mask + "1 10\n" + mask + "2 20\n";
+  const auto f = write("three.fap", three);
+  auto r = run_fapkit("--max-frames 2 info " + f.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(f.string() + ":7: too many frames (3; the limit is 2, raise it with --max-frames)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(run_fapkit("info " + f.string() + " --max-frames 3").exit_code, 0);
+
+  r = run_fapkit("info " + f.string() + " --max-file-size 100");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("file too large"), std::string::npos) << r.output;
+  EXPECT_EQ(run_fapkit("info " + f.string() + " --max-file-size 1KiB").exit_code, 0);
+
+  const auto model = dir_ / "m.json";
+  ASSERT_EQ(run_fapkit("model export --model builtin " + model.string()).exit_code, 0);
+  r = run_fapkit("model info --model " + model.string() + " --max-vertices 100");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(model.string() + ": too many vertices (143; the limit is 100"), std::string::npos)
+      << r.output;
+  EXPECT_EQ(run_fapkit("model info --model " + model.string() + " --max-vertices 143").exit_code, 0);
+  EXPECT_EQ(run_fapkit("model info --model builtin --max-vertices 100").exit_code, 0) << "fapkit's own model";
+
+  // 33 bytes claiming 100000x100000 pixels: refused from the header, nothing decoded.
+  std::string png = "\x89PNG\r\n\x1a\n";
+  png += std::string("\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0\0\0\0\0", 25);
+  const auto big = write("big.png", png);
+  const auto clicks = write("clicks.json", R"({"2.1": [100, 100]})");
+  r = run_fapkit("fit --image " + big.string() + " --points " + clicks.string() + " -o " + (dir_ / "f.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(big.string() + ": image too large (100000x100000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--max-image-size"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "f.json"));
+
+  r = run_fapkit("--max-frames 0 info " + f.string());
+  EXPECT_EQ(r.exit_code, 2) << "a limit must be positive: " << r.output;
+}
+
 }  // namespace
 }  // namespace fapkit

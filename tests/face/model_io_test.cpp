@@ -6,6 +6,7 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "scoped_limits.h"
 #include "shared_data.h"
 
 namespace fapkit {
@@ -13,6 +14,15 @@ namespace {
 
 const std::filesystem::path kCandide = test::shared_dir() / "models" / "candide3.wfm";
 const std::filesystem::path kCandideMap = test::shared_dir() / "models" / "candide3_fdp.tsv";
+
+std::string message_of_json(const std::string& text) {
+  try {
+    read_face_json(text, "m.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
 
 double projected_area(const Vertices& v, const Triangle& t) {
   const Eigen::Vector2d a = v.row(t[0]).head<2>(), b = v.row(t[1]).head<2>(), c = v.row(t[2]).head<2>();
@@ -138,8 +148,32 @@ TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
   std::string bad = wfm;
   bad.replace(bad.find("0.174000"), 8, "0.17x000");
   EXPECT_EQ(message(bad), "c.wfm:41: expected a vertex 'x y z'");
-  EXPECT_EQ(message("# VERTEX LIST:\n99999999\n"), "c.wfm:2: expected a vertex count (an integer 0..1000000)");
   EXPECT_EQ(message(""), "c.wfm: expected the '# VERTEX LIST:' section first");
+}
+
+// A count the rest of the file cannot hold fails at once, before allocating for it;
+// a count over the vertex limit names the option that raises it.
+TEST(Candide3, DeclaredCountsCostNothingBeyondTheFile) {
+  const std::string map = "fdp\tcandide3_vertex\n2.1\t0\n";
+  auto message = [&](const std::string& text) {
+    try {
+      read_candide(text, map, "c.wfm", "c.tsv");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("# VERTEX LIST:\n900000\n0 0 0\n"), "c.wfm:2: file ends inside the vertex list");
+  EXPECT_EQ(message("# VERTEX LIST:\n99999999\n"),
+            "c.wfm:2: too many vertices (99999999; the limit is 1000000, raise it with --max-vertices)");
+  EXPECT_EQ(message("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n"), "no error");
+  Limits l;
+  l.vertices = 1;
+  const test::ScopedLimits scoped(l);
+  EXPECT_EQ(message("# VERTEX LIST:\n2\n0 0 0\n1 0 0\n# FACE LIST:\n0\n"),
+            "c.wfm:2: too many vertices (2; the limit is 1, raise it with --max-vertices)");
+  EXPECT_NE(std::string(message_of_json(write_face_json(builtin_face()))).find("too many vertices (143; the limit is 1"),
+            std::string::npos);
 }
 
 TEST(LoadFaceModel, UnknownFormatAndMissingFile) {

@@ -178,13 +178,6 @@ TEST(FapReader, EmptyInputIsAnEmptyStream) {
   EXPECT_TRUE(read_fap("# only a comment\n", "t", {}, &r).frames.empty());
 }
 
-TEST(FapReader, FrameLimitGuardsMemory) {
-  FapReadOptions o;
-  o.max_frames = 1;
-  const std::string m = mask({3});
-  EXPECT_THROW(read_fap("2.1 x 25 2\n" + m + "0 0\n" + m + "1 0\n", "t", o), Error);
-}
-
 TEST(FapReader, StreamOverloadMatchesTextOverload) {
   const std::string text = "2.1 x 25 1\n" + mask({3}) + "0 5\n";
   std::istringstream in(text);

@@ -11,6 +11,7 @@
 #include "fapkit/fap/file_io.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"
+#include "fapkit/fap/limits.h"
 
 namespace fs = std::filesystem;
 
@@ -107,8 +108,7 @@ Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_v
     d.root = root;
     d.fps = j.value("fps", 25.0);
     if (j.contains("image_size")) d.size = {j["image_size"].at(0).get<int>(), j["image_size"].at(1).get<int>()};
-    if (d.size.width < 0 || d.size.height < 0 || d.size.width > 65536 || d.size.height > 65536)
-      throw Error("image_size must be within 0..65536", src);
+    if (j.contains("image_size")) check_image_size(d.size.width, d.size.height, src);
     for (const auto& it : j.at("items")) {
       DatasetItem i;
       i.id = it.value("id", "");

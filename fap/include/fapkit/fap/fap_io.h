@@ -21,9 +21,8 @@ namespace fapkit {
 struct FapReadOptions {
   // One 2.0 writer stores 20× the FAP values; divide them back.
   bool values_x20 = false;
-  // Refuse streams with more frames than this (memory guard).
-  std::int64_t max_frames = 10'000'000;
 };
+// Streams longer than limits().frames are refused.
 
 enum class FrameNumbering { Empty, ZeroBased, OneBased, Milliseconds, Constant, Irregular };
 std::string_view to_string(FrameNumbering numbering);

@@ -9,9 +9,8 @@
 namespace fapkit {
 
 // Reads a whole file; throws fapkit::Error("cannot read", path) on failure, or when the
-// file is larger than `max_bytes`.
-std::string read_file(const std::filesystem::path& path,
-                      std::uintmax_t max_bytes = std::uintmax_t{1} << 32);
+// file is larger than limits().file_bytes.
+std::string read_file(const std::filesystem::path& path);
 
 // The temporary name writers use before renaming into place: hidden, beside `path`,
 // unique to this process, keeping the extension (video and glTF writers choose the

@@ -39,8 +39,6 @@ std::unique_ptr<FrameSink> make_sink(const std::filesystem::path& output, double
 std::vector<unsigned char> encode_png(const cv::Mat& image);
 // Writes an image atomically (PNG or JPEG by extension).
 void write_image(const std::filesystem::path& path, const cv::Mat& image);
-// Reads an 8-bit BGR image; throws fapkit::Error naming the file when it cannot.
-cv::Mat read_image(const std::filesystem::path& path);
 
 // A grid of frames, each labelled with its frame number, `columns` wide, each scaled
 // to `thumb_width` pixels.

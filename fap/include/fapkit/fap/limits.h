@@ -1,0 +1,34 @@
+// How much fapkit agrees to read: the limits that protect memory and time from broken or
+// hostile input. One process-wide set, read by every parser and image reader, so a limit
+// means the same everywhere; the command line raises them (`fapkit --max-frames N …`).
+//
+// Each check throws fapkit::Error naming the file, the size found, the limit and the
+// option that raises it:
+//   "big.fap:2000003: too many frames (1000001; the limit is 1000000, raise it with --max-frames)"
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace fapkit {
+
+struct Limits {
+  std::uint64_t file_bytes = std::uint64_t{1} << 30;  // one input file (1 GiB)
+  std::int64_t frames = 1'000'000;      // a stream, track, animation or video (11 h at 25 fps)
+  std::int64_t vertices = 1'000'000;    // a face model
+  std::int64_t image_side = 16'384;     // pixels per side of an image, video frame or declared size
+};
+
+// The limits in force; set_limits replaces them (call it before work starts: it is not
+// synchronised with readers on other threads).
+const Limits& limits();
+void set_limits(const Limits& limits);
+
+// Throw unless the count is within the limit. `line` 0 when unknown.
+void check_frames(std::int64_t frames, const std::string& file, std::int64_t line = 0);
+void check_vertices(std::int64_t vertices, const std::string& file, std::int64_t line = 0);
+void check_image_size(std::int64_t width, std::int64_t height, const std::string& file,
+                      std::int64_t line = 0);
+void check_file_bytes(std::uint64_t bytes, const std::string& file);
+
+}  // namespace fapkit

@@ -1,0 +1,103 @@
+// The limits that protect memory and time: each names the file, the size found, the
+// limit and the option that raises it, and each reader checks before it allocates.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
+#include "fapkit/fap/ops.h"
+#include "scoped_limits.h"
+
+namespace fapkit {
+namespace {
+
+std::string mask_with(int fap) {
+  std::string m;
+  for (int i = 1; i <= kNumFaps; ++i) m += i == fap ? "1 " : "0 ";
+  return m + "\n";
+}
+
+std::string message_of(auto&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Limits, DefaultsAreGenerousButFinite) {
+  const Limits d;
+  EXPECT_EQ(d.frames, 1'000'000);
+  EXPECT_EQ(d.vertices, 1'000'000);
+  EXPECT_EQ(d.image_side, 16'384);
+  EXPECT_EQ(d.file_bytes, std::uint64_t{1} << 30);
+}
+
+TEST(Limits, MessagesNameFileSizeLimitAndOption) {
+  Limits l;
+  l.frames = 10;
+  l.vertices = 5;
+  l.image_side = 100;
+  l.file_bytes = 3;
+  const test::ScopedLimits scoped(l);
+  EXPECT_EQ(message_of([] { check_frames(11, "a.fap", 7); }),
+            "a.fap:7: too many frames (11; the limit is 10, raise it with --max-frames)");
+  EXPECT_NO_THROW(check_frames(10, "a.fap"));
+  EXPECT_EQ(message_of([] { check_vertices(6, "m.json"); }),
+            "m.json: too many vertices (6; the limit is 5, raise it with --max-vertices)");
+  EXPECT_EQ(message_of([] { check_image_size(100, 101, "p.png"); }),
+            "p.png: image too large (100x101; the limit is 100 pixels per side, raise it with --max-image-size)");
+  EXPECT_EQ(message_of([] { check_image_size(0, 10, "p.png"); }), "p.png: image size 0x10 is not positive");
+  EXPECT_EQ(message_of([] { check_file_bytes(4, "f"); }),
+            "f: file too large (4 bytes; the limit is 3 bytes, raise it with --max-file-size)");
+}
+
+TEST(Limits, FapReaderStopsAtTheFrameLimit) {
+  const std::string m = mask_with(3);
+  const std::string text = "2.1 x 25 3\n" + m + "0 1\n" + m + "1 2\n" + m + "2 3\n";
+  Limits l;
+  l.frames = 2;
+  {
+    const test::ScopedLimits scoped(l);
+    EXPECT_EQ(message_of([&] { read_fap(text, "t.fap"); }),
+              "t.fap:7: too many frames (3; the limit is 2, raise it with --max-frames)");
+  }
+  l.frames = 3;
+  const test::ScopedLimits scoped(l);
+  EXPECT_EQ(read_fap(text, "t.fap").frames.size(), 3u);
+}
+
+TEST(Limits, ReadFileRefusesLargerFilesWithoutReadingThem) {
+  const auto path = std::filesystem::temp_directory_path() / ("fapkit_limits_" + std::to_string(::getpid()) + ".txt");
+  std::ofstream(path) << "0123456789";
+  Limits l;
+  l.file_bytes = 9;
+  {
+    const test::ScopedLimits scoped(l);
+    EXPECT_EQ(message_of([&] { read_file(path); }),
+              path.string() + ": file too large (10 bytes; the limit is 9 bytes, raise it with --max-file-size)");
+  }
+  EXPECT_EQ(read_file(path), "0123456789");
+  std::filesystem::remove(path);
+}
+
+// A header claiming a frame rate of 1e-6 stretches 2 frames over 23 days: resampling
+// it to 1000 fps would allocate 2·10^9 frames; the limit refuses it first.
+TEST(Limits, ResamplingCannotExplodeTheFrameCount) {
+  const std::string m = mask_with(3);
+  const FapStream s = read_fap("2.1 slow 0.000001 2\n" + m + "0 1\n" + m + "1 2\n", "slow.fap");
+  EXPECT_EQ(message_of([&] { resample(s, 1000); }),
+            "resampling 'slow' to 1000 fps: too many frames (2000000000; the limit is 1000000, raise it with "
+            "--max-frames)");
+  EXPECT_EQ(resample(s, 0.000002).frames.size(), 4u);
+}
+
+}  // namespace
+}  // namespace fapkit
