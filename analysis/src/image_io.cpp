@@ -1,6 +1,11 @@
 #include "fapkit/analysis/image_io.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <climits>
+#include <cstdio>
+#include <mutex>
 #include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <string_view>
@@ -21,6 +26,38 @@ std::uint32_t le32(std::string_view b, std::size_t at) {
   for (int i = 3; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(b[at + static_cast<std::size_t>(i)]);
   return v;
 }
+
+// libpng and libjpeg print their own complaints ("libpng error: …") to stderr before
+// OpenCV returns an empty image; fapkit reports the failure itself, in one line naming
+// the file, so while a decoder runs stderr goes to /dev/null.
+class QuietStderr {
+ public:
+  QuietStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (null >= 0) {
+      ::dup2(null, STDERR_FILENO);
+      ::close(null);
+    }
+  }
+  ~QuietStderr() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_, STDERR_FILENO);
+    ::close(saved_);
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  int saved_ = -1;
+};
 
 std::optional<ImageSize> positive(std::int64_t width, std::int64_t height) {
   if (width <= 0 || height <= 0) return std::nullopt;
@@ -67,7 +104,11 @@ cv::Mat read_image(const std::filesystem::path& path) {
   if (bytes.size() > INT_MAX) throw Error("image file larger than 2 GiB", path.string());
   if (const auto size = claimed_image_size(bytes)) check_image_size(size->width, size->height, path.string());
   const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-  cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  cv::Mat img;
+  {
+    const QuietStderr quiet;
+    img = cv::imdecode(buf, cv::IMREAD_COLOR);
+  }
   if (img.empty()) throw Error("not an image OpenCV can read (PNG, JPEG, …)", path.string());
   check_image_size(img.cols, img.rows, path.string());
   return img;

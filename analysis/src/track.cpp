@@ -100,6 +100,7 @@ bool FrameSource::next(cv::Mat& frame) {
 }
 
 const std::vector<std::string>& FrameSource::warnings() const { return impl_->warnings; }
+const std::string& FrameSource::input() const { return impl_->input; }
 
 std::string FrameSource::current_name() const {
   if (!impl_->files.empty() && impl_->next > 0) return impl_->files[impl_->next - 1].filename().string();
@@ -135,11 +136,12 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   sum.warnings = frames.warnings();
 
   cv::Mat frame, grey, prev_grey;
-  if (!frames.next(frame)) throw Error("the video has no frames");
+  if (!frames.next(frame)) throw Error("the video has no frames", frames.input());
   if (frame.cols != init.image_width || frame.rows != init.image_height)
-    throw Error("the fitted face was fitted on a " + std::to_string(init.image_width) + "x" +
-                std::to_string(init.image_height) + " photo, the video is " + std::to_string(frame.cols) + "x" +
-                std::to_string(frame.rows));
+    throw Error("the video is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                    ", the face was fitted on a " + std::to_string(init.image_width) + "x" +
+                    std::to_string(init.image_height) + " photo",
+                frames.input());
   cv::cvtColor(frame, prev_grey, cv::COLOR_BGR2GRAY);
 
   std::vector<cv::Point2f> prev(n), next, back;

@@ -1,5 +1,6 @@
 #include <malloc.h>
 
+#include <cstdlib>
 #include <iostream>
 
 #include "cli.h"
@@ -11,6 +12,9 @@ int main(int argc, char** argv) {
   // a large mesh's render time about three-fold (DESIGN.md measurements).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // FFmpeg's own complaints about a broken video ("moov atom not found") would add lines
+  // to fapkit's one-line error, which names the file itself. A value set by the user wins.
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   CLI::App app{"fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
                "headless playback and glTF export"};
   app.require_subcommand(1);

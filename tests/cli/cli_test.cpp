@@ -146,6 +146,11 @@ namespace {
 TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
   const auto garbage = write("garbage.bin", std::string("\x00\x01\xfe\xff garbage", 12));
   const auto empty = write("empty.json", "");
+  // A PNG whose header chunk fails its CRC: libpng complains on stderr, fapkit must not.
+  const auto broken_png = write("broken.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x0a\0\0\0\x0a"
+                                                          "\x08\x02\0\0\0\xde\xad\xbe\xef\0\0",
+                                                          35));
+  const auto clicks = write("clicks.json", R"({"2.1": [5, 8], "3.5": [3, 3], "3.6": [7, 3]})");
   const auto out = (dir_ / "out").string();
   struct Case {
     std::string args, file;
@@ -158,6 +163,8 @@ TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
       {"play --fap " + (dir_ / "missing.fap").string() + " -o " + out, (dir_ / "missing.fap").string()},
       {"play --anim " + empty.string() + " -o " + out, empty.string()},
       {"fit --image " + garbage.string() + " --points " + empty.string() + " -o " + out + ".json", garbage.string()},
+      {"fit --image " + broken_png.string() + " --points " + clicks.string() + " -o " + out + ".json",
+       broken_png.string()},
       {"track --video " + (dir_ / "none.mp4").string() + " --init " + empty.string() + " -o " + out + ".json",
        empty.string()},
       {"analyze --manifest " + garbage.string() + " -o " + out, garbage.string()},
@@ -187,6 +194,24 @@ TEST_F(CliTest, AbsurdSizesAreRefused) {
                        " -o " + (dir_ / "o.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "o.json"));
+}
+
+// A video cut in half (no index atom): FFmpeg's own complaint must not add a line.
+TEST_F(CliTest, BrokenVideoGivesOneLine) {
+  const auto video = dir_ / "v.mp4";
+  ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " -o " + video.string()).exit_code,
+            0);
+  std::string bytes;
+  {
+    std::ifstream in(video, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto cut = write("cut.mp4", bytes.substr(0, bytes.size() / 2));
+  const auto r = run_fapkit("fit --image " + cut.string() + " --auto -o " + (dir_ / "f.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(": error: " + cut.string() + ": not a video"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "f.json"));
 }
 
 // Every limit has an option on any verb, before or after the verb's name; the message

@@ -37,6 +37,7 @@ class FrameSource {
   // The next frame (8-bit BGR) or false at the end.
   bool next(cv::Mat& frame);
   double fps() const { return fps_; }
+  const std::string& input() const;  // the video or folder, as given
   int count() const { return count_; }  // -1 when unknown
   // Name of the frame last returned (file name, or "frame N").
   std::string current_name() const;
