@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
-#include <cstdint>
 #include <opencv2/imgcodecs.hpp>
 #include <string_view>
 
@@ -18,12 +18,16 @@ namespace fapkit {
 namespace {
 
 std::uint32_t be16(std::string_view b, std::size_t at) {
-  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) << 8 | static_cast<unsigned char>(b[at + 1]);
+  return static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) << 8 |
+         static_cast<unsigned char>(b[at + 1]);
 }
-std::uint32_t be32(std::string_view b, std::size_t at) { return be16(b, at) << 16 | be16(b, at + 2); }
+std::uint32_t be32(std::string_view b, std::size_t at) {
+  return be16(b, at) << 16 | be16(b, at + 2);
+}
 std::uint32_t le32(std::string_view b, std::size_t at) {
   std::uint32_t v = 0;
-  for (int i = 3; i >= 0; --i) v = v << 8 | static_cast<unsigned char>(b[at + static_cast<std::size_t>(i)]);
+  for (int i = 3; i >= 0; --i)
+    v = v << 8 | static_cast<unsigned char>(b[at + static_cast<std::size_t>(i)]);
   return v;
 }
 
@@ -71,7 +75,8 @@ std::optional<ImageSize> claimed_image_size(std::string_view b) {
     return positive(be32(b, 16), be32(b, 20));
   if (b.size() >= 26 && b.substr(0, 2) == "BM") {
     const auto h = static_cast<std::int32_t>(le32(b, 22));
-    return positive(static_cast<std::int32_t>(le32(b, 18)), h < 0 ? -static_cast<std::int64_t>(h) : h);
+    return positive(static_cast<std::int32_t>(le32(b, 18)),
+                    h < 0 ? -static_cast<std::int64_t>(h) : h);
   }
   if (b.size() >= 4 && b.substr(0, 2) == "\xff\xd8") {
     // Walk the marker segments to the first start-of-frame (SOF0..SOF15 but DHT, JPG, DAC).
@@ -102,7 +107,8 @@ std::optional<ImageSize> claimed_image_size(std::string_view b) {
 cv::Mat read_image(const std::filesystem::path& path) {
   const std::string bytes = read_file(path);
   if (bytes.size() > INT_MAX) throw Error("image file larger than 2 GiB", path.string());
-  if (const auto size = claimed_image_size(bytes)) check_image_size(size->width, size->height, path.string());
+  if (const auto size = claimed_image_size(bytes))
+    check_image_size(size->width, size->height, path.string());
   const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
   cv::Mat img;
   {

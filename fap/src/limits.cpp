@@ -8,8 +8,9 @@ namespace {
 Limits g_limits;
 
 // "too many frames (1000001; the limit is 1000000, raise it with --max-frames)"
-[[noreturn]] void exceeded(const std::string& what, const std::string& found, const std::string& limit,
-                           const char* option, const std::string& file, std::int64_t line) {
+[[noreturn]] void exceeded(const std::string& what, const std::string& found,
+                           const std::string& limit, const char* option, const std::string& file,
+                           std::int64_t line) {
   throw Error(what + " (" + found + "; the limit is " + limit + ", raise it with " + option + ")",
               file, line);
 }
@@ -34,18 +35,19 @@ void check_vertices(std::int64_t vertices, const std::string& file, std::int64_t
 void check_image_size(std::int64_t width, std::int64_t height, const std::string& file,
                       std::int64_t line) {
   if (width <= 0 || height <= 0)
-    throw Error("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is not positive",
-                file, line);
+    throw Error(
+        "image size " + std::to_string(width) + "x" + std::to_string(height) + " is not positive",
+        file, line);
   if (width > g_limits.image_side || height > g_limits.image_side)
     exceeded("image too large", std::to_string(width) + "x" + std::to_string(height),
-             std::to_string(g_limits.image_side) + " pixels per side", "--max-image-size", file, line);
+             std::to_string(g_limits.image_side) + " pixels per side", "--max-image-size", file,
+             line);
 }
 
 void check_file_bytes(std::uint64_t bytes, const std::string& file) {
   if (bytes > g_limits.file_bytes)
-    exceeded("file too large", std::to_string(bytes) + " bytes", std::to_string(g_limits.file_bytes) + " bytes",
-             "--max-file-size", file, 0);
+    exceeded("file too large", std::to_string(bytes) + " bytes",
+             std::to_string(g_limits.file_bytes) + " bytes", "--max-file-size", file, 0);
 }
 
 }  // namespace fapkit

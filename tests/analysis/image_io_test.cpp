@@ -8,6 +8,7 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "error_message.h"
 #include "fapkit/fap/error.h"
 #include "scoped_limits.h"
 
@@ -21,12 +22,7 @@ fs::path temp(const std::string& name) {
 }
 
 std::string message_of(const fs::path& p) {
-  try {
-    read_image(p);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::message_of([&] { read_image(p); });
 }
 
 void put_be32(std::string& s, std::uint32_t v) {
@@ -49,9 +45,10 @@ std::string png_header(std::uint32_t width, std::uint32_t height) {
 TEST(ReadImage, ClaimedSizeIsRefusedBeforeDecoding) {
   const fs::path p = temp("huge.png");
   std::ofstream(p, std::ios::binary) << png_header(100000, 100000);
-  EXPECT_EQ(message_of(p), p.string() +
-                               ": image too large (100000x100000; the limit is 16384 pixels per side, raise it "
-                               "with --max-image-size)");
+  EXPECT_EQ(message_of(p),
+            p.string() +
+                ": image too large (100000x100000; the limit is 16384 pixels per side, raise it "
+                "with --max-image-size)");
   Limits l;
   l.image_side = 200000;
   const test::ScopedLimits scoped(l);
@@ -81,12 +78,15 @@ TEST(ClaimedImageSize, ReadsPngJpegAndBmpHeaders) {
     SCOPED_TRACE(ext);
     std::vector<unsigned char> bytes;
     ASSERT_TRUE(cv::imencode(ext, img, bytes));
-    const auto size = claimed_image_size(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    const auto size = claimed_image_size(
+        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
     ASSERT_TRUE(size.has_value());
     EXPECT_EQ(size->width, 30);
     EXPECT_EQ(size->height, 20);
     // Cut before the size: nothing claimed, nothing read past the end.
-    EXPECT_FALSE(claimed_image_size(std::string_view(reinterpret_cast<const char*>(bytes.data()), 12)).has_value());
+    EXPECT_FALSE(
+        claimed_image_size(std::string_view(reinterpret_cast<const char*>(bytes.data()), 12))
+            .has_value());
   }
   EXPECT_FALSE(claimed_image_size("GIF89a....").has_value());
   EXPECT_FALSE(claimed_image_size(png_header(0, 5)).has_value());

@@ -6,23 +6,17 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "error_message.h"
 #include "scoped_limits.h"
 #include "shared_data.h"
 
 namespace fapkit {
 namespace {
 
+using test::message_of;
+
 const std::filesystem::path kCandide = test::shared_dir() / "models" / "candide3.wfm";
 const std::filesystem::path kCandideMap = test::shared_dir() / "models" / "candide3_fdp.tsv";
-
-std::string message_of_json(const std::string& text) {
-  try {
-    read_face_json(text, "m.json");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 double projected_area(const Vertices& v, const Triangle& t) {
   const Eigen::Vector2d a = v.row(t[0]).head<2>(), b = v.row(t[1]).head<2>(), c = v.row(t[2]).head<2>();
@@ -136,14 +130,7 @@ TEST(Candide3, FapuMatchTheKnownValues) {
 TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
   FAPKIT_REQUIRE_SHARED(kCandide);
   const std::string wfm = read_file(kCandide), map = read_file(kCandideMap);
-  auto message = [&](const std::string& text) {
-    try {
-      read_candide(text, map, "c.wfm", "c.tsv");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& text) { return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); }); };
   EXPECT_EQ(message(wfm.substr(0, wfm.find("# FACE LIST"))), "c.wfm:153: expected the '# FACE LIST:' section");
   std::string bad = wfm;
   bad.replace(bad.find("0.174000"), 8, "0.17x000");
@@ -155,14 +142,7 @@ TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
 // a count over the vertex limit names the option that raises it.
 TEST(Candide3, DeclaredCountsCostNothingBeyondTheFile) {
   const std::string map = "fdp\tcandide3_vertex\n2.1\t0\n";
-  auto message = [&](const std::string& text) {
-    try {
-      read_candide(text, map, "c.wfm", "c.tsv");
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [&](const std::string& text) { return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); }); };
   EXPECT_EQ(message("# VERTEX LIST:\n900000\n0 0 0\n"), "c.wfm:2: file ends inside the vertex list");
   EXPECT_EQ(message("# VERTEX LIST:\n99999999\n"),
             "c.wfm:2: too many vertices (99999999; the limit is 1000000, raise it with --max-vertices)");
@@ -172,7 +152,7 @@ TEST(Candide3, DeclaredCountsCostNothingBeyondTheFile) {
   const test::ScopedLimits scoped(l);
   EXPECT_EQ(message("# VERTEX LIST:\n2\n0 0 0\n1 0 0\n# FACE LIST:\n0\n"),
             "c.wfm:2: too many vertices (2; the limit is 1, raise it with --max-vertices)");
-  EXPECT_NE(std::string(message_of_json(write_face_json(builtin_face()))).find("too many vertices (143; the limit is 1"),
+  EXPECT_NE(std::string(message_of([] { read_face_json(write_face_json(builtin_face()), "m.json"); })).find("too many vertices (143; the limit is 1"),
             std::string::npos);
 }
 

@@ -1,5 +1,7 @@
 // The limits that protect memory and time: each names the file, the size found, the
 // limit and the option that raises it, and each reader checks before it allocates.
+#include "fapkit/fap/limits.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -7,29 +9,22 @@
 #include <fstream>
 #include <string>
 
+#include "error_message.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
-#include "fapkit/fap/limits.h"
 #include "fapkit/fap/ops.h"
 #include "scoped_limits.h"
 
 namespace fapkit {
 namespace {
 
+using test::message_of;
+
 std::string mask_with(int fap) {
   std::string m;
   for (int i = 1; i <= kNumFaps; ++i) m += i == fap ? "1 " : "0 ";
   return m + "\n";
-}
-
-std::string message_of(auto&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(Limits, DefaultsAreGenerousButFinite) {
@@ -53,8 +48,10 @@ TEST(Limits, MessagesNameFileSizeLimitAndOption) {
   EXPECT_EQ(message_of([] { check_vertices(6, "m.json"); }),
             "m.json: too many vertices (6; the limit is 5, raise it with --max-vertices)");
   EXPECT_EQ(message_of([] { check_image_size(100, 101, "p.png"); }),
-            "p.png: image too large (100x101; the limit is 100 pixels per side, raise it with --max-image-size)");
-  EXPECT_EQ(message_of([] { check_image_size(0, 10, "p.png"); }), "p.png: image size 0x10 is not positive");
+            "p.png: image too large (100x101; the limit is 100 pixels per side, raise it with "
+            "--max-image-size)");
+  EXPECT_EQ(message_of([] { check_image_size(0, 10, "p.png"); }),
+            "p.png: image size 0x10 is not positive");
   EXPECT_EQ(message_of([] { check_file_bytes(4, "f"); }),
             "f: file too large (4 bytes; the limit is 3 bytes, raise it with --max-file-size)");
 }
@@ -75,14 +72,17 @@ TEST(Limits, FapReaderStopsAtTheFrameLimit) {
 }
 
 TEST(Limits, ReadFileRefusesLargerFilesWithoutReadingThem) {
-  const auto path = std::filesystem::temp_directory_path() / ("fapkit_limits_" + std::to_string(::getpid()) + ".txt");
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("fapkit_limits_" + std::to_string(::getpid()) + ".txt");
   std::ofstream(path) << "0123456789";
   Limits l;
   l.file_bytes = 9;
   {
     const test::ScopedLimits scoped(l);
-    EXPECT_EQ(message_of([&] { read_file(path); }),
-              path.string() + ": file too large (10 bytes; the limit is 9 bytes, raise it with --max-file-size)");
+    EXPECT_EQ(
+        message_of([&] { read_file(path); }),
+        path.string() +
+            ": file too large (10 bytes; the limit is 9 bytes, raise it with --max-file-size)");
   }
   EXPECT_EQ(read_file(path), "0123456789");
   std::filesystem::remove(path);
@@ -94,7 +94,8 @@ TEST(Limits, ResamplingCannotExplodeTheFrameCount) {
   const std::string m = mask_with(3);
   const FapStream s = read_fap("2.1 slow 0.000001 2\n" + m + "0 1\n" + m + "1 2\n", "slow.fap");
   EXPECT_EQ(message_of([&] { resample(s, 1000); }),
-            "resampling 'slow' to 1000 fps: too many frames (2000000000; the limit is 1000000, raise it with "
+            "resampling 'slow' to 1000 fps: too many frames (2000000000; the limit is 1000000, "
+            "raise it with "
             "--max-frames)");
   EXPECT_EQ(resample(s, 0.000002).frames.size(), 4u);
 }

@@ -14,9 +14,9 @@ namespace fapkit {
 
 struct Limits {
   std::uint64_t file_bytes = std::uint64_t{1} << 30;  // one input file (1 GiB)
-  std::int64_t frames = 1'000'000;      // a stream, track, animation or video (11 h at 25 fps)
-  std::int64_t vertices = 1'000'000;    // a face model
-  std::int64_t image_side = 16'384;     // pixels per side of an image, video frame or declared size
+  std::int64_t frames = 1'000'000;    // a stream, track, animation or video (11 h at 25 fps)
+  std::int64_t vertices = 1'000'000;  // a face model
+  std::int64_t image_side = 16'384;   // pixels per side of an image, video frame or declared size
 };
 
 // The limits in force; set_limits replaces them (call it before work starts: it is not
