@@ -26,8 +26,12 @@ TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
   AnalyzeRunOptions ao;
   ao.manifest = so.dir / "manifest.json";
   ao.out = dir / "out";
-  const AnalyzeRunSummary s = run_analyze(ao);
+  std::vector<std::pair<int, int>> ticks;
+  const AnalyzeRunSummary s = run_analyze(ao, [&](int done, int total) { ticks.emplace_back(done, total); });
   ASSERT_EQ(s.expressions.size(), 2u);
+  // Progress: 20 items then 2 classes, against a total known from the start.
+  ASSERT_EQ(ticks.size(), 22u);
+  for (std::size_t i = 0; i < ticks.size(); ++i) EXPECT_EQ(ticks[i], std::make_pair(static_cast<int>(i) + 1, 22));
   EXPECT_EQ(s.from_truth, 20);
   for (const ExpressionResult& r : s.expressions) {
     SCOPED_TRACE(r.analysis.expression);

@@ -4,6 +4,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "fapkit/analysis/encode.h"
@@ -52,6 +53,10 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
   std::map<std::string, std::vector<NormalizedModel>> classes;
   std::map<std::string, std::vector<bool>> planted;
   std::map<std::string, FaceModel> topologies;
+  // Progress counts the items, then the expression classes (known from the manifest).
+  std::set<std::string> expressions;
+  for (const DatasetItem& item : d.items) expressions.insert(item.expression);
+  const int total = static_cast<int>(d.items.size() + expressions.size());
   int done = 0;
   for (const DatasetItem& item : d.items) {
     std::string file = item.track;
@@ -69,7 +74,7 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
     classes[item.expression].push_back(normalize(m, topo->second));
     planted[item.expression].push_back(item.outlier);
     ++summary.models;
-    if (progress) progress(++done, static_cast<int>(d.items.size()) + static_cast<int>(classes.size()));
+    if (progress) progress(++done, total);
   }
   const FaceModel& topology = topologies.begin()->second;
   nlohmann::ordered_json report;
@@ -128,7 +133,7 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
                      {"picture", r.picture.filename().string()},
                      {"representative", fs::relative(r.representative, o.out).string()}});
     summary.expressions.push_back(std::move(r));
-    if (progress) progress(++done, static_cast<int>(d.items.size()) + static_cast<int>(classes.size()));
+    if (progress) progress(++done, total);
   }
   md << "\nMAD: eq. (8), in normalised units (x per ES0, y per ENS0 + MNS0); trimming α = "
      << o.analysis.alpha << " per displacement set (eq. 6).\n";
