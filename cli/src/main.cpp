@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-file-size", limits.file_bytes, "refuse larger input files (bytes; 2GB, 512MiB …)")
       ->transform(CLI::AsSizeValue(false))->capture_default_str()->group(group);
   app.fallthrough();
+  app.footer("Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size and\n"
+             "--max-file-size (see fapkit --help).");
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
   fapkit::cli::add_model_verbs(app, verbs);
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
   fapkit::cli::add_synthesis_verbs(app, verbs);
   fapkit::cli::add_export_verbs(app, verbs);
   fapkit::cli::add_demo_verbs(app, verbs);
+  app.footer("");  // the verbs inherited it; the root's own help lists the options
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
