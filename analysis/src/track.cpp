@@ -238,6 +238,9 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
     if (progress) progress(index + 1, total);
   }
   sum.frames = static_cast<int>(out.frames.size());
+  if (frames.count() > sum.frames)
+    sum.warnings.push_back(frames.input() + ": ended after " + std::to_string(sum.frames) + " of the " +
+                           std::to_string(frames.count()) + " frames its header declares (truncated?)");
   sum.lost_fraction = index > 0 ? lost_total / index : 0;
   return out;
 }

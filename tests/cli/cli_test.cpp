@@ -214,6 +214,35 @@ TEST_F(CliTest, BrokenVideoGivesOneLine) {
   EXPECT_FALSE(fs::exists(dir_ / "f.json"));
 }
 
+// A video that ends before the frame count its header declares is tracked as far as it
+// goes, and the shortfall is reported rather than passed over.
+TEST_F(CliTest, TruncatedVideoIsReported) {
+  std::string fap = one_frame_fap();
+  const std::string mask = fap.substr(fap.find('\n') + 1, 136);
+  fap.replace(fap.find(" 1\n"), 3, " 30\n");
+  for (int i = 1; i < 30; ++i) fap += mask + std::to_string(i) + " " + std::to_string(20 * i) + "\n";
+  const auto video = dir_ / "v.avi";
+  ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", fap).string() + " --size 320x240 -o " + video.string()).exit_code,
+            0);
+  std::string bytes;
+  {
+    std::ifstream in(video, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto cut = write("cut.avi", bytes.substr(0, bytes.size() * 2 / 3));
+  const auto clicks = write("clicks.json", R"({"3.5": [140, 100], "3.6": [180, 100], "2.1": [160, 170]})");
+  const auto fitted = dir_ / "f.json";
+  auto r = run_fapkit("fit --image " + video.string() + " --points " + clicks.string() + " -o " + fitted.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_fapkit("track --video " + video.string() + " --init " + fitted.string() + " -o " + (dir_ / "t.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("truncated"), std::string::npos) << r.output;
+  r = run_fapkit("track --video " + cut.string() + " --init " + fitted.string() + " -o " + (dir_ / "t.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("track: warning: " + cut.string() + ": ended after "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" of the 30 frames its header declares (truncated?)"), std::string::npos) << r.output;
+}
+
 // Every limit has an option on any verb, before or after the verb's name; the message
 // names the option, and raising the limit lets the same input through.
 TEST_F(CliTest, LimitsHaveOptionsThatRaiseThem) {
