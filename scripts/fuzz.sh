@@ -25,10 +25,10 @@ seeds=build/fuzz/seeds
 if [ ! -d "$seeds" ]; then
   mkdir -p "$seeds"
   fapkit=build/dev/cli/fapkit
-  $fapkit demo --quick -o "$seeds/demo" >/dev/null
-  $fapkit model export --model builtin "$seeds/builtin.json"
-  $fapkit convert samples/fap/smile.fap "$seeds/smile.csv"
-  $fapkit convert samples/fap/smile.fap "$seeds/smile.json"
+  $fapkit demo --quick -o "$seeds/demo" >/dev/null 2>&1
+  $fapkit model export --model builtin "$seeds/builtin.json" >/dev/null
+  $fapkit convert samples/fap/smile.fap "$seeds/smile.csv" >/dev/null
+  $fapkit convert samples/fap/smile.fap "$seeds/smile.json" >/dev/null
   printf '{"2.1": [160, 200], "3.5": [130, 120], "3.6": [190, 120], "8.3": [135, 170]}\n' >"$seeds/clicks.json"
 fi
 seed_of() {
