@@ -74,8 +74,10 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
   }
   if (!fs::exists(input, ec)) throw Error("cannot open for reading", input);
   if (!impl_->video.open(input, cv::CAP_FFMPEG)) throw Error("not a video OpenCV's FFmpeg backend can read", input);
-  check_image_size(static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_WIDTH)),
-                   static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_HEIGHT)), input);
+  // The size the container declares, before the first frame is decoded (0 when unknown).
+  const auto width = static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_WIDTH));
+  const auto height = static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_HEIGHT));
+  if (width > 0 && height > 0) check_image_size(width, height, input);
   const double fps = impl_->video.get(cv::CAP_PROP_FPS);
   if (fps > 0 && fps < 1000) fps_ = fps;
   const double n = impl_->video.get(cv::CAP_PROP_FRAME_COUNT);
