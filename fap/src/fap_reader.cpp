@@ -85,7 +85,7 @@ class Reader {
         have_mask = true;
         mask_line = line_no_;
       } else {
-        check_frames(static_cast<std::int64_t>(stream.frames.size()) + 1, std::string(source_), line_no_);
+        check_frames(static_cast<std::int64_t>(stream.frames.size()) + 1, source_, line_no_);
         stream.frames.push_back(parse_values(mask));
         have_mask = false;
       }

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
 #include "run_cli.h"
 #include "shared_data.h"
 
@@ -201,11 +202,7 @@ TEST_F(CliTest, BrokenVideoGivesOneLine) {
   const auto video = dir_ / "v.mp4";
   ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " -o " + video.string()).exit_code,
             0);
-  std::string bytes;
-  {
-    std::ifstream in(video, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  const std::string bytes = read_file(video);
   const auto cut = write("cut.mp4", bytes.substr(0, bytes.size() / 2));
   const auto r = run_fapkit("fit --image " + cut.string() + " --auto -o " + (dir_ / "f.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -224,11 +221,7 @@ TEST_F(CliTest, TruncatedVideoIsReported) {
   const auto video = dir_ / "v.avi";
   ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", fap).string() + " --size 320x240 -o " + video.string()).exit_code,
             0);
-  std::string bytes;
-  {
-    std::ifstream in(video, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), {});
-  }
+  const std::string bytes = read_file(video);
   const auto cut = write("cut.avi", bytes.substr(0, bytes.size() * 2 / 3));
   const auto clicks = write("clicks.json", R"({"3.5": [140, 100], "3.6": [180, 100], "2.1": [160, 170]})");
   const auto fitted = dir_ / "f.json";

@@ -8,7 +8,7 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
+#include <string_view>
 
 namespace fapkit {
 
@@ -24,11 +24,12 @@ struct Limits {
 const Limits& limits();
 void set_limits(const Limits& limits);
 
-// Throw unless the count is within the limit. `line` 0 when unknown.
-void check_frames(std::int64_t frames, const std::string& file, std::int64_t line = 0);
-void check_vertices(std::int64_t vertices, const std::string& file, std::int64_t line = 0);
-void check_image_size(std::int64_t width, std::int64_t height, const std::string& file,
+// Throw unless the count is within the limit. `line` 0 when unknown. Cheap when within
+// it (no allocation): the .fap reader calls check_frames once per frame.
+void check_frames(std::int64_t frames, std::string_view file, std::int64_t line = 0);
+void check_vertices(std::int64_t vertices, std::string_view file, std::int64_t line = 0);
+void check_image_size(std::int64_t width, std::int64_t height, std::string_view file,
                       std::int64_t line = 0);
-void check_file_bytes(std::uint64_t bytes, const std::string& file);
+void check_file_bytes(std::uint64_t bytes, std::string_view file);
 
 }  // namespace fapkit
