@@ -1,7 +1,9 @@
 // libFuzzer target: the .fap reader must throw fapkit::Error or succeed, never crash,
-// and whatever it accepts must round-trip through the writer.
+// and whatever it accepts, written and read again, must write the same text (the writer
+// rounds values and makes the name one token, so the text is the fixed point).
 #include <cstdint>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 
 #include "fapkit/fap/error.h"
@@ -20,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fapkit::FapReadOptions options;
   try {
     const fapkit::FapStream s = fapkit::read_fap(text, "fuzz", options);
-    if (!(fapkit::read_fap(fapkit::write_fap(s), "again", options) == s)) std::abort();
+    const std::string once = fapkit::write_fap(s);
+    if (fapkit::write_fap(fapkit::read_fap(once, "again", options)) != once) std::abort();
   } catch (const fapkit::Error&) {
   }
   return 0;

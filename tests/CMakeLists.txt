@@ -45,6 +45,6 @@ fapkit_test(analysis_tests analysis/image_io_test.cpp analysis/fit_test.cpp anal
   analysis/statistics_test.cpp
   LIBS fapkit::analysis fapkit::app)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)
-fapkit_test(app_tests app/demo_test.cpp app/analyze_test.cpp LIBS fapkit::app fapkit::fap)
+fapkit_test(app_tests app/demo_test.cpp app/analyze_test.cpp LIBS fapkit::app fapkit::fap nlohmann_json::nlohmann_json)
 target_link_libraries(app_tests PRIVATE opencv_imgcodecs)
 add_dependencies(app_tests fapkit)

@@ -42,20 +42,30 @@ std::vector<int> observable_faps(const FaceModel& topology) {
   return out;
 }
 
-FapStream encode_faps(const std::vector<Points2>& frames, const FaceModel& topology, double fps) {
+FapStream encode_faps(const std::vector<Points2>& frames, const FaceModel& topology, double fps,
+                      double aspect) {
   if (frames.empty()) throw Error("nothing to encode: no frames");
   if (frames[0].rows() != topology.vertex_count())
-    throw Error("dynamic model has " + std::to_string(frames[0].rows()) + " nodes, model '" + topology.name +
-                "' has " + std::to_string(topology.vertex_count()));
+    throw Error("dynamic model has " + std::to_string(frames[0].rows()) + " nodes, model '" +
+                topology.name + "' has " + std::to_string(topology.vertex_count()));
   const Fapu fapu = fapu_2d(frames[0], topology);
   const std::vector<int> faps = observable_faps(topology);
   // Rows: x and y of every driven vertex; columns: the FAPs.
   std::map<int, int> row_of;
   for (int fap : faps)
-    for (const FapDrive& d : topology.drives_for(fap)) row_of.try_emplace(d.vertex, static_cast<int>(row_of.size()));
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * static_cast<Eigen::Index>(row_of.size()), static_cast<Eigen::Index>(faps.size()));
+    for (const FapDrive& d : topology.drives_for(fap))
+      row_of.try_emplace(d.vertex, static_cast<int>(row_of.size()));
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * static_cast<Eigen::Index>(row_of.size()),
+                                            static_cast<Eigen::Index>(faps.size()));
   for (std::size_t c = 0; c < faps.size(); ++c) {
-    const double unit = fapu.unit(fap_info(faps[c]).unit);
+    const FapInfo& info = fap_info(faps[c]);
+    // FAPU are distances measured along one axis (ES0, MW0 across; ENS0, MNS0, IRISD0
+    // down). In frames scaled anisotropically, a FAP moving along the other axis needs
+    // its unit carried over by the ratio of the two scales.
+    const bool unit_across = info.unit == FapUnit::ES || info.unit == FapUnit::MW;
+    double unit = fapu.unit(info.unit);
+    if (info.axis == Axis::X && !unit_across) unit *= aspect;
+    if (info.axis == Axis::Y && unit_across) unit /= aspect;
     for (const FapDrive& d : topology.drives_for(faps[c])) {
       const int r = row_of[d.vertex];
       a(2 * r, static_cast<Eigen::Index>(c)) += unit * d.per_unit.x();
@@ -84,7 +94,8 @@ FapStream encode_faps(const std::vector<Points2>& frames, const FaceModel& topol
   return out;
 }
 
-FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology, const EncodeOptions& o) {
+FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology,
+                               const EncodeOptions& o) {
   if (m.frames.empty()) throw Error("dynamic model '" + m.sequence + "' has no frames");
   // Upright: rotate about the neutral eye midpoint so the eye line is horizontal (no scale:
   // FAPU do that).
@@ -94,7 +105,8 @@ FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology,
   for (const Points2& f : m.frames) {
     const Points2 p = flip_y(f);
     Points2 q(p.rows(), 2);
-    for (Eigen::Index v = 0; v < p.rows(); ++v) q.row(v) = n.apply(p.row(v).transpose()).transpose();
+    for (Eigen::Index v = 0; v < p.rows(); ++v)
+      q.row(v) = n.apply(p.row(v).transpose()).transpose();
     up.push_back(q);
   }
   FapStream s = encode_faps(up, topology, m.fps);
@@ -103,8 +115,9 @@ FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology,
   return o.fps == m.fps ? s : resample(s, o.fps);
 }
 
-FapStream encode_normalized(const NormalizedModel& m, const FaceModel& topology, const EncodeOptions& o) {
-  FapStream keys = encode_faps(m.frames, topology, o.fps);
+FapStream encode_normalized(const NormalizedModel& m, const FaceModel& topology,
+                            const EncodeOptions& o) {
+  FapStream keys = encode_faps(m.frames, topology, o.fps, m.aspect);
   keys.name = m.id;
   return keys_to_stream(keys, o);
 }

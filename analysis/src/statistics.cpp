@@ -35,8 +35,8 @@ Points2 flip_y(const Points2& p) {
 
 Normalization neutral_normalization(const Points2& up, const FaceModel& topology) {
   if (up.rows() != topology.vertex_count())
-    throw Error("dynamic model has " + std::to_string(up.rows()) + " nodes, model '" + topology.name + "' has " +
-                std::to_string(topology.vertex_count()));
+    throw Error("dynamic model has " + std::to_string(up.rows()) + " nodes, model '" +
+                topology.name + "' has " + std::to_string(topology.vertex_count()));
   const Eigen::Vector2d left = fdp2(up, topology, "3.5"), right = fdp2(up, topology, "3.6");
   const Eigen::Vector2d eye = left - right;  // towards the face's left: +x when upright
   const double angle = std::atan2(eye.y(), eye.x());
@@ -44,8 +44,10 @@ Normalization neutral_normalization(const Points2& up, const FaceModel& topology
   n.rotation = Eigen::Rotation2Dd(-angle).toRotationMatrix();
   n.origin = (left + right) / 2;
   const double es0 = eye.norm();
-  const double to_mouth = (n.rotation * (fdp2(up, topology, "2.2") - n.origin)).y();  // < 0: below the eyes
-  if (!(es0 > 0) || !(std::abs(to_mouth) > 0)) throw Error("degenerate neutral face (pupils or mouth coincide)");
+  const double to_mouth =
+      (n.rotation * (fdp2(up, topology, "2.2") - n.origin)).y();  // < 0: below the eyes
+  if (!(es0 > 0) || !(std::abs(to_mouth) > 0))
+    throw Error("degenerate neutral face (pupils or mouth coincide)");
   n.scale = {1 / es0, 1 / std::abs(to_mouth)};
   return n;
 }
@@ -57,6 +59,7 @@ NormalizedModel normalize(const DynamicModel& m, const FaceModel& topology) {
   out.person = m.person;
   out.expression = m.expression;
   const Normalization n = neutral_normalization(flip_y(m.frames[0]), topology);
+  out.aspect = n.scale.x() / n.scale.y();
   const auto last = static_cast<double>(m.frames.size() - 1);
   for (int k = 0; k < kNormalizedFrames; ++k) {
     // Uniform resampling: key k at t = k (F − 1) / 4, linear between frames.
@@ -66,7 +69,8 @@ NormalizedModel normalize(const DynamicModel& m, const FaceModel& topology) {
     const double w = t - static_cast<double>(a);
     const Points2 p = flip_y((1 - w) * m.frames[a] + w * m.frames[b]);
     Points2 q(p.rows(), 2);
-    for (Eigen::Index v = 0; v < p.rows(); ++v) q.row(v) = n.apply(p.row(v).transpose()).transpose();
+    for (Eigen::Index v = 0; v < p.rows(); ++v)
+      q.row(v) = n.apply(p.row(v).transpose()).transpose();
     out.frames.push_back(q);
   }
   return out;
@@ -74,7 +78,8 @@ NormalizedModel normalize(const DynamicModel& m, const FaceModel& topology) {
 
 std::vector<Points2> displacements(const NormalizedModel& m) {
   std::vector<Points2> t;
-  for (std::size_t f = 0; f + 1 < m.frames.size(); ++f) t.push_back(m.frames[f + 1] - m.frames[f]);  // eq. (2)
+  for (std::size_t f = 0; f + 1 < m.frames.size(); ++f)
+    t.push_back(m.frames[f + 1] - m.frames[f]);  // eq. (2)
   return t;
 }
 
@@ -92,7 +97,8 @@ double model_distance(const NormalizedModel& a, const NormalizedModel& b) {
   return d / sets;  // eq. (5)
 }
 
-Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& pts, int iterations, double tolerance) {
+Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& pts, int iterations,
+                                 double tolerance) {
   if (pts.empty()) return Eigen::Vector2d::Zero();
   Eigen::Vector2d y = Eigen::Vector2d::Zero();
   for (const auto& p : pts) y += p;
@@ -173,12 +179,17 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   for (Eigen::Index k = 0; k < nodes; ++k) {
     std::vector<Eigen::Vector2d> pts;
     for (const auto& mdl : models) pts.push_back(mdl.frames[0].row(k).transpose());
-    neutral.row(k) = geometric_median(pts, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
+    neutral.row(k) =
+        geometric_median(pts, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
   }
+  std::vector<double> aspects;
+  for (const auto& mdl : models) aspects.push_back(mdl.aspect);
+  const double aspect = median_of(aspects);
   auto build = [&](const std::vector<Points2>& tau, const char* suffix) {
     NormalizedModel r;
     r.id = out.expression + suffix;
     r.expression = out.expression;
+    r.aspect = aspect;
     r.frames.push_back(neutral);
     for (int m = 0; m < sets; ++m) r.frames.push_back(r.frames.back() + tau[m]);
     return r;
@@ -190,8 +201,10 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
       for (Eigen::Index k = 0; k < nodes; ++k) {
         std::vector<Eigen::Vector2d> v;
         for (int i = 0; i < n; ++i)
-          if (kept[m][i]) v.push_back((models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose());
-        tau[m].row(k) = geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
+          if (kept[m][i])
+            v.push_back((models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose());
+        tau[m].row(k) =
+            geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
       }
     return tau;
   };
@@ -214,14 +227,17 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
       auto cost = [&](const Eigen::Vector2d& t) {
         double s = 0;
         for (int i = 0; i < n; ++i)
-          if (out.kept[m][i]) s += (t - (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose()).norm();
+          if (out.kept[m][i])
+            s += (t - (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose())
+                     .norm();
         return s;
       };
       Eigen::Vector2d pick = greedy[m].row(k).transpose();
       double pick_cost = cost(pick);
       for (int i = 0; i < n; ++i) {
         if (!out.kept[m][i]) continue;
-        const Eigen::Vector2d t = (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose();
+        const Eigen::Vector2d t =
+            (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose();
         const double c = cost(t);
         if (c < pick_cost) pick = t, pick_cost = c;
       }
@@ -237,7 +253,15 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
     if (!ever_trimmed[i]) d_kept.push_back(model_distance(models[i], out.median));
   }
   out.mad_untrimmed = median_of(d_all);
-  out.mad = median_of(d_kept);
+  if (d_kept.empty()) {
+    out.mad = std::numeric_limits<double>::quiet_NaN();
+    out.note = "every model was trimmed in some displacement set (n = " + std::to_string(n) + ", " +
+               std::to_string(trim) +
+               " trimmed per set), so no model is left to measure the trimmed MAD on; "
+               "lower alpha or add models";
+  } else {
+    out.mad = median_of(d_kept);
+  }
   return out;
 }
 

@@ -9,31 +9,34 @@
 namespace fapkit {
 
 const std::vector<std::string>& basic_expressions() {
-  static const std::vector<std::string> names = {"anger", "disgust", "fear", "joy", "sadness", "surprise"};
+  static const std::vector<std::string> names = {"anger", "disgust", "fear",
+                                                 "joy",   "sadness", "surprise"};
   return names;
 }
 
 std::vector<std::pair<int, double>> expression_prototype(const std::string& e) {
   // After the MPEG-4 (ISO/IEC 14496-2 Annex C) descriptions of the six expressions.
   if (e == "anger")  // brows lowered and pulled together, lids tensed, lips pressed
-    return {{31, -160}, {32, -160}, {33, -120}, {34, -120}, {37, 120}, {38, 120}, {21, 200}, {22, 200},
-            {19, -80},  {20, -80},  {4, 60},    {5, 90},    {53, -40}, {54, -40}};
+    return {{31, -160}, {32, -160}, {33, -120}, {34, -120}, {37, 120}, {38, 120}, {21, 200},
+            {22, 200},  {19, -80},  {20, -80},  {4, 60},    {5, 90},   {53, -40}, {54, -40}};
   if (e == "disgust")  // upper lip raised, nose wrinkled, brows lowered, lower lids up
-    return {{4, -120}, {51, -150}, {12, -60}, {13, -60}, {59, -60}, {60, -60}, {61, 120}, {62, 120},
-            {63, 100}, {31, -100}, {32, -100}, {21, 150}, {22, 150}, {3, 60}};
+    return {{4, -120}, {51, -150}, {12, -60},  {13, -60},  {59, -60}, {60, -60}, {61, 120},
+            {62, 120}, {63, 100},  {31, -100}, {32, -100}, {21, 150}, {22, 150}, {3, 60}};
   if (e == "fear")  // brows raised and drawn together, eyes wide, mouth open and stretched
-    return {{31, 220}, {32, 220}, {33, 160}, {34, 160}, {35, 100}, {36, 100}, {37, 80}, {38, 80},
-            {19, -250}, {20, -250}, {21, -100}, {22, -100}, {3, 250}, {6, 120}, {7, 120}, {53, 100}, {54, 100}};
+    return {{31, 220}, {32, 220}, {33, 160},  {34, 160},  {35, 100},  {36, 100},
+            {37, 80},  {38, 80},  {19, -250}, {20, -250}, {21, -100}, {22, -100},
+            {3, 250},  {6, 120},  {7, 120},   {53, 100},  {54, 100}};
   if (e == "joy")  // lip corners up and back, cheeks lifted, lower lids raised, jaw a little open
-    return {{12, 200}, {13, 200}, {59, 220}, {60, 220}, {53, 120}, {54, 120}, {6, 100}, {7, 100},
-            {41, 150}, {42, 150}, {21, 150}, {22, 150}, {3, 120}, {5, -80}};
+    return {{12, 200}, {13, 200}, {59, 220}, {60, 220}, {53, 120}, {54, 120}, {6, 100},
+            {7, 100},  {41, 150}, {42, 150}, {21, 150}, {22, 150}, {3, 120},  {5, -80}};
   if (e == "sadness")  // inner brows raised, lip corners down, upper lids lowered
-    return {{31, 180}, {32, 180}, {33, -40}, {34, -40}, {35, -80}, {36, -80}, {12, -120}, {13, -120},
-            {59, -140}, {60, -140}, {19, 250}, {20, 250}, {5, 60}, {18, 80}};
+    return {{31, 180},  {32, 180},  {33, -40},  {34, -40}, {35, -80}, {36, -80}, {12, -120},
+            {13, -120}, {59, -140}, {60, -140}, {19, 250}, {20, 250}, {5, 60},   {18, 80}};
   if (e == "surprise")  // brows high, eyes wide, jaw dropped
-    return {{31, 300}, {32, 300}, {33, 280}, {34, 280}, {35, 220}, {36, 220}, {19, -300}, {20, -300},
-            {21, -100}, {22, -100}, {3, 450}, {5, -100}};
-  throw Error("unknown expression '" + e + "' (expected anger, disgust, fear, joy, sadness or surprise)");
+    return {{31, 300},  {32, 300},  {33, 280},  {34, 280},  {35, 220}, {36, 220},
+            {19, -300}, {20, -300}, {21, -100}, {22, -100}, {3, 450},  {5, -100}};
+  throw Error("unknown expression '" + e +
+              "' (expected anger, disgust, fear, joy, sadness or surprise)");
 }
 
 std::string Sequence::id() const {
@@ -87,7 +90,8 @@ std::vector<Sequence> plan_sequences(const std::vector<Person>& persons, const S
       std::vector<std::size_t> of;
       for (std::size_t i = 0; i < out.size(); ++i)
         if (out[i].expression == e) of.push_back(i);
-      const auto k = static_cast<std::size_t>(std::floor(o.outlier_share * static_cast<double>(of.size()) + 0.5));
+      const auto k = static_cast<std::size_t>(
+          std::floor(o.outlier_share * static_cast<double>(of.size()) + 0.5));
       std::shuffle(of.begin(), of.end(), rng);
       for (std::size_t j = 0; j < k && j < of.size(); ++j) out[of[j]].outlier = true;
     }
@@ -102,14 +106,24 @@ FaceModel person_model(const FaceModel& base, const Person& p) {
     moves.emplace_back(l, Eigen::Vector2d(dx, dy));
     moves.emplace_back(r, Eigen::Vector2d(-dx, dy));
   };
-  for (auto [l, r] : {std::pair{"3.5", "3.6"}, {"3.1", "3.2"}, {"3.3", "3.4"}, {"3.7", "3.12"}, {"3.11", "3.8"},
-                      {"3.13", "3.14"}, {"3.9", "3.10"}})
+  for (auto [l, r] : {std::pair{"3.5", "3.6"},
+                      {"3.1", "3.2"},
+                      {"3.3", "3.4"},
+                      {"3.7", "3.12"},
+                      {"3.11", "3.8"},
+                      {"3.13", "3.14"},
+                      {"3.9", "3.10"}})
     side(l, r, p.eye_spacing / 2, 0);
-  for (auto [l, r] : {std::pair{"4.1", "4.2"}, {"4.3", "4.4"}, {"4.5", "4.6"}}) side(l, r, p.eye_spacing / 2, p.brow_height);
-  for (auto [l, r] : {std::pair{"8.3", "8.4"}, {"2.4", "2.5"}}) side(l, r, p.mouth_width / 2, -p.nose_length - p.chin_length * 0.3);
-  for (auto [l, r] : {std::pair{"2.13", "2.14"}, {"5.1", "5.2"}, {"5.3", "5.4"}}) side(l, r, p.face_width / 2, 0);
+  for (auto [l, r] : {std::pair{"4.1", "4.2"}, {"4.3", "4.4"}, {"4.5", "4.6"}})
+    side(l, r, p.eye_spacing / 2, p.brow_height);
+  for (auto [l, r] : {std::pair{"8.3", "8.4"}, {"2.4", "2.5"}})
+    side(l, r, p.mouth_width / 2, -p.nose_length - p.chin_length * 0.3);
+  for (auto [l, r] : {std::pair{"2.13", "2.14"}, {"5.1", "5.2"}, {"5.3", "5.4"}})
+    side(l, r, p.face_width / 2, 0);
   side("2.11", "2.12", p.face_width / 4, -p.chin_length);
-  for (const char* c : {"8.1", "8.2", "2.2", "2.3", "9.15"}) moves.emplace_back(c, Eigen::Vector2d(0, -p.nose_length - (c[0] == '9' ? 0 : p.chin_length * 0.3)));
+  for (const char* c : {"8.1", "8.2", "2.2", "2.3", "9.15"})
+    moves.emplace_back(
+        c, Eigen::Vector2d(0, -p.nose_length - (c[0] == '9' ? 0 : p.chin_length * 0.3)));
   moves.emplace_back("9.3", Eigen::Vector2d(0, -0.6 * p.nose_length));
   moves.emplace_back("2.1", Eigen::Vector2d(0, -p.nose_length - p.chin_length));
   moves.emplace_back("2.10", Eigen::Vector2d(0, -p.nose_length - 0.8 * p.chin_length));
@@ -134,7 +148,8 @@ FaceModel person_model(const FaceModel& base, const Person& p) {
       targets.emplace_back(0, 0);
     }
   Vertices t(static_cast<Eigen::Index>(pulls.size()), 3);
-  for (std::size_t i = 0; i < pulls.size(); ++i) t.row(static_cast<Eigen::Index>(i)) << targets[i].x(), targets[i].y(), 0;
+  for (std::size_t i = 0; i < pulls.size(); ++i)
+    t.row(static_cast<Eigen::Index>(i)) << targets[i].x(), targets[i].y(), 0;
   // Face width: the outline and cheeks also widen with the anchors' x.
   FaceModel m = base;
   const Vertices u = Deformer(SpringMesh(base.vertices, base.triangles), pulls).solve(t);
@@ -146,12 +161,13 @@ FaceModel person_model(const FaceModel& base, const Person& p) {
 
 cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
   std::mt19937 rng(p.texture_seed);
+  cv::RNG noise_rng(p.texture_seed);  // its own generator: OpenCV's global one is shared
   cv::Mat tex(size, size, CV_32FC3, cv::Scalar(p.skin[0], p.skin[1], p.skin[2]));
   // Multi-scale value noise: blotches to pores, so that every patch has texture for KLT.
   for (int cell : {64, 24, 8, 3}) {
     const int n = size / cell + 2;
     cv::Mat noise(n, n, CV_32F);
-    cv::randn(noise, 0, 1);
+    noise_rng.fill(noise, cv::RNG::NORMAL, 0, 1);
     cv::Mat up;
     cv::resize(noise, up, {size, size}, 0, 0, cv::INTER_CUBIC);
     const float amp = cell >= 24 ? 0.05f : cell >= 8 ? 0.06f : 0.05f;
@@ -164,8 +180,9 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
   std::uniform_real_distribution<double> u(0, 1);
   for (int i = 0; i < size * 3; ++i) {
     const cv::Point c(static_cast<int>(u(rng) * size), static_cast<int>(u(rng) * size));
-    cv::circle(tex, c, 1 + static_cast<int>(u(rng) * 2), cv::Scalar(p.skin[0] * 0.75, p.skin[1] * 0.7, p.skin[2] * 0.72),
-               cv::FILLED, cv::LINE_AA);
+    cv::circle(tex, c, 1 + static_cast<int>(u(rng) * 2),
+               cv::Scalar(p.skin[0] * 0.75, p.skin[1] * 0.7, p.skin[2] * 0.72), cv::FILLED,
+               cv::LINE_AA);
   }
   auto px = [&](const char* fdp) {
     const auto& v = m.fdp.at(fdp)[0];
@@ -173,27 +190,32 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
   };
   const double scale = size / 3.0;  // about one eye distance in texture pixels
   // Brows: dark strokes through the brow points.
-  for (auto brow : {std::vector<const char*>{"4.1", "4.3", "4.5"}, std::vector<const char*>{"4.2", "4.4", "4.6"}}) {
+  for (auto brow : {std::vector<const char*>{"4.1", "4.3", "4.5"},
+                    std::vector<const char*>{"4.2", "4.4", "4.6"}}) {
     for (std::size_t i = 0; i + 1 < brow.size(); ++i)
-      cv::line(tex, px(brow[i]), px(brow[i + 1]), cv::Scalar(0.16, 0.2, 0.25), static_cast<int>(0.05 * scale),
-               cv::LINE_AA);
+      cv::line(tex, px(brow[i]), px(brow[i + 1]), cv::Scalar(0.16, 0.2, 0.25),
+               static_cast<int>(0.05 * scale), cv::LINE_AA);
   }
   // Lips.
   std::vector<cv::Point> lips;
-  for (const char* n : {"8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"}) lips.push_back(px(n));
-  cv::fillPoly(tex, std::vector<std::vector<cv::Point>>{lips}, cv::Scalar(0.35, 0.35, 0.68), cv::LINE_AA);
+  for (const char* n : {"8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"})
+    lips.push_back(px(n));
+  cv::fillPoly(tex, std::vector<std::vector<cv::Point>>{lips}, cv::Scalar(0.35, 0.35, 0.68),
+               cv::LINE_AA);
   // Eyes: white, iris, pupil.
   for (const char* pupil : {"3.5", "3.6"}) {
     const cv::Point2d c = px(pupil);
-    cv::ellipse(tex, c, cv::Size(static_cast<int>(0.19 * scale), static_cast<int>(0.08 * scale)), 0, 0, 360,
-                cv::Scalar(0.85, 0.88, 0.9), cv::FILLED, cv::LINE_AA);
-    cv::circle(tex, c, static_cast<int>(0.065 * scale), cv::Scalar(0.2, 0.35, 0.45), cv::FILLED, cv::LINE_AA);
-    cv::circle(tex, c, static_cast<int>(0.03 * scale), cv::Scalar(0.03, 0.03, 0.03), cv::FILLED, cv::LINE_AA);
+    cv::ellipse(tex, c, cv::Size(static_cast<int>(0.19 * scale), static_cast<int>(0.08 * scale)), 0,
+                0, 360, cv::Scalar(0.85, 0.88, 0.9), cv::FILLED, cv::LINE_AA);
+    cv::circle(tex, c, static_cast<int>(0.065 * scale), cv::Scalar(0.2, 0.35, 0.45), cv::FILLED,
+               cv::LINE_AA);
+    cv::circle(tex, c, static_cast<int>(0.03 * scale), cv::Scalar(0.03, 0.03, 0.03), cv::FILLED,
+               cv::LINE_AA);
   }
   // Nostrils.
   for (const char* n : {"9.1", "9.2"})
-    cv::circle(tex, (px(n) + px("9.15")) / 2, static_cast<int>(0.03 * scale), cv::Scalar(0.2, 0.25, 0.35), cv::FILLED,
-               cv::LINE_AA);
+    cv::circle(tex, (px(n) + px("9.15")) / 2, static_cast<int>(0.03 * scale),
+               cv::Scalar(0.2, 0.25, 0.35), cv::FILLED, cv::LINE_AA);
   cv::Mat out;
   tex.convertTo(out, CV_8UC3, 255);
   return out;
@@ -209,12 +231,14 @@ FapStream sequence_stream(const Sequence& s, double fps) {
     // A wrong performance: another expression mixed in, and twice as strong.
     const auto& names = basic_expressions();
     const auto it = std::find(names.begin(), names.end(), s.expression);
-    const std::string other = names[(static_cast<std::size_t>(it - names.begin()) + 3) % names.size()];
+    const std::string other =
+        names[(static_cast<std::size_t>(it - names.begin()) + 3) % names.size()];
     for (auto [fap, v] : expression_prototype(other)) proto.emplace_back(fap, v);
     strength *= 2.0;
   }
   for (int k = 0; k < s.frames; ++k) {
-    const double t = std::min(1.0, static_cast<double>(k) / std::max(1.0, (s.frames - 1) * s.apex_at));
+    const double t =
+        std::min(1.0, static_cast<double>(k) / std::max(1.0, (s.frames - 1) * s.apex_at));
     const double w = t * t * (3 - 2 * t);  // smoothstep: neutral → apex
     FapFrame f;
     f.number = k;
@@ -230,8 +254,8 @@ FapStream sequence_stream(const Sequence& s, double fps) {
 
 void add_camera_noise(cv::Mat& image, double sigma, std::mt19937& rng) {
   cv::Mat noise(image.size(), CV_16SC3);
-  cv::theRNG().state = rng();
-  cv::randn(noise, 0, sigma);
+  cv::RNG noise_rng(rng());
+  noise_rng.fill(noise, cv::RNG::NORMAL, 0, sigma);
   cv::Mat tmp;
   image.convertTo(tmp, CV_16SC3);
   tmp += noise;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "fapkit/fap/stream.h"
+
 namespace fapkit::cli {
 
 struct Verb {
@@ -23,5 +25,9 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs);
+
+// Writes a FAP stream as .fap, .csv or .json by the path's extension; for .fap, prints
+// on stderr what a strict player would misread (a fractional fps).
+void write_fap_output(const std::string& path, const FapStream& stream);
 
 }  // namespace fapkit::cli

@@ -15,24 +15,37 @@ int main(int argc, char** argv) {
   // FFmpeg's own complaints about a broken video ("moov atom not found") would add lines
   // to fapkit's one-line error, which names the file itself. A value set by the user wins.
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-  CLI::App app{"fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
-               "headless playback and glTF export"};
+  CLI::App app{
+      "fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
+      "headless playback and glTF export"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "fapkit 0.1.0");
   // Limits on what any verb reads (fapkit/fap/limits.h); accepted before or after the verb.
   fapkit::Limits limits;
   const char* const group = "Limits (any verb)";
-  app.add_option("--max-frames", limits.frames, "refuse streams, tracks, animations and videos longer than this")
-      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
+  app.add_option("--max-frames", limits.frames,
+                 "refuse streams, tracks, animations and videos longer than this")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
   app.add_option("--max-vertices", limits.vertices, "refuse face models with more vertices")
-      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
-  app.add_option("--max-image-size", limits.image_side, "refuse images and videos wider or taller (pixels)")
-      ->check(CLI::PositiveNumber)->capture_default_str()->group(group);
-  app.add_option("--max-file-size", limits.file_bytes, "refuse larger input files (bytes; 2GB, 512MiB …)")
-      ->transform(CLI::AsSizeValue(false))->capture_default_str()->group(group);
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--max-image-size", limits.image_side,
+                 "refuse images and videos wider or taller (pixels)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--max-file-size", limits.file_bytes,
+                 "refuse larger input files (bytes; 2GB, 512MiB …)")
+      ->transform(CLI::AsSizeValue(false))
+      ->capture_default_str()
+      ->group(group);
   app.fallthrough();
-  app.footer("Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size and\n"
-             "--max-file-size (see fapkit --help).");
+  app.footer(
+      "Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size and\n"
+      "--max-file-size (see fapkit --help).");
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
   fapkit::cli::add_model_verbs(app, verbs);
@@ -62,6 +75,9 @@ int main(int argc, char** argv) {
       name = verb.app->get_parent()->get_name() + " " + name;
     try {
       return verb.run();
+    } catch (const fapkit::Failure& e) {  // the machine failed, not the input
+      std::cerr << "fapkit " << name << ": error: " << e.what() << "\n";
+      return 1;
     } catch (const fapkit::Error& e) {
       std::cerr << "fapkit " << name << ": error: " << e.what() << "\n";
       return 2;

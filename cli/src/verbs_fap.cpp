@@ -6,9 +6,9 @@
 #include "cli.h"
 #include "fapkit/converters/arkit.h"
 #include "fapkit/converters/fap_table_io.h"
-#include "fapkit/fap/file_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
 #include "fapkit/fap/summary.h"
 #include "fapkit/fap/validate.h"
 
@@ -17,10 +17,13 @@ namespace {
 
 struct ReadFlags {
   bool x20 = false;
+  bool strict = false;
   void add(CLI::App* app) {
     app->add_flag("--x20", x20, "divide values by 20 (one 2.0 writer stores 20x the FAP values)");
+    app->add_flag("--strict", strict,
+                  "refuse stray lines (neither header, mask nor values) instead of skipping them");
   }
-  FapReadOptions options() const { return {x20}; }
+  FapReadOptions options() const { return {x20, strict}; }
 };
 
 nlohmann::ordered_json summary_json(const std::string& file, const FapSummary& s,
@@ -36,9 +39,12 @@ nlohmann::ordered_json summary_json(const std::string& file, const FapSummary& s
   j["has_header"] = r.had_header;
   auto& faps = j["faps"] = nlohmann::ordered_json::array();
   for (const FapRange& f : s.faps)
-    faps.push_back({{"fap", f.fap}, {"name", std::string(fap_info(f.fap).name)},
+    faps.push_back({{"fap", f.fap},
+                    {"name", std::string(fap_info(f.fap).name)},
                     {"unit", std::string(to_string(fap_info(f.fap).unit))},
-                    {"frames", f.frames}, {"min", f.min}, {"max", f.max}});
+                    {"frames", f.frames},
+                    {"min", f.min},
+                    {"max", f.max}});
   j["warnings"] = r.warnings;
   return j;
 }
@@ -64,9 +70,17 @@ void print_summary(const std::string& file, const FapSummary& s, const FapReadRe
 
 }  // namespace
 
+void write_fap_output(const std::string& path, const FapStream& stream) {
+  write_fap_any(path, stream);
+  if (std::filesystem::path(path).extension() == ".fap")
+    for (const std::string& w : fap_write_warnings(stream))
+      std::fprintf(stderr, "warning: %s: %s\n", path.c_str(), w.c_str());
+}
+
 void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   {
-    auto* cmd = app.add_subcommand("info", "Summarise .fap files: header, frames, FAPs used and their ranges");
+    auto* cmd = app.add_subcommand(
+        "info", "Summarise .fap files: header, frames, FAPs used and their ranges");
     static std::vector<std::string> files;
     static bool json = false;
     static ReadFlags flags;
@@ -91,7 +105,8 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   }
   {
     auto* cmd = app.add_subcommand(
-        "validate", "Check .fap files strictly: value ranges, frame numbering, header (exit 1 on problems)");
+        "validate",
+        "Check .fap files strictly: value ranges, frame numbering, header (exit 1 on problems)");
     static std::vector<std::string> files;
     static ReadFlags flags;
     cmd->add_option("files", files, ".fap files")->required();
@@ -104,10 +119,12 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                          const auto issues = validate(s, &report);
                          for (const ValidationIssue& i : issues) {
                            std::printf("%s: ", file.c_str());
-                           if (i.frame >= 0) std::printf("frame %lld: ", static_cast<long long>(i.frame));
+                           if (i.frame >= 0)
+                             std::printf("frame %lld: ", static_cast<long long>(i.frame));
                            std::printf("%s\n", i.message.c_str());
                          }
-                         if (issues.empty()) std::printf("%s: ok (%zu frames)\n", file.c_str(), s.frames.size());
+                         if (issues.empty())
+                           std::printf("%s: ok (%zu frames)\n", file.c_str(), s.frames.size());
                          problems += static_cast<int>(issues.size());
                        }
                        return problems ? 1 : 0;
@@ -115,7 +132,8 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   }
   {
     auto* cmd = app.add_subcommand(
-        "convert", "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1)");
+        "convert",
+        "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1)");
     static std::string in, out;
     static ReadFlags flags;
     static bool arkit = false;
@@ -123,18 +141,28 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     cmd->add_option("input", in, "input .fap, .csv or .json")->required();
     cmd->add_option("output", out, "output .fap, .csv or .json")->required();
     flags.add(cmd);
-    verbs.push_back({cmd, [] {
-                       const FapStream s = read_fap_any(in, flags.options());
-                       if (arkit) {
-                         if (std::filesystem::path(out).extension() != ".csv")
-                           throw Error("--arkit writes CSV: give an output ending in .csv", out);
-                         write_file_atomic(out, write_arkit_csv(s));
-                       } else {
-                         write_fap_any(out, s);
-                       }
-                       std::printf("%s -> %s (%zu frames)\n", in.c_str(), out.c_str(), s.frames.size());
-                       return 0;
-                     }});
+    verbs.push_back(
+        {cmd, [] {
+           FapStream s = read_fap_any(in, flags.options());
+           if (s.name.empty())
+             s.name = std::filesystem::path(in).stem().string();  // headerless input
+           if (arkit) {
+             if (std::filesystem::path(out).extension() != ".csv")
+               throw Error("--arkit writes CSV: give an output ending in .csv", out);
+             write_file_atomic(out, write_arkit_csv(s));
+             std::printf("%s -> %s (%zu frames)\n", in.c_str(), out.c_str(), s.frames.size());
+             return 0;
+           }
+           write_fap_output(out, s);
+           const std::int64_t rounded =
+               std::filesystem::path(out).extension() == ".fap" ? fap_values_rounded(s) : 0;
+           std::printf("%s -> %s (%zu frames", in.c_str(), out.c_str(), s.frames.size());
+           if (rounded)
+             std::printf(", %lld FAP value%s rounded to %s", static_cast<long long>(rounded),
+                         rounded == 1 ? "" : "s", rounded == 1 ? "an integer" : "integers");
+           std::printf(")\n");
+           return 0;
+         }});
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
@@ -12,7 +13,8 @@ namespace fs = std::filesystem;
 
 namespace fapkit {
 
-MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream* stream, bool all_targets) {
+MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream* stream,
+                                   bool all_targets) {
   const FaceModel& m = animator.model();
   MorphAnimation a;
   a.name = m.name.empty() ? "face" : m.name;
@@ -72,7 +74,8 @@ MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream
   return a;
 }
 
-MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Vertices>& frames, double fps) {
+MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Vertices>& frames,
+                                     double fps) {
   if (frames.empty()) throw Error("the animation has no frames");
   MorphAnimation a;
   a.name = m.name.empty() ? "face" : m.name;
@@ -161,7 +164,8 @@ void bounds(const std::vector<float>& xyz, std::vector<double>& lo, std::vector<
 
 GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const GltfOptions& o) {
   const std::string ext = path.extension().string();
-  if (ext != ".glb" && ext != ".gltf") throw Error("unknown glTF file type '" + ext + "' (expected .glb or .gltf)", path.string());
+  if (ext != ".glb" && ext != ".gltf")
+    throw Error("unknown glTF file type '" + ext + "' (expected .glb or .gltf)", path.string());
   if (a.neutral.rows() == 0) throw Error("nothing to export: the mesh has no vertices");
   const int n = static_cast<int>(a.neutral.rows());
   const double k = o.metres_per_es0 / (a.units_per_es0 > 0 ? a.units_per_es0 : 1);
@@ -173,15 +177,18 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   // Base mesh: positions relative to the pivot (the pivot node carries it back).
   std::vector<float> pos(3 * n), nrm(3 * n, 0.f), uv;
   for (int v = 0; v < n; ++v)
-    for (int c = 0; c < 3; ++c) pos[3 * v + c] = static_cast<float>(k * (a.neutral(v, c) - a.pivot[c]));
+    for (int c = 0; c < 3; ++c)
+      pos[3 * v + c] = static_cast<float>(k * (a.neutral(v, c) - a.pivot[c]));
   for (const Triangle& t : a.triangles) {
-    const Eigen::Vector3d p0 = a.neutral.row(t[0]), p1 = a.neutral.row(t[1]), p2 = a.neutral.row(t[2]);
+    const Eigen::Vector3d p0 = a.neutral.row(t[0]), p1 = a.neutral.row(t[1]),
+                          p2 = a.neutral.row(t[2]);
     const Eigen::Vector3d fn = (p1 - p0).cross(p2 - p0);
     for (int v : t)
       for (int c = 0; c < 3; ++c) nrm[3 * v + c] += static_cast<float>(fn[c]);
   }
   for (int v = 0; v < n; ++v) {
-    const float len = std::sqrt(nrm[3 * v] * nrm[3 * v] + nrm[3 * v + 1] * nrm[3 * v + 1] + nrm[3 * v + 2] * nrm[3 * v + 2]);
+    const float len = std::sqrt(nrm[3 * v] * nrm[3 * v] + nrm[3 * v + 1] * nrm[3 * v + 1] +
+                                nrm[3 * v + 2] * nrm[3 * v + 2]);
     if (len > 0) {
       for (int c = 0; c < 3; ++c) nrm[3 * v + c] /= len;
     } else {
@@ -192,20 +199,27 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   bounds(pos, lo, hi);
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
-  prim.attributes["POSITION"] = add_accessor(g, add_view(g, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                             TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, lo, hi);
-  prim.attributes["NORMAL"] = add_accessor(g, add_view(g, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  prim.attributes["POSITION"] =
+      add_accessor(g, add_view(g, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, lo, hi);
+  prim.attributes["NORMAL"] =
+      add_accessor(g, add_view(g, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
   if (static_cast<int>(a.uv_top_down.size()) == n) {
-    for (const auto& t : a.uv_top_down) uv.push_back(static_cast<float>(t.x())), uv.push_back(static_cast<float>(t.y()));
-    prim.attributes["TEXCOORD_0"] = add_accessor(g, add_view(g, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
+    for (const auto& t : a.uv_top_down)
+      uv.push_back(static_cast<float>(t.x())), uv.push_back(static_cast<float>(t.y()));
+    prim.attributes["TEXCOORD_0"] =
+        add_accessor(g, add_view(g, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
   }
   std::vector<std::uint32_t> idx;
-  for (const Triangle& t : a.triangles) idx.insert(idx.end(), {static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]), static_cast<std::uint32_t>(t[2])});
-  prim.indices = add_accessor(g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(),
-                              {0}, {static_cast<double>(n - 1)});
+  for (const Triangle& t : a.triangles)
+    idx.insert(idx.end(), {static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+                           static_cast<std::uint32_t>(t[2])});
+  prim.indices =
+      add_accessor(g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(), {0},
+                   {static_cast<double>(n - 1)});
 
   GltfSummary summary;
   // Morph targets: dense or sparse, whichever is smaller.
@@ -242,8 +256,9 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
       target["POSITION"] = static_cast<int>(g.accessors.size() - 1);
       ++summary.sparse_targets;
     } else {
-      target["POSITION"] = add_accessor(g, add_view(g, dense.data(), dense.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                                        TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, tlo, thi);
+      target["POSITION"] =
+          add_accessor(g, add_view(g, dense.data(), dense.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
+                       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, tlo, thi);
     }
     prim.targets.push_back(target);
   }
@@ -258,9 +273,13 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
     if (uv.empty()) throw Error("a texture needs UVs, and the mesh has none");
     const std::string bytes = read_file(o.texture);
     std::string mime;
-    if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0) mime = "image/png";
-    else if (bytes.size() > 3 && static_cast<unsigned char>(bytes[0]) == 0xFF && static_cast<unsigned char>(bytes[1]) == 0xD8) mime = "image/jpeg";
-    else throw Error("texture must be a PNG or JPEG file", o.texture);
+    if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0)
+      mime = "image/png";
+    else if (bytes.size() > 3 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+             static_cast<unsigned char>(bytes[1]) == 0xD8)
+      mime = "image/jpeg";
+    else
+      throw Error("texture must be a PNG or JPEG file", o.texture);
     tinygltf::Image img;
     img.name = fs::path(o.texture).filename().string();
     img.mimeType = mime;
@@ -307,7 +326,8 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   for (const auto& [name, p] : a.points) {
     tinygltf::Node pt;
     pt.name = "FDP " + name;
-    pt.translation = {k * (p.x() - a.pivot.x()), k * (p.y() - a.pivot.y()), k * (p.z() - a.pivot.z())};
+    pt.translation = {k * (p.x() - a.pivot.x()), k * (p.y() - a.pivot.y()),
+                      k * (p.z() - a.pivot.z())};
     g.nodes.push_back(pt);
     g.nodes[1].children.push_back(static_cast<int>(g.nodes.size() - 1));
   }
@@ -319,51 +339,61 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
 
   // Animation.
   summary.frames = static_cast<int>(a.weights.size());
-  if (!a.weights.empty() && !a.targets.empty()) {
-    std::vector<int> keys;
-    if (o.bake) {
-      for (int f = 0; f < static_cast<int>(a.weights.size()); ++f) keys.push_back(f);
-    } else {
-      keys = reduce_keyframes(a.weights, o.tolerance);
-    }
-    summary.keyframes = static_cast<int>(keys.size());
-    std::vector<float> times, w;
-    for (int f : keys) {
-      times.push_back(static_cast<float>(f / a.fps));
-      w.insert(w.end(), a.weights[f].begin(), a.weights[f].end());
-    }
+  // Weights on the face when there are morph targets; the head's rotation when the
+  // stream turns it (a stream of FAPs 48–50 alone has only that).
+  const bool morphs = !a.weights.empty() && !a.targets.empty();
+  if (morphs || !a.rotations.empty()) {
     tinygltf::Animation anim;
     anim.name = a.name + " expression";
-    const int input = add_accessor(g, add_view(g, times.data(), times.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                   TINYGLTF_TYPE_SCALAR, times.size(), {times.front()}, {times.back()});
-    const int output = add_accessor(g, add_view(g, w.data(), w.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                                    TINYGLTF_TYPE_SCALAR, w.size());
-    tinygltf::AnimationSampler s;
-    s.input = input;
-    s.output = output;
-    s.interpolation = "LINEAR";
-    anim.samplers.push_back(s);
-    tinygltf::AnimationChannel c;
-    c.sampler = 0;
-    c.target_node = 1;
-    c.target_path = "weights";
-    anim.channels.push_back(c);
+    if (morphs) {
+      std::vector<int> keys;
+      if (o.bake) {
+        for (int f = 0; f < static_cast<int>(a.weights.size()); ++f) keys.push_back(f);
+      } else {
+        keys = reduce_keyframes(a.weights, o.tolerance);
+      }
+      summary.keyframes = static_cast<int>(keys.size());
+      std::vector<float> times, w;
+      for (int f : keys) {
+        times.push_back(static_cast<float>(f / a.fps));
+        w.insert(w.end(), a.weights[f].begin(), a.weights[f].end());
+      }
+      const int input = add_accessor(g, add_view(g, times.data(), times.size() * 4),
+                                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
+                                     times.size(), {times.front()}, {times.back()});
+      const int output =
+          add_accessor(g, add_view(g, w.data(), w.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                       TINYGLTF_TYPE_SCALAR, w.size());
+      tinygltf::AnimationSampler s;
+      s.input = input;
+      s.output = output;
+      s.interpolation = "LINEAR";
+      anim.samplers.push_back(s);
+      tinygltf::AnimationChannel c;
+      c.sampler = static_cast<int>(anim.samplers.size() - 1);
+      c.target_node = 1;
+      c.target_path = "weights";
+      anim.channels.push_back(c);
+    }
     if (!a.rotations.empty()) {
       std::vector<float> rt, rq;
       for (std::size_t f = 0; f < a.rotations.size(); ++f) {
         rt.push_back(static_cast<float>(static_cast<double>(f) / a.fps));
         const Eigen::Quaterniond& q = a.rotations[f];
-        rq.insert(rq.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())});
+        rq.insert(rq.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()),
+                             static_cast<float>(q.z()), static_cast<float>(q.w())});
       }
       tinygltf::AnimationSampler rs;
-      rs.input = add_accessor(g, add_view(g, rt.data(), rt.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                              TINYGLTF_TYPE_SCALAR, rt.size(), {rt.front()}, {rt.back()});
-      rs.output = add_accessor(g, add_view(g, rq.data(), rq.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                               TINYGLTF_TYPE_VEC4, a.rotations.size());
+      rs.input =
+          add_accessor(g, add_view(g, rt.data(), rt.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                       TINYGLTF_TYPE_SCALAR, rt.size(), {rt.front()}, {rt.back()});
+      rs.output =
+          add_accessor(g, add_view(g, rq.data(), rq.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                       TINYGLTF_TYPE_VEC4, a.rotations.size());
       rs.interpolation = "LINEAR";
       anim.samplers.push_back(rs);
       tinygltf::AnimationChannel rc;
-      rc.sampler = 1;
+      rc.sampler = static_cast<int>(anim.samplers.size() - 1);
       rc.target_node = 0;
       rc.target_path = "rotation";
       anim.channels.push_back(rc);
@@ -372,21 +402,10 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   }
   g.buffers[0].name = "fapkit";
 
-  // Write beside the target, then rename: no half-written file.
-  const fs::path tmp = temp_path_beside(path);
-  tinygltf::TinyGLTF writer;
-  const bool binary = ext == ".glb";
-  if (!writer.WriteGltfSceneToFile(&g, tmp.string(), false, true, !binary, binary)) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw Error("cannot write the glTF file", path.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw Error("cannot move the glTF file into place", path.string());
-  }
+  std::ostringstream bytes;
+  if (!tinygltf::TinyGLTF().WriteGltfSceneToStream(&g, bytes, ext == ".gltf", ext == ".glb"))
+    throw Failure("cannot serialise the glTF", path.string());
+  write_file_atomic(path, bytes.view());
   summary.vertices = n;
   summary.triangles = static_cast<int>(a.triangles.size());
   summary.targets = static_cast<int>(a.targets.size());

@@ -4,8 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include "fapkit/face/json_document.h"
 
+#include "fapkit/face/json_document.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/limits.h"
@@ -44,7 +44,8 @@ void derive_loops(FaceModel& m) {
     }
     return out;
   };
-  if (m.mouth_loop.empty()) m.mouth_loop = loop({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"});
+  if (m.mouth_loop.empty())
+    m.mouth_loop = loop({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"});
   if (m.eye_loops.empty()) {
     for (auto l : {loop({"3.11", "3.3", "3.7", "3.1"}), loop({"3.12", "3.4", "3.8", "3.2"})})
       if (!l.empty()) m.eye_loops.push_back(l);
@@ -61,76 +62,81 @@ namespace {
 // `limited`: false for fapkit's own embedded model, which the user's limits do not cover.
 FaceModel parse_face_json(std::string_view text, std::string_view source, bool limited) {
   const std::string src(source);
-  FaceModel model = read_json_document(text, source, "fapkit.face", "", [&](const nlohmann::json& j) {
-    FaceModel m;
-    if (j.value("version", 0) != 1) throw Error("unsupported fapkit.face version (expected 1)", src);
-    m.name = j.value("name", "");
-    const auto& vs = j.at("vertices");
-    if (limited) check_vertices(static_cast<std::int64_t>(vs.size()), src);
-    m.vertices.resize(static_cast<Eigen::Index>(vs.size()), 3);
-    for (std::size_t i = 0; i < vs.size(); ++i) {
-      if (vs[i].size() != 3) throw Error("vertex " + std::to_string(i) + " needs 3 coordinates", src);
-      for (int c = 0; c < 3; ++c) m.vertices(static_cast<Eigen::Index>(i), c) = vs[i][c].get<double>();
-    }
-    for (const auto& t : j.at("triangles")) {
-      if (t.size() != 3) throw Error("a triangle needs 3 vertex indices", src);
-      m.triangles.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<int>()});
-    }
-    if (j.contains("uvs"))
-      for (const auto& uv : j["uvs"]) {
-        if (uv.size() != 2) throw Error("a UV needs 2 coordinates", src);
-        m.uvs.emplace_back(uv[0].get<double>(), uv[1].get<double>());
-      }
-    if (j.contains("regions"))
-      for (const auto& r : j["regions"]) {
-        const std::string s = r.get<std::string>();
-        if (s != "eye" && s != "skin" && s != "lip")
-          throw Error("unknown region '" + s + "' (expected skin, eye or lip)", src);
-        m.regions.push_back(s == "eye" ? Region::Eye : s == "lip" ? Region::Lip : Region::Skin);
-      }
-    if (j.contains("fdp"))
-      for (const auto& [name, list] : j["fdp"].items()) {
-        if (!find_fdp(name)) throw Error("unknown FDP point '" + name + "'", src);
-        m.fdp[name] = list.get<std::vector<int>>();
-      }
-    if (j.contains("fdp_extra"))
-      for (const auto& [name, p] : j["fdp_extra"].items()) {
-        if (p.size() != 3) throw Error("fdp_extra " + name + " needs 3 coordinates", src);
-        m.fdp_extra[name] = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
-      }
-    if (j.contains("mouth_loop")) m.mouth_loop = j["mouth_loop"].get<std::vector<int>>();
-    if (j.contains("eye_loops")) m.eye_loops = j["eye_loops"].get<std::vector<std::vector<int>>>();
-    if (j.contains("anchors")) m.anchors = j["anchors"].get<std::vector<int>>();
-    auto fap_key = [&](const std::string& key) {
-      int fap = 0;
-      auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), fap);
-      if (ec != std::errc() || end != key.data() + key.size() || fap < 3 || fap > kNumFaps)
-        throw Error("drivers/units key '" + key + "' is not a FAP number 3..68", src);
-      return fap;
-    };
-    if (j.contains("drivers"))
-      for (const auto& [key, list] : j["drivers"].items()) {
-        const int fap = fap_key(key);
-        for (const auto& d : list) {
-          if (d.size() != 2) throw Error("a driver is [vertex, weight]", src);
-          m.drives[fap].push_back({d[0].get<int>(), d[1].get<double>() * fap_direction(fap)});
+  FaceModel model =
+      read_json_document(text, source, "fapkit.face", "", [&](const nlohmann::json& j) {
+        FaceModel m;
+        if (j.value("version", 0) != 1)
+          throw Error("unsupported fapkit.face version (expected 1)", src);
+        m.name = j.value("name", "");
+        const auto& vs = j.at("vertices");
+        if (limited) check_vertices(static_cast<std::int64_t>(vs.size()), src);
+        m.vertices.resize(static_cast<Eigen::Index>(vs.size()), 3);
+        for (std::size_t i = 0; i < vs.size(); ++i) {
+          if (vs[i].size() != 3)
+            throw Error("vertex " + std::to_string(i) + " needs 3 coordinates", src);
+          for (int c = 0; c < 3; ++c)
+            m.vertices(static_cast<Eigen::Index>(i), c) = vs[i][c].get<double>();
         }
-      }
-    if (j.contains("units")) {
-      m.has_animation_units = true;
-      for (const auto& [key, list] : j["units"].items()) {
-        const int fap = fap_key(key);
-        for (const auto& d : list) {
-          if (d.size() != 4) throw Error("a unit entry is [vertex, dx, dy, dz]", src);
-          m.drives[fap].push_back(
-              {d[0].get<int>(), {d[1].get<double>(), d[2].get<double>(), d[3].get<double>()}});
+        for (const auto& t : j.at("triangles")) {
+          if (t.size() != 3) throw Error("a triangle needs 3 vertex indices", src);
+          m.triangles.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<int>()});
         }
-      }
-    }
-    if (j.value("units_are_drivers", false)) m.has_animation_units = false;
-    m.eyeball_radius = j.value("eyeball_radius", 0.0);
-    return m;
-  });
+        if (j.contains("uvs"))
+          for (const auto& uv : j["uvs"]) {
+            if (uv.size() != 2) throw Error("a UV needs 2 coordinates", src);
+            m.uvs.emplace_back(uv[0].get<double>(), uv[1].get<double>());
+          }
+        if (j.contains("regions"))
+          for (const auto& r : j["regions"]) {
+            const std::string s = r.get<std::string>();
+            if (s != "eye" && s != "skin" && s != "lip")
+              throw Error("unknown region '" + s + "' (expected skin, eye or lip)", src);
+            m.regions.push_back(s == "eye" ? Region::Eye : s == "lip" ? Region::Lip : Region::Skin);
+          }
+        if (j.contains("fdp"))
+          for (const auto& [name, list] : j["fdp"].items()) {
+            if (!find_fdp(name)) throw Error("unknown FDP point '" + name + "'", src);
+            m.fdp[name] = list.get<std::vector<int>>();
+          }
+        if (j.contains("fdp_extra"))
+          for (const auto& [name, p] : j["fdp_extra"].items()) {
+            if (p.size() != 3) throw Error("fdp_extra " + name + " needs 3 coordinates", src);
+            m.fdp_extra[name] = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+          }
+        if (j.contains("mouth_loop")) m.mouth_loop = j["mouth_loop"].get<std::vector<int>>();
+        if (j.contains("eye_loops"))
+          m.eye_loops = j["eye_loops"].get<std::vector<std::vector<int>>>();
+        if (j.contains("anchors")) m.anchors = j["anchors"].get<std::vector<int>>();
+        auto fap_key = [&](const std::string& key) {
+          int fap = 0;
+          auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), fap);
+          if (ec != std::errc() || end != key.data() + key.size() || fap < 3 || fap > kNumFaps)
+            throw Error("drivers/units key '" + key + "' is not a FAP number 3..68", src);
+          return fap;
+        };
+        if (j.contains("drivers"))
+          for (const auto& [key, list] : j["drivers"].items()) {
+            const int fap = fap_key(key);
+            for (const auto& d : list) {
+              if (d.size() != 2) throw Error("a driver is [vertex, weight]", src);
+              m.drives[fap].push_back({d[0].get<int>(), d[1].get<double>() * fap_direction(fap)});
+            }
+          }
+        if (j.contains("units")) {
+          m.has_animation_units = true;
+          for (const auto& [key, list] : j["units"].items()) {
+            const int fap = fap_key(key);
+            for (const auto& d : list) {
+              if (d.size() != 4) throw Error("a unit entry is [vertex, dx, dy, dz]", src);
+              m.drives[fap].push_back(
+                  {d[0].get<int>(), {d[1].get<double>(), d[2].get<double>(), d[3].get<double>()}});
+            }
+          }
+        }
+        if (j.value("units_are_drivers", false)) m.has_animation_units = false;
+        m.eyeball_radius = j.value("eyeball_radius", 0.0);
+        return m;
+      });
   derive_loops(model);
   model.validate(src);
   return model;
@@ -171,7 +177,8 @@ std::string write_face_json(const FaceModel& m) {
   auto& units = j["units"] = nlohmann::ordered_json::object();
   for (const auto& [fap, ds] : m.drives) {
     auto& list = units[std::to_string(fap)] = nlohmann::ordered_json::array();
-    for (const FapDrive& d : ds) list.push_back({d.vertex, d.per_unit.x(), d.per_unit.y(), d.per_unit.z()});
+    for (const FapDrive& d : ds)
+      list.push_back({d.vertex, d.per_unit.x(), d.per_unit.y(), d.per_unit.z()});
   }
   if (!m.has_animation_units) j["units_are_drivers"] = true;
   j["eyeball_radius"] = m.eyeball_radius;
@@ -202,7 +209,8 @@ class LineCursor {
       std::string_view l = text_.substr(pos_, nl - pos_);
       pos_ = nl + 1;
       ++line_no_;
-      while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t')) l.remove_suffix(1);
+      while (!l.empty() && (l.back() == '\r' || l.back() == ' ' || l.back() == '\t'))
+        l.remove_suffix(1);
       std::size_t i = 0;
       while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
       l.remove_prefix(i);
@@ -278,10 +286,8 @@ int unit_fap(const std::vector<std::string_view>& comments) {
   return 0;
 }
 
-}  // namespace
-
-FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::string_view wfm_source,
-                       std::string_view tsv_source) {
+// The .wfm itself: vertices, faces, animation units. Its errors name the .wfm.
+FaceModel read_candide_mesh(std::string_view wfm, std::string_view wfm_source) {
   FaceModel m;
   m.name = "candide3";
   LineCursor in(wfm, std::string(wfm_source));
@@ -291,14 +297,16 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
   const int nv = in.count(line, "a vertex count", std::numeric_limits<int>::max() / 4);
   check_vertices(nv, in.source(), in.line_no());
   // Allocate only what the rest of the file can hold ("x y z\n" is 6 bytes at least).
-  if (static_cast<std::size_t>(nv) > in.bytes_left() / 6) in.fail("file ends inside the vertex list");
+  if (static_cast<std::size_t>(nv) > in.bytes_left() / 6)
+    in.fail("file ends inside the vertex list");
   m.vertices.resize(nv, 3);
   for (int i = 0; i < nv; ++i) {
     if (!in.next(line)) in.fail("file ends inside the vertex list");
     const auto v = in.numbers(line, 3, "a vertex 'x y z'");
     m.vertices.row(i) << v[0], v[1], v[2];
   }
-  if (!in.next(line) || !section(in.comments(), "FACE")) in.fail("expected the '# FACE LIST:' section");
+  if (!in.next(line) || !section(in.comments(), "FACE"))
+    in.fail("expected the '# FACE LIST:' section");
   const int nf = in.count(line, "a face count", std::numeric_limits<int>::max() / 4);
   for (int i = 0; i < nf; ++i) {
     if (!in.next(line)) in.fail("file ends inside the face list");
@@ -335,10 +343,19 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
   m.has_animation_units = !m.drives.empty();
   // Winding is inconsistent: orient every triangle counter-clockwise seen from the front.
   for (Triangle& t : m.triangles) {
-    const Eigen::Vector3d a = m.vertices.row(t[0]), b = m.vertices.row(t[1]), c = m.vertices.row(t[2]);
+    const Eigen::Vector3d a = m.vertices.row(t[0]), b = m.vertices.row(t[1]),
+                          c = m.vertices.row(t[2]);
     if ((b - a).cross(c - a).z() < 0) std::swap(t[1], t[2]);
   }
 
+  return m;
+}
+
+// The FDP map beside it, then what depends on the map; the model validated as a whole.
+void add_candide_fdp_map(FaceModel& m, std::string_view fdp_tsv, std::string_view wfm_source,
+                         std::string_view tsv_source) {
+  const int nv = static_cast<int>(m.vertices.rows());
+  std::string_view line;
   // FDP map: a TSV with a header naming the columns `fdp` and `candide3_vertex`.
   LineCursor tsv(fdp_tsv, std::string(tsv_source));
   if (!tsv.next(line)) tsv.fail("empty FDP map");
@@ -388,7 +405,8 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
   for (int v = 0; v < nv; ++v)
     if (m.vertices(v, 1) > top - 0.12 * (top - bottom)) m.anchors.push_back(v);
   // UVs: the frontal projection, normalised.
-  const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(), hi = m.vertices.colwise().maxCoeff();
+  const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(),
+                           hi = m.vertices.colwise().maxCoeff();
   for (int v = 0; v < nv; ++v)
     m.uvs.emplace_back((m.vertices(v, 0) - lo.x()) / (hi.x() - lo.x()),
                        (m.vertices(v, 1) - lo.y()) / (hi.y() - lo.y()));
@@ -401,6 +419,14 @@ FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::stri
         for (FapDrive& d : it->second) d.per_unit *= m.eyeball_radius;
   }
   m.validate(std::string(wfm_source));
+}
+
+}  // namespace
+
+FaceModel read_candide(std::string_view wfm, std::string_view fdp_tsv, std::string_view wfm_source,
+                       std::string_view tsv_source) {
+  FaceModel m = read_candide_mesh(wfm, wfm_source);
+  add_candide_fdp_map(m, fdp_tsv, wfm_source, tsv_source);
   return m;
 }
 
@@ -412,7 +438,10 @@ FaceModel load_face_model(const std::string& spec, const std::filesystem::path& 
   if (ext == ".wfm") {
     std::filesystem::path map = fdp_map;
     if (map.empty()) map = path.parent_path() / (path.stem().string() + "_fdp.tsv");
-    return read_candide(read_file(path), read_file(map), path.string(), map.string());
+    // The model first: a broken .wfm is reported as itself, not as a missing map.
+    FaceModel m = read_candide_mesh(read_file(path), path.string());
+    add_candide_fdp_map(m, read_file(map), path.string(), map.string());
+    return m;
   }
   throw Error("unknown model format '" + ext + "' (expected builtin, .json or .wfm)", spec);
 }

@@ -12,8 +12,8 @@
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/limits.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 namespace {
@@ -67,33 +67,46 @@ class Reader {
   FapStream run() {
     FapStream stream;
     stream.name.clear();
-    bool first = true;
     bool have_mask = false;
     std::int64_t mask_line = 0;
     FapMask mask;
     while (next_line()) {
-      if (first) {
-        first = false;
-        tokenize_line();
-        if (!looks_like_mask()) {
-          parse_header(stream);
-          continue;
-        }
-      }
-      if (!have_mask) {
-        mask = parse_mask();
-        have_mask = true;
-        mask_line = line_no_;
-      } else {
+      if (have_mask) {
         check_frames(static_cast<std::int64_t>(stream.frames.size()) + 1, source_, line_no_);
         stream.frames.push_back(parse_values(mask));
         have_mask = false;
+        continue;
       }
+      if (fast_mask(mask)) {
+        have_mask = true;
+        mask_line = line_no_;
+        continue;
+      }
+      tokenize_line();
+      if (tokens_.size() >= kNumFaps || looks_like_short_mask()) {
+        mask = parse_mask();  // a mask, or a clear error about its bits
+        have_mask = true;
+        mask_line = line_no_;
+      } else if (!report_.had_header && stream.frames.empty() && looks_like_header()) {
+        parse_header(stream);
+      } else {
+        skip_stray_line();
+      }
+    }
+    if (!report_.had_header && stream.frames.empty()) {
+      if (first_skipped_ > 0)
+        throw Error(
+            "expected a header '<version> <name> <fps> <frames>' or a mask line of 68 bits, found "
+            "'" +
+                first_skipped_text_ + "'",
+            std::string(source_), first_skipped_);
+      throw Error("empty: no header and no frames", std::string(source_));
     }
     if (have_mask)
       throw Error("mask line without a value line after it (truncated file?)", std::string(source_),
                   mask_line);
-    if (report_.had_header && report_.declared_frames != static_cast<std::int64_t>(stream.frames.size()))
+    if (report_.had_header &&
+        report_.declared_frames != static_cast<std::int64_t>(stream.frames.size()))
       report_.warnings.push_back("header declares " + std::to_string(report_.declared_frames) +
                                  " frames, the file has " + std::to_string(stream.frames.size()));
     report_.numbering = detect_numbering(stream);
@@ -128,10 +141,35 @@ class Reader {
     return false;
   }
 
-  bool looks_like_mask() const {
-    if (tokens_.size() < kNumFaps) return false;
-    return std::all_of(tokens_.begin(), tokens_.end(),
+  // Three or more 0/1 tokens: a mask, perhaps cut short (a lone 0 or 1 is a stray line).
+  bool looks_like_short_mask() const {
+    return tokens_.size() >= 3 &&
+           std::all_of(tokens_.begin(), tokens_.end(),
                        [](std::string_view t) { return t == "0" || t == "1"; });
+  }
+
+  // A line that starts like "2.1 name 25 100": a version number, at least 3 tokens.
+  bool looks_like_header() const {
+    double version = 0;
+    return tokens_.size() >= 3 && parse_number(tokens_[0], version) && version >= 1 && version < 4;
+  }
+
+  // Neither a header, a mask nor a value line where a frame should start: a lone number,
+  // a timestamp, a stray word. Skipped with a warning (an error in strict mode).
+  void skip_stray_line() {
+    std::string text(line_.substr(0, 40));
+    std::erase(text, '\r');
+    if (line_.size() > 40) text += "…";
+    if (options_.strict)
+      fail("expected a header, a mask line of 68 bits or a value line, found '" + text + "'");
+    if (first_skipped_ == 0) {
+      first_skipped_ = line_no_;
+      first_skipped_text_ = text;
+    }
+    report_.skipped_lines.push_back(line_no_);
+    report_.warnings.push_back("line " + std::to_string(line_no_) +
+                               ": skipped, neither a header, a mask nor a value line: '" + text +
+                               "'");
   }
 
   // "<version> <name…> <fps> <nframes>": first token the version, last two fps and
@@ -166,24 +204,25 @@ class Reader {
     }
     // Reserve for the frames that can fit in what is left of the text, no more.
     const std::size_t fit = (text_.size() - std::min(pos_, text_.size())) / (2 * kNumFaps) + 1;
-    stream.frames.reserve(std::min<std::size_t>(fit, static_cast<std::size_t>(
-                                                         std::min<double>(frames, 1e7))));
+    stream.frames.reserve(
+        std::min<std::size_t>(fit, static_cast<std::size_t>(std::min<double>(frames, 1e7))));
+  }
+
+  // The standard "b b b … b" layout, one character per bit, nothing after: the hot path.
+  bool fast_mask(FapMask& mask) const {
+    std::string_view l = line_;
+    while (!l.empty() && is_space(l.back())) l.remove_suffix(1);
+    if (l.size() != 2 * kNumFaps - 1) return false;
+    mask.reset();
+    for (int i = 0; i < kNumFaps; ++i) {
+      const char c = l[2 * i];
+      if (!((c == '0' || c == '1') && (i + 1 == kNumFaps || l[2 * i + 1] == ' '))) return false;
+      if (c == '1') mask.set(i);
+    }
+    return true;
   }
 
   FapMask parse_mask() {
-    // Fast path: the standard "b b b … b" layout, one character per bit, nothing after.
-    std::string_view l = line_;
-    while (!l.empty() && is_space(l.back())) l.remove_suffix(1);
-    if (l.size() == 2 * kNumFaps - 1) {
-      FapMask mask;
-      bool ok = true;
-      for (int i = 0; i < kNumFaps && ok; ++i) {
-        const char c = l[2 * i];
-        ok = (c == '0' || c == '1') && (i + 1 == kNumFaps || l[2 * i + 1] == ' ');
-        if (c == '1') mask.set(i);
-      }
-      if (ok) return mask;
-    }
     tokenize_line();
     if (tokens_.size() < kNumFaps)
       fail("expected a mask line of 68 bits (0 or 1), found " + std::to_string(tokens_.size()) +
@@ -223,7 +262,8 @@ class Reader {
       if (*q == '-' || *q == '+') negative = *q++ == '-';
       std::int64_t v = 0;
       const char* digits = q;
-      while (q < end && q - digits < 15 && static_cast<unsigned>(*q - '0') < 10) v = v * 10 + (*q++ - '0');
+      while (q < end && q - digits < 15 && static_cast<unsigned>(*q - '0') < 10)
+        v = v * 10 + (*q++ - '0');
       if (q > digits && (q == end || is_space(*q))) {
         nums_.push_back(static_cast<double>(negative ? -v : v));
         p = q;
@@ -263,11 +303,20 @@ class Reader {
       if (f1 && f2) {
         // (1|4) + (1|6): 2, 5, 7, 10 are each reached one way only.
         switch (extra) {
-          case 2: n1 = 1, n2 = 1; break;
-          case 5: n1 = 4, n2 = 1; break;
-          case 7: n1 = 1, n2 = 6; break;
-          case 10: n1 = 4, n2 = 6; break;
-          default: ok = false;
+          case 2:
+            n1 = 1, n2 = 1;
+            break;
+          case 5:
+            n1 = 4, n2 = 1;
+            break;
+          case 7:
+            n1 = 1, n2 = 6;
+            break;
+          case 10:
+            n1 = 4, n2 = 6;
+            break;
+          default:
+            ok = false;
         }
       } else if (f1) {
         ok = extra == 1 || extra == 4;
@@ -304,9 +353,10 @@ class Reader {
     if (f2) {
       report_.fap2_fields = n2;
       if (n2 == 6) {
-        frame.expression = {field(t, "expression_select1"), field(t + 1, "expression_intensity1"),
-                            field(t + 2, "expression_select2"), field(t + 3, "expression_intensity2"),
-                            field(t + 4, "init_face"), field(t + 5, "expression_def")};
+        frame.expression = {
+            field(t, "expression_select1"),     field(t + 1, "expression_intensity1"),
+            field(t + 2, "expression_select2"), field(t + 3, "expression_intensity2"),
+            field(t + 4, "init_face"),          field(t + 5, "expression_def")};
       } else {
         frame.expression.select1 = field(t, "expression value");
       }
@@ -353,18 +403,26 @@ class Reader {
   std::vector<double> nums_;
   bool tokenized_ = false;
   bool warned_long_mask_ = false;
+  std::int64_t first_skipped_ = 0;  // line of the first stray line, 0 if none
+  std::string first_skipped_text_;
 };
 
 }  // namespace
 
 std::string_view to_string(FrameNumbering n) {
   switch (n) {
-    case FrameNumbering::Empty: return "empty";
-    case FrameNumbering::ZeroBased: return "0-based";
-    case FrameNumbering::OneBased: return "1-based";
-    case FrameNumbering::Milliseconds: return "milliseconds";
-    case FrameNumbering::Constant: return "constant";
-    case FrameNumbering::Irregular: return "irregular";
+    case FrameNumbering::Empty:
+      return "empty";
+    case FrameNumbering::ZeroBased:
+      return "0-based";
+    case FrameNumbering::OneBased:
+      return "1-based";
+    case FrameNumbering::Milliseconds:
+      return "milliseconds";
+    case FrameNumbering::Constant:
+      return "constant";
+    case FrameNumbering::Irregular:
+      return "irregular";
   }
   return "?";
 }

@@ -1,5 +1,6 @@
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <ostream>
 
 #include "fapkit/fap/error.h"
@@ -16,26 +17,11 @@ void append_number(std::string& out, T v) {
   out.append(buf, end);
 }
 
-// FAP values are integers in nearly every file: print those as integers (the same
-// text the shortest float form gives, faster), anything else in shortest form.
-void append_value(std::string& out, float v) {
-  const auto i = static_cast<std::int32_t>(v);
-  if (static_cast<float>(i) == v && i > -10'000'000 && i < 10'000'000 && !(v == 0 && std::signbit(v)))
-    append_number(out, i);
-  else
-    append_number(out, v);
-}
-
-}  // namespace
-
-std::string write_fap(const FapStream& s) {
+std::string write_fap_named(const FapStream& s, std::string_view fallback_name) {
   std::string out;
   out.reserve(64 + s.frames.size() * (2 * kNumFaps + 8 + 5 * kNumFaps));
-  std::string name = s.name;
-  for (char& c : name)
-    if (c == '\n' || c == '\r') c = ' ';  // the header is one line
   out += "2.1 ";
-  out += name;
+  out += fap_header_name(s.name, fallback_name);
   out += ' ';
   append_number(out, s.fps);
   out += ' ';
@@ -66,12 +52,60 @@ std::string write_fap(const FapStream& s) {
     for (int i = 2; i < kNumFaps; ++i) {
       if (!f.mask.test(i)) continue;
       out += ' ';
-      append_value(out, f.values[i]);
+      append_number(out, fap_integer(f.values[i]));
     }
     out += '\n';
   }
   return out;
 }
+
+}  // namespace
+
+std::int32_t fap_integer(float value) {
+  if (!(std::abs(value) < 2e9f)) return value > 0 ? INT32_MAX : value < 0 ? INT32_MIN : 0;
+  return static_cast<std::int32_t>(std::lround(value));
+}
+
+std::string fap_header_name(std::string_view name, std::string_view fallback) {
+  std::string token;
+  bool gap = false;
+  for (const char c : name) {
+    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+    if (space) {
+      gap = !token.empty();
+      continue;
+    }
+    if (gap) token += '_';
+    gap = false;
+    token += c;
+  }
+  if (!token.empty()) return token;
+  return fallback.empty() ? std::string("fapkit") : fap_header_name(fallback, {});
+}
+
+std::int64_t fap_values_rounded(const FapStream& s) {
+  std::int64_t rounded = 0;
+  for (const FapFrame& f : s.frames)
+    for (int i = 2; i < kNumFaps; ++i)
+      if (f.mask.test(i) && f.values[i] != std::round(f.values[i])) ++rounded;
+  return rounded;
+}
+
+std::vector<std::string> fap_write_warnings(const FapStream& s) {
+  std::vector<std::string> w;
+  if (s.fps != std::floor(s.fps))
+    w.push_back("frame rate " +
+                [&] {
+                  std::string t;
+                  append_number(t, s.fps);
+                  return t;
+                }() +
+                " is not an integer: players that read the header's fps as an integer "
+                "(Greta, Xface) will misread it");
+  return w;
+}
+
+std::string write_fap(const FapStream& s) { return write_fap_named(s, {}); }
 
 void write_fap(std::ostream& out, const FapStream& stream) {
   const std::string text = write_fap(stream);
@@ -79,7 +113,7 @@ void write_fap(std::ostream& out, const FapStream& stream) {
 }
 
 void write_fap_file(const std::filesystem::path& path, const FapStream& stream) {
-  write_file_atomic(path, write_fap(stream));
+  write_file_atomic(path, write_fap_named(stream, path.stem().string()));
 }
 
 }  // namespace fapkit

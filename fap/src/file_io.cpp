@@ -12,7 +12,8 @@ namespace fapkit {
 
 std::string read_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error("is a folder, not a file", path.string());
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("is a folder, not a file", path.string());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open for reading", path.string());
   in.seekg(0, std::ios::end);
@@ -27,8 +28,8 @@ std::string read_file(const std::filesystem::path& path) {
 }
 
 std::filesystem::path temp_path_beside(const std::filesystem::path& path) {
-  return path.parent_path() /
-         ("." + path.stem().string() + ".part" + std::to_string(::getpid()) + path.extension().string());
+  return path.parent_path() / ("." + path.stem().string() + ".part" + std::to_string(::getpid()) +
+                               path.extension().string());
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view data) {
@@ -41,14 +42,14 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view data)
     if (!out) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
-      throw Error("cannot write (disk full?)", path.string());
+      throw Failure("cannot write (disk full?)", path.string());
     }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    throw Error("cannot rename the temporary file into place", path.string());
+    throw Failure("cannot rename the temporary file into place", path.string());
   }
 }
 

@@ -20,11 +20,14 @@ std::vector<ValidationIssue> validate(const FapStream& s, const FapReadReport* r
   if (report) {
     if (report->had_header && report->version != "2.1")
       issues.push_back({-1, 0, "version " + report->version + " (the standard writes 2.1)"});
-    if (report->had_header &&
-        report->declared_frames != static_cast<std::int64_t>(s.frames.size()))
+    if (report->had_header && report->declared_frames != static_cast<std::int64_t>(s.frames.size()))
       issues.push_back({-1, 0,
                         "header declares " + std::to_string(report->declared_frames) +
                             " frames, the file has " + std::to_string(s.frames.size())});
+    for (const std::int64_t line : report->skipped_lines)
+      issues.push_back({-1, 0,
+                        "line " + std::to_string(line) +
+                            ": neither a header, a mask nor a value line (skipped)"});
     if (report->numbering == FrameNumbering::Constant ||
         report->numbering == FrameNumbering::Irregular)
       issues.push_back({-1, 0,

@@ -120,7 +120,7 @@ GLuint compile(GLenum type, const char* src) {
   if (!ok) {
     char log[2048];
     glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    throw Error(std::string("shader compilation failed: ") + log);
+    throw Failure(std::string("shader compilation failed: ") + log);
   }
   return s;
 }
@@ -135,7 +135,7 @@ GLuint program(const char* vs, const char* fs) {
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) throw Error("shader program failed to link");
+  if (!ok) throw Failure("shader program failed to link");
   return p;
 }
 
@@ -152,7 +152,8 @@ GLuint upload_texture(GLuint tex, const cv::Mat& bgr) {
   if (img.depth() != CV_8U) throw Error("textures must be 8-bit images");
   glBindTexture(GL_TEXTURE_2D, tex);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_BGR, GL_UNSIGNED_BYTE, img.data);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_BGR, GL_UNSIGNED_BYTE,
+               img.data);
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -177,8 +178,10 @@ bool RenderOptions::IsValid(std::string* why) const {
   };
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
     return fail("output size must be within 16..8192 pixels per side");
-  if (perspective && !(fov_deg > 1 && fov_deg < 170)) return fail("field of view must be within 1..170 degrees");
-  if ((image_width > 0) != (image_height > 0)) return fail("image size needs both width and height");
+  if (perspective && !(fov_deg > 1 && fov_deg < 170))
+    return fail("field of view must be within 1..170 degrees");
+  if ((image_width > 0) != (image_height > 0))
+    return fail("image size needs both width and height");
   return true;
 }
 
@@ -201,7 +204,7 @@ struct Renderer::Impl {
 
   void make_current(int w, int h) {
     if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
-      throw Error("OSMesaMakeCurrent failed");
+      throw Failure("OSMesaMakeCurrent failed");
   }
 };
 
@@ -211,13 +214,22 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   if (!options_.IsValid(&why)) throw Error("render options: " + why);
   Impl& s = *impl_;
   s.model = model;
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                         OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                         OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
   s.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!s.ctx)
-    throw Error("OSMesa could not create an OpenGL 3.3 core context (is Mesa's llvmpipe "
-                "installed? Debian package libosmesa6)");
+    throw Failure(
+        "OSMesa could not create an OpenGL 3.3 core context (is Mesa's llvmpipe "
+        "installed? Debian package libosmesa6)");
   s.buffer.resize(static_cast<std::size_t>(options_.width) * options_.height * 4);
   s.make_current(options_.width, options_.height);
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the image's top row
@@ -231,10 +243,14 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   glBindVertexArray(s.face_vao);
   glBindBuffer(GL_ARRAY_BUFFER, s.face_vbo);
   const auto stride = static_cast<GLsizei>(sizeof(VertexRecord));
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, pos)));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, normal)));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, uv)));
-  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(VertexRecord, material)));
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(VertexRecord, pos)));
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(VertexRecord, normal)));
+  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(VertexRecord, uv)));
+  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<void*>(offsetof(VertexRecord, material)));
   for (GLuint a = 0; a < 4; ++a) glEnableVertexAttribArray(a);
 
   glGenVertexArrays(1, &s.flat_vao);
@@ -255,7 +271,8 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   glBindVertexArray(0);
 
   s.edges = mesh_edges(model.triangles);
-  for (const auto& [name, vs] : model.fdp) s.fdp_vertices.insert(s.fdp_vertices.end(), vs.begin(), vs.end());
+  for (const auto& [name, vs] : model.fdp)
+    s.fdp_vertices.insert(s.fdp_vertices.end(), vs.begin(), vs.end());
   if (auto it = model.fdp.find("3.5"); it != model.fdp.end()) s.pupil[0] = it->second[0];
   if (auto it = model.fdp.find("3.6"); it != model.fdp.end()) s.pupil[1] = it->second[0];
   double irisd = 0;
@@ -275,8 +292,10 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   if (options_.image_width > 0) {
     // Image coordinates in pixels of the photo with y negated (shape = (x, −y, z), so
     // that +y is up as FAPs expect): the photo spans x ∈ [0, W], y ∈ [−H, 0].
-    const double iw = options_.view_half_height > 0 ? 2 * options_.view_half_height * aspect : options_.image_width;
-    const double ih = options_.view_half_height > 0 ? 2 * options_.view_half_height : options_.image_height;
+    const double iw = options_.view_half_height > 0 ? 2 * options_.view_half_height * aspect
+                                                    : options_.image_width;
+    const double ih =
+        options_.view_half_height > 0 ? 2 * options_.view_half_height : options_.image_height;
     // The whole photo, or the window view_center ± view_half_height (y-up pixels).
     const double x0 = options_.view_half_height > 0 ? options_.view_center[0] - iw / 2 : 0;
     const double y0 = options_.view_half_height > 0 ? options_.view_center[1] + ih / 2 : 0;
@@ -293,7 +312,8 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
     double cx = options_.view_center[0], cy = options_.view_center[1];
     double hh = options_.view_half_height;
     if (hh <= 0) {
-      const Eigen::RowVector3d lo = model.vertices.colwise().minCoeff(), hi = model.vertices.colwise().maxCoeff();
+      const Eigen::RowVector3d lo = model.vertices.colwise().minCoeff(),
+                               hi = model.vertices.colwise().maxCoeff();
       cx = (lo.x() + hi.x()) / 2;
       cy = (lo.y() + hi.y()) / 2;
       hh = 0.55 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) / aspect);
@@ -301,9 +321,11 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
     if (options_.perspective) {
       const double fov = options_.fov_deg * M_PI / 180;
       const double dist = hh / std::tan(fov / 2) + zmax;
-      const glm::mat4 view = glm::lookAt(glm::vec3(f(cx), f(cy), f(dist)), glm::vec3(f(cx), f(cy), 0.f), glm::vec3(0.f, 1.f, 0.f));
+      const glm::mat4 view = glm::lookAt(glm::vec3(f(cx), f(cy), f(dist)),
+                                         glm::vec3(f(cx), f(cy), 0.f), glm::vec3(0.f, 1.f, 0.f));
       proj = glm::perspective(f(fov), f(aspect), f(std::max(1e-3, dist - zmax - 2 * depth)),
-                              f(dist - zmin + 2 * depth)) * view;
+                              f(dist - zmin + 2 * depth)) *
+             view;
     } else {
       proj = glm::ortho(f(cx - hh * aspect), f(cx + hh * aspect), f(cy - hh), f(cy + hh),
                         f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
@@ -325,8 +347,9 @@ std::string Renderer::gl_renderer() const {
 }
 
 Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
-  const glm::vec4 clip = impl_->mvp * glm::vec4(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                static_cast<float>(p.z()), 1.0f);
+  const glm::vec4 clip =
+      impl_->mvp * glm::vec4(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z()), 1.0f);
   const double x = clip.x / clip.w, y = clip.y / clip.w;
   return {(x + 1) / 2 * options_.width, (1 - y) / 2 * options_.height};
 }
@@ -339,8 +362,8 @@ void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d
     return;
   }
   if (static_cast<int>(uv_top_down.size()) != s.model.vertex_count())
-    throw Error("texture needs one UV per vertex (" + std::to_string(s.model.vertex_count()) + "), got " +
-                std::to_string(uv_top_down.size()));
+    throw Error("texture needs one UV per vertex (" + std::to_string(s.model.vertex_count()) +
+                "), got " + std::to_string(uv_top_down.size()));
   s.texture = upload_texture(s.texture, bgr);
   s.uvs = uv_top_down;
   s.textured = true;
@@ -423,10 +446,13 @@ cv::Mat Renderer::render(const Vertices& shape) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, s.background_texture);
     glUniform1i(glGetUniformLocation(s.background_program, "u_texture"), 0);
-    glUniform1i(glGetUniformLocation(s.background_program, "u_image_mode"), options_.image_width > 0 ? 1 : 0);
-    glUniform2f(glGetUniformLocation(s.background_program, "u_image_size"), static_cast<float>(options_.image_width),
+    glUniform1i(glGetUniformLocation(s.background_program, "u_image_mode"),
+                options_.image_width > 0 ? 1 : 0);
+    glUniform2f(glGetUniformLocation(s.background_program, "u_image_size"),
+                static_cast<float>(options_.image_width),
                 static_cast<float>(options_.image_height));
-    glUniformMatrix4fv(glGetUniformLocation(s.background_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
+    glUniformMatrix4fv(glGetUniformLocation(s.background_program, "u_mvp"), 1, GL_FALSE,
+                       glm::value_ptr(s.mvp));
     glBindVertexArray(s.bg_vao);
     glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
   }
@@ -436,7 +462,8 @@ cv::Mat Renderer::render(const Vertices& shape) {
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1, 1);
   glUseProgram(s.face_program);
-  glUniformMatrix4fv(glGetUniformLocation(s.face_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
+  glUniformMatrix4fv(glGetUniformLocation(s.face_program, "u_mvp"), 1, GL_FALSE,
+                     glm::value_ptr(s.mvp));
   glUniform1i(glGetUniformLocation(s.face_program, "u_textured"), s.textured ? 1 : 0);
   glUniform1i(glGetUniformLocation(s.face_program, "u_lighting"), options_.lighting ? 1 : 0);
   glUniform1i(glGetUniformLocation(s.face_program, "u_texture"), 0);
@@ -464,7 +491,8 @@ cv::Mat Renderer::render(const Vertices& shape) {
 
   if (options_.wireframe || options_.fdp_points) {
     glUseProgram(s.flat_program);
-    glUniformMatrix4fv(glGetUniformLocation(s.flat_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(s.mvp));
+    glUniformMatrix4fv(glGetUniformLocation(s.flat_program, "u_mvp"), 1, GL_FALSE,
+                       glm::value_ptr(s.mvp));
     glBindVertexArray(s.flat_vao);
     glBindBuffer(GL_ARRAY_BUFFER, s.flat_vbo);
     if (options_.wireframe) {
@@ -472,8 +500,8 @@ cv::Mat Renderer::render(const Vertices& shape) {
       for (const auto& e : s.edges)
         for (int v : e)
           for (int k = 0; k < 3; ++k) s.lines.push_back(static_cast<float>(shape(v, k)));
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.lines.size() * sizeof(float)), s.lines.data(),
-                   GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.lines.size() * sizeof(float)),
+                   s.lines.data(), GL_STREAM_DRAW);
       glUniform4f(glGetUniformLocation(s.flat_program, "u_color"), 0.1f, 0.9f, 0.3f, 1);
       glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.lines.size() / 3));
     }
@@ -481,8 +509,8 @@ cv::Mat Renderer::render(const Vertices& shape) {
       s.points.clear();
       for (int v : s.fdp_vertices)
         for (int k = 0; k < 3; ++k) s.points.push_back(static_cast<float>(shape(v, k)));
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(float)), s.points.data(),
-                   GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(float)),
+                   s.points.data(), GL_STREAM_DRAW);
       glEnable(GL_PROGRAM_POINT_SIZE);
       glUniform1f(glGetUniformLocation(s.flat_program, "u_point_size"),
                   std::max(3.0f, static_cast<float>(options_.height) / 120.f));

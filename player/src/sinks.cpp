@@ -28,14 +28,16 @@ bool only_frames(const fs::path& folder) {
 
 class PngSink final : public FrameSink {
  public:
-  PngSink(fs::path folder, int threads) : folder_(std::move(folder)), tmp_(temp_path_beside(folder_)) {
+  PngSink(fs::path folder, int threads)
+      : folder_(std::move(folder)), tmp_(temp_path_beside(folder_)) {
     std::error_code ec;
     if (fs::exists(folder_, ec) && (!fs::is_directory(folder_) || !only_frames(folder_)))
-      throw Error("exists and is not a folder of frame_*.png from an earlier run; choose another output",
-                  folder_.string());
+      throw Error(
+          "exists and is not a folder of frame_*.png from an earlier run; choose another output",
+          folder_.string());
     fs::remove_all(tmp_, ec);
     if (!fs::create_directories(tmp_, ec) || ec)
-      throw Error("cannot create the output folder", folder_.string());
+      throw Failure("cannot create the output folder", folder_.string());
     const int n = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
     for (int i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
   }
@@ -57,7 +59,7 @@ class PngSink final : public FrameSink {
     std::error_code ec;
     fs::remove_all(folder_, ec);
     fs::rename(tmp_, folder_, ec);
-    if (ec) throw Error("cannot move the frames into place", folder_.string());
+    if (ec) throw Failure("cannot move the frames into place", folder_.string());
     closed_ = true;
   }
   std::string description() const override { return folder_.string() + "/frame_%05d.png"; }
@@ -118,23 +120,27 @@ class VideoSink final : public FrameSink {
     std::vector<int> fourccs;
     if (ext == ".mp4") {
       // H.264 plays in browsers; MPEG-4 Part 2 is the fallback where libx264 is missing.
-      fourccs = {cv::VideoWriter::fourcc('a', 'v', 'c', '1'), cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
+      fourccs = {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                 cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
     } else if (ext == ".avi") {
       fourccs = {cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
     } else if (ext == ".mkv") {
       fourccs = {cv::VideoWriter::fourcc('F', 'F', 'V', '1')};
     } else {
-      throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)", file_.string());
+      throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)",
+                  file_.string());
     }
     tmp_ = temp_path_beside(file_);
     for (int fourcc : fourccs) {
       if (writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size)) {
-        codec_ = std::string{static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),
-                             static_cast<char>((fourcc >> 16) & 255), static_cast<char>((fourcc >> 24) & 255)};
+        codec_ = std::string{
+            static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),
+            static_cast<char>((fourcc >> 16) & 255), static_cast<char>((fourcc >> 24) & 255)};
         break;
       }
     }
-    if (codec_.empty()) throw Error("OpenCV's FFmpeg backend cannot write this file", file_.string());
+    if (codec_.empty())
+      throw Failure("OpenCV's FFmpeg backend cannot write this file", file_.string());
   }
   ~VideoSink() override {
     if (!closed_) {
@@ -148,7 +154,7 @@ class VideoSink final : public FrameSink {
     writer_.release();
     std::error_code ec;
     fs::rename(tmp_, file_, ec);
-    if (ec) throw Error("cannot move the video into place", file_.string());
+    if (ec) throw Failure("cannot move the video into place", file_.string());
     closed_ = true;
   }
   std::string description() const override { return file_.string() + " (" + codec_ + ")"; }
@@ -178,7 +184,7 @@ std::unique_ptr<FrameSink> make_sink(const fs::path& output, double fps, cv::Siz
 std::vector<unsigned char> encode_png(const cv::Mat& image) {
   std::vector<unsigned char> out;
   const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-  if (!cv::imencode(".png", image, out, params)) throw Error("PNG encoding failed");
+  if (!cv::imencode(".png", image, out, params)) throw Failure("PNG encoding failed");
   return out;
 }
 
@@ -188,30 +194,36 @@ void write_image(const fs::path& path, const cv::Mat& image) {
   if (ext == ".png") {
     bytes = encode_png(image);
   } else if (ext == ".jpg" || ext == ".jpeg") {
-    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, 92})) throw Error("JPEG encoding failed", path.string());
+    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, 92}))
+      throw Failure("JPEG encoding failed", path.string());
   } else {
     throw Error("unknown image format '" + ext + "' (expected .png or .jpg)", path.string());
   }
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  write_file_atomic(path,
+                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
-cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers, int columns,
-                      int thumb_width) {
+cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers,
+                      int columns, int thumb_width) {
   if (frames.empty()) return {};
   columns = std::max(1, std::min(columns, static_cast<int>(frames.size())));
   const int rows = (static_cast<int>(frames.size()) + columns - 1) / columns;
   const int tw = thumb_width;
-  const int th = static_cast<int>(std::lround(static_cast<double>(frames[0].rows) * tw / frames[0].cols));
+  const int th =
+      static_cast<int>(std::lround(static_cast<double>(frames[0].rows) * tw / frames[0].cols));
   const int pad = 4, label = 18;
-  cv::Mat sheet(rows * (th + label + pad) + pad, columns * (tw + pad) + pad, CV_8UC3, cv::Scalar(30, 30, 30));
+  cv::Mat sheet(rows * (th + label + pad) + pad, columns * (tw + pad) + pad, CV_8UC3,
+                cv::Scalar(30, 30, 30));
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
     const int x = pad + c * (tw + pad), y = pad + r * (th + label + pad);
     cv::Mat thumb;
     cv::resize(frames[i], thumb, {tw, th}, 0, 0, cv::INTER_AREA);
     thumb.copyTo(sheet(cv::Rect(x, y + label, tw, th)));
-    cv::putText(sheet, "frame " + std::to_string(i < numbers.size() ? numbers[i] : static_cast<int>(i)),
-                {x + 2, y + label - 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(230, 230, 230), 1, cv::LINE_AA);
+    cv::putText(sheet,
+                "frame " + std::to_string(i < numbers.size() ? numbers[i] : static_cast<int>(i)),
+                {x + 2, y + label - 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(230, 230, 230),
+                1, cv::LINE_AA);
   }
   return sheet;
 }

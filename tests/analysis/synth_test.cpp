@@ -62,3 +62,34 @@ TEST(Synth, PersonsDifferInShapeNotTopology) {
 
 }  // namespace
 }  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+// The seed alone decides a person's skin and the camera noise: drawing from OpenCV's
+// global generator in between (as other code may) changes neither.
+TEST(Synth, TheSeedAloneDecidesTextureAndNoise) {
+  SynthOptions o;
+  o.persons = 1;
+  const Person p = make_persons(o)[0];
+  const FaceModel m = person_model(builtin_face(), p);
+  cv::theRNG().state = 1;
+  const cv::Mat a = skin_texture(m, p, 96);
+  cv::theRNG().state = 12345;
+  cv::Mat junk(8, 8, CV_32F);
+  cv::randn(junk, 0, 1);
+  const cv::Mat b = skin_texture(m, p, 96);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
+
+  cv::Mat x(16, 16, CV_8UC3, cv::Scalar(128, 128, 128)), y = x.clone();
+  std::mt19937 r1(7), r2(7);
+  cv::theRNG().state = 99;
+  add_camera_noise(x, 3, r1);
+  cv::theRNG().state = 4242;
+  add_camera_noise(y, 3, r2);
+  EXPECT_EQ(cv::norm(x, y, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(x, cv::Mat(16, 16, CV_8UC3, cv::Scalar(128, 128, 128)), cv::NORM_INF), 0);
+}
+
+}  // namespace
+}  // namespace fapkit

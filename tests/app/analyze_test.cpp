@@ -1,10 +1,16 @@
 // The analysis on a synthetic population with planted outliers: trimming must find them.
-#include "fapkit/app/analyze_run.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "error_message.h"
+#include "fapkit/app/analyze_run.h"
+#include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+#include "shared_data.h"
+#include "strict_fap_reader.h"
 
 namespace fapkit {
 namespace {
@@ -27,22 +33,56 @@ TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
   ao.manifest = so.dir / "manifest.json";
   ao.out = dir / "out";
   std::vector<std::pair<int, int>> ticks;
-  const AnalyzeRunSummary s = run_analyze(ao, [&](int done, int total) { ticks.emplace_back(done, total); });
+  const AnalyzeRunSummary s =
+      run_analyze(ao, [&](int done, int total) { ticks.emplace_back(done, total); });
   ASSERT_EQ(s.expressions.size(), 2u);
   // Progress: 20 items then 2 classes, against a total known from the start.
   ASSERT_EQ(ticks.size(), 22u);
-  for (std::size_t i = 0; i < ticks.size(); ++i) EXPECT_EQ(ticks[i], std::make_pair(static_cast<int>(i) + 1, 22));
+  for (std::size_t i = 0; i < ticks.size(); ++i)
+    EXPECT_EQ(ticks[i], std::make_pair(static_cast<int>(i) + 1, 22));
   EXPECT_EQ(s.from_truth, 20);
   for (const ExpressionResult& r : s.expressions) {
     SCOPED_TRACE(r.analysis.expression);
     ASSERT_EQ(r.planted_outliers.size(), 1u);
-    EXPECT_NE(std::find(r.trimmed_ids.begin(), r.trimmed_ids.end(), r.planted_outliers[0]), r.trimmed_ids.end());
+    EXPECT_NE(std::find(r.trimmed_ids.begin(), r.trimmed_ids.end(), r.planted_outliers[0]),
+              r.trimmed_ids.end());
     EXPECT_LE(r.analysis.objective_exact, r.analysis.objective_greedy + 1e-12);
     const FapStream f = read_fap_file(r.fap);
     EXPECT_EQ(f.frames.size(), 51u);  // 2 s at 25 fps, both ends
+    test::expect_players_read(r.fap);
   }
-  for (const char* f : {"dispersion.csv", "dispersion.md", "analysis.json", "joy_frames.png", "anger/representative.json"})
+  for (const char* f : {"dispersion.csv", "dispersion.md", "analysis.json", "joy_frames.png",
+                        "anger/representative.json"})
     EXPECT_TRUE(fs::exists(ao.out / f)) << f;
+
+  // A manifest without items, and a class whose items use face models of different
+  // topologies: each a clear error naming the manifest.
+  const std::string manifest = read_file(ao.manifest);
+  nlohmann::json j = nlohmann::json::parse(manifest);
+  j["items"] = nlohmann::json::array();
+  write_file_atomic(dir / "data" / "empty.json", j.dump());
+  ao.manifest = dir / "data" / "empty.json";
+  EXPECT_EQ(test::message_of([&] { run_analyze(ao); }),
+            ao.manifest.string() + ": the manifest lists no items: nothing to analyse");
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (fs::exists(candide)) {
+    j = nlohmann::json::parse(manifest);
+    std::size_t second = 1;  // the second item of the first item's class
+    while (j["items"][second]["expression"] != j["items"][0]["expression"]) ++second;
+    const fs::path truth = so.dir / j["items"][second]["truth"].get<std::string>();
+    // A track of Candide-3 (its neutral, in pixels), in a class of the built-in face.
+    DynamicModel other;
+    other.model = candide.string();
+    other.image_width = 640;
+    other.image_height = 480;
+    const FaceModel c = load_face_model(other.model);
+    for (int f = 0; f < 3; ++f) other.frames.push_back(300 * c.vertices.leftCols(2).array() + 320);
+    write_file_atomic(truth, write_dynamic_model(other, &c));
+    ao.manifest = so.dir / "manifest.json";
+    const std::string message = test::message_of([&] { run_analyze(ao); });
+    EXPECT_NE(message.find("mixes face models of different topologies"), std::string::npos)
+        << message;
+  }
   fs::remove_all(dir);
 }
 

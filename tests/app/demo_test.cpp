@@ -1,6 +1,4 @@
 // End to end: `fapkit demo --quick` and what it writes.
-#include "fapkit/app/demo_run.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,9 +8,11 @@
 #include <regex>
 #include <sstream>
 
+#include "fapkit/app/demo_run.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/validate.h"
 #include "run_cli.h"
+#include "strict_fap_reader.h"
 
 namespace fapkit {
 namespace {
@@ -30,25 +30,36 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   int faps = 0;
   for (const char* e : {"anger", "disgust", "fear", "joy", "sadness", "surprise"}) {
     SCOPED_TRACE(e);
+    test::expect_players_read(out / "analysis" / (std::string(e) + ".fap"));
     const FapStream s = read_fap_file(out / "analysis" / (std::string(e) + ".fap"));
+    EXPECT_EQ(s.name, e);
     ASSERT_GT(s.frames.size(), 25u);
     EXPECT_EQ(s.fps, 25);
     float motion = 0;
-    for (int fap = 3; fap <= kNumFaps; ++fap) motion = std::max(motion, std::abs(s.frames.back().get(fap)));
+    for (int fap = 3; fap <= kNumFaps; ++fap)
+      motion = std::max(motion, std::abs(s.frames.back().get(fap)));
     EXPECT_GT(motion, 50) << "the representative expression moves";
     ++faps;
     EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".glb")) > 1000);
     EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".mp4")) > 1000);
     // Frames differ over time.
-    const cv::Mat first = cv::imread((out / "target" / (std::string(e) + "_frames") / "frame_00000.png").string());
+    const cv::Mat first =
+        cv::imread((out / "target" / (std::string(e) + "_frames") / "frame_00000.png").string());
     std::vector<fs::path> frames;
-    for (const auto& f : fs::directory_iterator(out / "target" / (std::string(e) + "_frames"))) frames.push_back(f.path());
+    for (const auto& f : fs::directory_iterator(out / "target" / (std::string(e) + "_frames")))
+      frames.push_back(f.path());
     std::sort(frames.begin(), frames.end());
     const cv::Mat last = cv::imread(frames.back().string());
     ASSERT_FALSE(first.empty());
     EXPECT_LT(cv::PSNR(first, last), 45) << "the face changes between the first and last frames";
   }
   EXPECT_EQ(faps, 6);
+  // encode of a representative writes a .fap that strict players read too.
+  const auto enc = test::run_fapkit("encode --track " +
+                                    (out / "analysis" / "joy" / "representative.json").string() +
+                                    " --duration 1 -o " + (out / "joy_encoded.fap").string());
+  ASSERT_EQ(enc.exit_code, 0) << enc.output;
+  test::expect_players_read(out / "joy_encoded.fap");
 
   // index.html links only to files that exist.
   std::ifstream in(out / "index.html");
@@ -57,7 +68,8 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   const std::string text = html.str();
   const std::regex link(R"re((?:href|src)="([^"]+)")re");
   int links = 0;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator();
+       ++it) {
     ++links;
     EXPECT_TRUE(fs::exists(out / (*it)[1].str())) << (*it)[1].str();
   }

@@ -1,14 +1,16 @@
 // The fap verbs end to end: exit codes, messages and outputs.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/validate.h"
 #include "run_cli.h"
 #include "shared_data.h"
+#include "strict_fap_reader.h"
 
 namespace fapkit {
 namespace {
@@ -20,7 +22,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("fapkit_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("fapkit_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -68,23 +71,35 @@ TEST_F(CliTest, ValidateExitCodes) {
 TEST_F(CliTest, ConvertRoundTripsThroughCsvAndJson) {
   const auto f = write("jaw.fap", one_frame_fap());
   ASSERT_EQ(run_fapkit("convert " + f.string() + " " + (dir_ / "a.csv").string()).exit_code, 0);
-  ASSERT_EQ(run_fapkit("convert " + (dir_ / "a.csv").string() + " " + (dir_ / "b.json").string()).exit_code, 0);
-  ASSERT_EQ(run_fapkit("convert " + (dir_ / "b.json").string() + " " + (dir_ / "c.fap").string()).exit_code, 0);
+  ASSERT_EQ(run_fapkit("convert " + (dir_ / "a.csv").string() + " " + (dir_ / "b.json").string())
+                .exit_code,
+            0);
+  ASSERT_EQ(run_fapkit("convert " + (dir_ / "b.json").string() + " " + (dir_ / "c.fap").string())
+                .exit_code,
+            0);
   EXPECT_EQ(read_fap_file(dir_ / "c.fap"), read_fap_file(f));
 }
 
 struct BadInput {
   const char* name;
-  std::string content;  // written to the input file unless `path` is set
+  std::string content;   // written to the input file unless `path` is set
   const char* expected;  // part of the message
 };
 
 TEST_F(CliTest, BadInputGivesExitCode2AMessageAndNoOutput) {
   const std::vector<BadInput> cases = {
-      {"empty", "", "no header row"},  // as CSV below; as .fap an empty file is an empty stream
+      {"empty", "", "no header row"},  // as CSV below
+      {"empty_fap", "", "empty: no header and no frames"},
       {"garbage", std::string("\x00\xff\x13garbage\n", 11), "expected a header"},
+      {"only_stray_lines", "100\n00:00:01\n", "expected a header"},
       {"truncated", one_frame_fap().substr(0, 40), "expected a mask line of 68 bits"},
-      {"nan", [] { auto s = one_frame_fap(); s.replace(s.find("512"), 3, "nan"); return s; }(), "expected a number for FAP 3"},
+      {"nan",
+       [] {
+         auto s = one_frame_fap();
+         s.replace(s.find("512"), 3, "nan");
+         return s;
+       }(),
+       "expected a number for FAP 3"},
       {"huge_count", "2.1 x 25 2147483648\n", "header declares"},
   };
   for (const BadInput& c : cases) {
@@ -100,7 +115,8 @@ TEST_F(CliTest, BadInputGivesExitCode2AMessageAndNoOutput) {
       continue;
     }
     EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find("fapkit convert: error: " + in.string() + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("fapkit convert: error: " + in.string() + ":"), std::string::npos)
+        << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(out));
   }
@@ -120,6 +136,27 @@ TEST_F(CliTest, MissingFileAndUnwritableOutput) {
   EXPECT_NE(r.output.find("unknown output format"), std::string::npos) << r.output;
 }
 
+// A machine failure is not bad input: a write that the file-size limit cuts short (as a
+// full disk would) exits 1, with one line, and leaves nothing behind.
+TEST_F(CliTest, AFailedWriteExits1) {
+  const auto out = dir_ / "out.fap";
+  const std::string command = "trap '' XFSZ; ulimit -f 1; " + std::string(FAPKIT_BINARY) +
+                              " convert " +
+                              (test::source_dir() / "samples" / "fap" / "smile.fap").string() +
+                              " " + out.string() + " 2>&1";
+  std::string output;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) output.append(buf, n);
+  const int status = ::pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 1) << output;
+  EXPECT_EQ(output, "fapkit convert: error: " + out.string() + ": cannot write (disk full?)\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 0) << "nothing left behind";
+}
+
 TEST_F(CliTest, UsageErrorsExit2) {
   EXPECT_EQ(run_fapkit("").exit_code, 2);
   EXPECT_EQ(run_fapkit("frobnicate").exit_code, 2);
@@ -127,14 +164,79 @@ TEST_F(CliTest, UsageErrorsExit2) {
   EXPECT_EQ(run_fapkit("--help").exit_code, 0);
 }
 
-TEST_F(CliTest, EverySampleValidatesOrReportsProblems) {
+// validate prints, per file, either "ok (N frames)" or one line per problem that the
+// library's validate() finds, and exits 1 exactly when there are problems.
+TEST_F(CliTest, EverySampleValidatesAsTheLibraryDoes) {
   const auto samples = test::shared_dir() / "samples" / "fap";
   FAPKIT_REQUIRE_SHARED(samples);
+  int files = 0, with_problems = 0;
   for (const auto& e : fs::recursive_directory_iterator(samples)) {
     if (e.path().extension() != ".fap") continue;
+    SCOPED_TRACE(e.path().string());
+    FapReadReport report;
+    const FapStream s = read_fap_file(e.path(), {}, &report);
+    const auto issues = validate(s, &report);
     const auto r = run_fapkit("validate '" + e.path().string() + "'");
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << e.path() << r.output;
+    EXPECT_EQ(r.exit_code, issues.empty() ? 0 : 1) << r.output;
+    if (issues.empty()) {
+      EXPECT_EQ(r.output,
+                e.path().string() + ": ok (" + std::to_string(s.frames.size()) + " frames)\n");
+    } else {
+      EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'),
+                static_cast<long>(issues.size()))
+          << r.output;
+      EXPECT_NE(r.output.find(issues.front().message), std::string::npos) << r.output;
+      ++with_problems;
+    }
+    ++files;
   }
+  EXPECT_EQ(files, 9);
+  EXPECT_GT(with_problems, 0)
+      << "some real files break the standard (VREng's ranges, Greta's numbering)";
+}
+
+// Every .fap that convert writes — from every real file, from a headerless stream, from
+// a CSV of float values, with a fractional fps — reads right with a strict integer
+// reader (Greta's fscanf "%d"), and says when a player would misread the fps.
+TEST_F(CliTest, ConvertWritesFapThatStrictPlayersRead) {
+  std::vector<fs::path> inputs = {test::source_dir() / "samples" / "fap" / "smile.fap"};
+  const auto samples = test::shared_dir() / "samples" / "fap";
+  if (fs::exists(samples))
+    for (const auto& e : fs::recursive_directory_iterator(samples))
+      if (e.path().extension() == ".fap") inputs.push_back(e.path());
+  std::string headerless = one_frame_fap();
+  headerless.erase(0, headerless.find('\n') + 1);
+  inputs.push_back(write("no header.fap", headerless));
+  const auto jaw = write("jaw.fap", one_frame_fap());
+  ASSERT_EQ(run_fapkit("convert " + jaw.string() + " " + (dir_ / "jaw.csv").string()).exit_code, 0);
+  std::string csv = read_file(dir_ / "jaw.csv");
+  ASSERT_NE(csv.find(",512"), std::string::npos);
+  csv.replace(csv.find(",512"), 4, ",-12.5");
+  inputs.push_back(write("floats.csv", csv));
+  int n = 0;
+  for (const fs::path& in : inputs) {
+    const fs::path out = dir_ / ("out" + std::to_string(n++) + ".fap");
+    const auto r = run_fapkit("convert '" + in.string() + "' " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    test::expect_players_read(out);
+  }
+  EXPECT_EQ(read_fap_file(dir_ / ("out" + std::to_string(n - 2) + ".fap")).name, "no_header");
+  const FapStream floats = read_fap_file(dir_ / ("out" + std::to_string(n - 1) + ".fap"));
+  EXPECT_EQ(floats.frames[0].get(3), -13);  // -12.5 rounds away from zero
+  const auto r =
+      run_fapkit("convert " + inputs.back().string() + " " + (dir_ / "again.fap").string());
+  EXPECT_NE(r.output.find("(1 frames, 1 FAP value rounded to an integer)"), std::string::npos)
+      << r.output;
+
+  std::string odd = one_frame_fap();
+  odd.replace(odd.find(" 25 "), 4, " 29.97 ");
+  const auto w = run_fapkit("convert " + write("ntsc.fap", odd).string() + " " +
+                            (dir_ / "ntsc_out.fap").string());
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_NE(w.output.find("warning: " + (dir_ / "ntsc_out.fap").string() +
+                          ": frame rate 29.97 is not an integer"),
+            std::string::npos)
+      << w.output;
 }
 
 }  // namespace
@@ -148,9 +250,10 @@ TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
   const auto garbage = write("garbage.bin", std::string("\x00\x01\xfe\xff garbage", 12));
   const auto empty = write("empty.json", "");
   // A PNG whose header chunk fails its CRC: libpng complains on stderr, fapkit must not.
-  const auto broken_png = write("broken.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x0a\0\0\0\x0a"
-                                                          "\x08\x02\0\0\0\xde\xad\xbe\xef\0\0",
-                                                          35));
+  const auto broken_png =
+      write("broken.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x0a\0\0\0\x0a"
+                                      "\x08\x02\0\0\0\xde\xad\xbe\xef\0\0",
+                                      35));
   const auto clicks = write("clicks.json", R"({"2.1": [5, 8], "3.5": [3, 3], "3.6": [7, 3]})");
   const auto out = (dir_ / "out").string();
   struct Case {
@@ -161,17 +264,23 @@ TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
       {"model info --model " + empty.string(), empty.string()},
       {"model export --model builtin " + out + ".xyz", out + ".xyz"},
       {"play --fap " + garbage.string() + " -o " + out, garbage.string()},
-      {"play --fap " + (dir_ / "missing.fap").string() + " -o " + out, (dir_ / "missing.fap").string()},
+      {"play --fap " + (dir_ / "missing.fap").string() + " -o " + out,
+       (dir_ / "missing.fap").string()},
       {"play --anim " + empty.string() + " -o " + out, empty.string()},
-      {"fit --image " + garbage.string() + " --points " + empty.string() + " -o " + out + ".json", garbage.string()},
-      {"fit --image " + broken_png.string() + " --points " + clicks.string() + " -o " + out + ".json",
+      {"fit --image " + garbage.string() + " --points " + empty.string() + " -o " + out + ".json",
+       garbage.string()},
+      {"fit --image " + broken_png.string() + " --points " + clicks.string() + " -o " + out +
+           ".json",
        broken_png.string()},
-      {"track --video " + (dir_ / "none.mp4").string() + " --init " + empty.string() + " -o " + out + ".json",
+      {"track --video " + (dir_ / "none.mp4").string() + " --init " + empty.string() + " -o " +
+           out + ".json",
        empty.string()},
       {"analyze --manifest " + garbage.string() + " -o " + out, garbage.string()},
       {"encode --track " + empty.string() + " -o " + out + ".fap", empty.string()},
-      {"apply --fap " + garbage.string() + " --face " + empty.string() + " -o " + out + ".json", empty.string()},
-      {"clone --source " + empty.string() + " --face " + empty.string() + " -o " + out + ".json", empty.string()},
+      {"apply --fap " + garbage.string() + " --face " + empty.string() + " -o " + out + ".json",
+       empty.string()},
+      {"clone --source " + empty.string() + " --face " + empty.string() + " -o " + out + ".json",
+       empty.string()},
       {"export --fap " + garbage.string() + " -o " + out + ".glb", garbage.string()},
       {"export -o " + out + ".stl", out + ".stl"},
   };
@@ -181,18 +290,21 @@ TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(": error: " + c.file), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
-    for (const char* ext : {"", ".json", ".fap", ".glb", ".xyz", ".stl"}) EXPECT_FALSE(fs::exists(out + ext)) << ext;
+    for (const char* ext : {"", ".json", ".fap", ".glb", ".xyz", ".stl"})
+      EXPECT_FALSE(fs::exists(out + ext)) << ext;
   }
 }
 
 TEST_F(CliTest, AbsurdSizesAreRefused) {
-  auto r = test::run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " --size 100000x100000 -o " +
-                            (dir_ / "o").string());
+  auto r = test::run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() +
+                            " --size 100000x100000 -o " + (dir_ / "o").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--size"), std::string::npos) << r.output;
-  const auto fitted = write("f.json", R"({"format":"fapkit.fitted","version":1,"image_size":[100000,100000],"positions":[]})");
-  r = test::run_fapkit("apply --fap " + write("b.fap", one_frame_fap()).string() + " --face " + fitted.string() +
-                       " -o " + (dir_ / "o.json").string());
+  const auto fitted = write(
+      "f.json",
+      R"({"format":"fapkit.fitted","version":1,"image_size":[100000,100000],"positions":[]})");
+  r = test::run_fapkit("apply --fap " + write("b.fap", one_frame_fap()).string() + " --face " +
+                       fitted.string() + " -o " + (dir_ / "o.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "o.json"));
 }
@@ -200,13 +312,17 @@ TEST_F(CliTest, AbsurdSizesAreRefused) {
 // A video cut in half (no index atom): FFmpeg's own complaint must not add a line.
 TEST_F(CliTest, BrokenVideoGivesOneLine) {
   const auto video = dir_ / "v.mp4";
-  ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " -o " + video.string()).exit_code,
-            0);
+  ASSERT_EQ(
+      run_fapkit("play --fap " + write("a.fap", one_frame_fap()).string() + " -o " + video.string())
+          .exit_code,
+      0);
   const std::string bytes = read_file(video);
   const auto cut = write("cut.mp4", bytes.substr(0, bytes.size() / 2));
-  const auto r = run_fapkit("fit --image " + cut.string() + " --auto -o " + (dir_ / "f.json").string());
+  const auto r =
+      run_fapkit("fit --image " + cut.string() + " --auto -o " + (dir_ / "f.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(": error: " + cut.string() + ": not a video"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(": error: " + cut.string() + ": not a video"), std::string::npos)
+      << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "one line: " << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "f.json"));
 }
@@ -217,23 +333,32 @@ TEST_F(CliTest, TruncatedVideoIsReported) {
   std::string fap = one_frame_fap();
   const std::string mask = fap.substr(fap.find('\n') + 1, 136);
   fap.replace(fap.find(" 1\n"), 3, " 30\n");
-  for (int i = 1; i < 30; ++i) fap += mask + std::to_string(i) + " " + std::to_string(20 * i) + "\n";
+  for (int i = 1; i < 30; ++i)
+    fap += mask + std::to_string(i) + " " + std::to_string(20 * i) + "\n";
   const auto video = dir_ / "v.avi";
-  ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", fap).string() + " --size 320x240 -o " + video.string()).exit_code,
+  ASSERT_EQ(run_fapkit("play --fap " + write("a.fap", fap).string() + " --size 320x240 -o " +
+                       video.string())
+                .exit_code,
             0);
   const std::string bytes = read_file(video);
   const auto cut = write("cut.avi", bytes.substr(0, bytes.size() * 2 / 3));
-  const auto clicks = write("clicks.json", R"({"3.5": [140, 100], "3.6": [180, 100], "2.1": [160, 170]})");
+  const auto clicks =
+      write("clicks.json", R"({"3.5": [140, 100], "3.6": [180, 100], "2.1": [160, 170]})");
   const auto fitted = dir_ / "f.json";
-  auto r = run_fapkit("fit --image " + video.string() + " --points " + clicks.string() + " -o " + fitted.string());
+  auto r = run_fapkit("fit --image " + video.string() + " --points " + clicks.string() + " -o " +
+                      fitted.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = run_fapkit("track --video " + video.string() + " --init " + fitted.string() + " -o " + (dir_ / "t.json").string());
+  r = run_fapkit("track --video " + video.string() + " --init " + fitted.string() + " -o " +
+                 (dir_ / "t.json").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find("truncated"), std::string::npos) << r.output;
-  r = run_fapkit("track --video " + cut.string() + " --init " + fitted.string() + " -o " + (dir_ / "t.json").string());
+  r = run_fapkit("track --video " + cut.string() + " --init " + fitted.string() + " -o " +
+                 (dir_ / "t.json").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("track: warning: " + cut.string() + ": ended after "), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find(" of the 30 frames its header declares (truncated?)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("track: warning: " + cut.string() + ": ended after "), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(" of the 30 frames its header declares (truncated?)"), std::string::npos)
+      << r.output;
 }
 
 // Every limit has an option on any verb, before or after the verb's name; the message
@@ -246,7 +371,8 @@ TEST_F(CliTest, LimitsHaveOptionsThatRaiseThem) {
   const auto f = write("three.fap", three);
   auto r = run_fapkit("--max-frames 2 info " + f.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(f.string() + ":7: too many frames (3; the limit is 2, raise it with --max-frames)"),
+  EXPECT_NE(r.output.find(f.string() +
+                          ":7: too many frames (3; the limit is 2, raise it with --max-frames)"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(run_fapkit("info " + f.string() + " --max-frames 3").exit_code, 0);
@@ -260,19 +386,24 @@ TEST_F(CliTest, LimitsHaveOptionsThatRaiseThem) {
   ASSERT_EQ(run_fapkit("model export --model builtin " + model.string()).exit_code, 0);
   r = run_fapkit("model info --model " + model.string() + " --max-vertices 100");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(model.string() + ": too many vertices (143; the limit is 100"), std::string::npos)
+  EXPECT_NE(r.output.find(model.string() + ": too many vertices (143; the limit is 100"),
+            std::string::npos)
       << r.output;
-  EXPECT_EQ(run_fapkit("model info --model " + model.string() + " --max-vertices 143").exit_code, 0);
-  EXPECT_EQ(run_fapkit("model info --model builtin --max-vertices 100").exit_code, 0) << "fapkit's own model";
+  EXPECT_EQ(run_fapkit("model info --model " + model.string() + " --max-vertices 143").exit_code,
+            0);
+  EXPECT_EQ(run_fapkit("model info --model builtin --max-vertices 100").exit_code, 0)
+      << "fapkit's own model";
 
   // 33 bytes claiming 100000x100000 pixels: refused from the header, nothing decoded.
   std::string png = "\x89PNG\r\n\x1a\n";
   png += std::string("\0\0\0\x0dIHDR\0\x01\x86\xa0\0\x01\x86\xa0\x08\x02\0\0\0\0\0\0\0", 25);
   const auto big = write("big.png", png);
   const auto clicks = write("clicks.json", R"({"2.1": [100, 100]})");
-  r = run_fapkit("fit --image " + big.string() + " --points " + clicks.string() + " -o " + (dir_ / "f.json").string());
+  r = run_fapkit("fit --image " + big.string() + " --points " + clicks.string() + " -o " +
+                 (dir_ / "f.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(big.string() + ": image too large (100000x100000"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(big.string() + ": image too large (100000x100000"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("--max-image-size"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "f.json"));
 

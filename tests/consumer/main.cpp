@@ -1,5 +1,10 @@
-// Built against the installed fapkit: parses a stream and checks one value.
+// Built against the installed fapkit, linking every exported target and calling one
+// function of each: the package config must find everything those targets name.
+#include <fapkit/analysis/encode.h>
+#include <fapkit/converters/fap_table_io.h>
+#include <fapkit/face/model_io.h>
 #include <fapkit/fap/fap_io.h>
+#include <fapkit/player/renderer.h>
 
 int main() {
   const fapkit::FapStream s = fapkit::read_fap(
@@ -7,5 +12,14 @@ int main() {
       "0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 "
       "0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n"
       "0 512\n");
-  return s.frames.size() == 1 && s.frames[0].get(3) == 512.0f ? 0 : 1;
+  if (s.frames.size() != 1 || s.frames[0].get(3) != 512.0f) return 1;  // fap
+  const fapkit::FaceModel& model = fapkit::builtin_face();             // face
+  if (model.vertex_count() < 100) return 2;
+  if (fapkit::write_fap_csv(s).find("open_jaw") == std::string::npos) return 3;  // converters
+  if (fapkit::observable_faps(model).empty()) return 4;                          // analysis
+  fapkit::RenderOptions options;                                                 // player
+  options.width = options.height = 64;
+  fapkit::Renderer renderer(model, options);
+  if (renderer.render(model.vertices).cols != 64) return 5;
+  return 0;
 }

@@ -24,10 +24,12 @@ std::string check_with_clients(const fs::path& file, int targets, int channels, 
   *exit_code = -1;
   if (std::system("node --version > /dev/null 2>&1") != 0) return "skip: node is not installed";
   if (!fs::exists(kNodeModules / "gltf-validator") || !fs::exists(kNodeModules / "three"))
-    return "skip: run scripts/install-deps.sh (it installs gltf-validator and three into build/node)";
+    return "skip: run scripts/install-deps.sh (it installs gltf-validator and three into "
+           "build/node)";
   const std::string cmd = "FAPKIT_NODE_MODULES=" + kNodeModules.string() + " node " +
-                          (test::source_dir() / "tests/converters/check_gltf.mjs").string() + " " + file.string() + " " +
-                          std::to_string(targets) + " " + std::to_string(channels) + " 2>&1";
+                          (test::source_dir() / "tests/converters/check_gltf.mjs").string() + " " +
+                          file.string() + " " + std::to_string(targets) + " " +
+                          std::to_string(channels) + " 2>&1";
   std::string out;
   FILE* p = ::popen(cmd.c_str(), "r");
   char buf[4096];
@@ -38,19 +40,20 @@ std::string check_with_clients(const fs::path& file, int targets, int channels, 
   return out;
 }
 
-#define EXPECT_CLIENTS_ACCEPT(file, targets, channels)                          \
-  do {                                                                          \
-    int rc = 0;                                                                 \
-    const std::string out = check_with_clients(file, targets, channels, &rc);  \
-    if (out.starts_with("skip:")) GTEST_SKIP() << out;                          \
-    EXPECT_EQ(rc, 0) << out;                                                    \
+#define EXPECT_CLIENTS_ACCEPT(file, targets, channels)                        \
+  do {                                                                        \
+    int rc = 0;                                                               \
+    const std::string out = check_with_clients(file, targets, channels, &rc); \
+    if (out.starts_with("skip:")) GTEST_SKIP() << out;                        \
+    EXPECT_EQ(rc, 0) << out;                                                  \
   } while (0)
 
 class GltfTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("fapkit_gltf_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("fapkit_gltf_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -80,7 +83,7 @@ TEST_F(GltfTest, AnimatedExportIsValidAndComplete) {
   const MorphAnimation m = fap_morph_animation(a, &s);
   // 12, 13, 3 positive; 31 negative.
   ASSERT_EQ(m.target_names.size(), 4u);
-  EXPECT_EQ(m.target_names[0], "open_jaw");           // unidirectional: no suffix
+  EXPECT_EQ(m.target_names[0], "open_jaw");  // unidirectional: no suffix
   EXPECT_EQ(m.target_names[1], "raise_l_cornerlip_pos");
   EXPECT_EQ(m.target_names[3], "raise_l_i_eyebrow_neg");
   for (const auto& w : m.weights)
@@ -103,6 +106,22 @@ TEST_F(GltfTest, BakedJsonGltfAndAllTargets) {
   EXPECT_EQ(g.keyframes, 10);
   EXPECT_GT(g.targets, 60);
   EXPECT_CLIENTS_ACCEPT(dir_ / "all.gltf", g.targets, 2);
+}
+
+// A stream that only turns the head (FAPs 48–50) still exports its rotation channel.
+TEST_F(GltfTest, AHeadRotationAloneIsExported) {
+  const FaceAnimator a(builtin_face());
+  FapStream s;
+  for (int i = 0; i < 10; ++i) {
+    FapFrame f;
+    f.set(49, 3000.f * static_cast<float>(i));  // yaw
+    s.frames.push_back(f);
+  }
+  const MorphAnimation m = fap_morph_animation(a, &s);
+  EXPECT_TRUE(m.targets.empty());
+  ASSERT_EQ(m.rotations.size(), 10u);
+  write_gltf(dir_ / "turn.glb", m);
+  EXPECT_CLIENTS_ACCEPT(dir_ / "turn.glb", 0, 1);
 }
 
 TEST_F(GltfTest, StaticModelWithFdpNodes) {
@@ -128,8 +147,8 @@ TEST_F(GltfTest, TexturedCandideExport) {
 
 TEST(Keyframes, ReductionKeepsCornersAndDropsStraightRuns) {
   std::vector<std::vector<float>> w;
-  for (int i = 0; i <= 10; ++i) w.push_back({static_cast<float>(i) / 10});   // ramp up
-  for (int i = 9; i >= 0; --i) w.push_back({static_cast<float>(i) / 10});    // ramp down
+  for (int i = 0; i <= 10; ++i) w.push_back({static_cast<float>(i) / 10});  // ramp up
+  for (int i = 9; i >= 0; --i) w.push_back({static_cast<float>(i) / 10});   // ramp down
   EXPECT_EQ(reduce_keyframes(w, 1e-4), (std::vector<int>{0, 10, 20}));
   EXPECT_EQ(reduce_keyframes(w, 2.0).size(), 2u);
   EXPECT_EQ(reduce_keyframes({}, 0.1).size(), 0u);

@@ -1,12 +1,14 @@
 #include "fapkit/face/model_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <fstream>
 #include <map>
 
+#include "error_message.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
-#include "error_message.h"
 #include "scoped_limits.h"
 #include "shared_data.h"
 
@@ -19,7 +21,8 @@ const std::filesystem::path kCandide = test::shared_dir() / "models" / "candide3
 const std::filesystem::path kCandideMap = test::shared_dir() / "models" / "candide3_fdp.tsv";
 
 double projected_area(const Vertices& v, const Triangle& t) {
-  const Eigen::Vector2d a = v.row(t[0]).head<2>(), b = v.row(t[1]).head<2>(), c = v.row(t[2]).head<2>();
+  const Eigen::Vector2d a = v.row(t[0]).head<2>(), b = v.row(t[1]).head<2>(),
+                        c = v.row(t[2]).head<2>();
   const Eigen::Vector2d ab = b - a, ac = c - a;
   return 0.5 * (ab.x() * ac.y() - ab.y() * ac.x());
 }
@@ -93,11 +96,15 @@ TEST(FaceJson, BadInputNamesTheProblem) {
     return std::string("no error");
   };
   EXPECT_EQ(message("{"), "m.json: not valid JSON");
-  EXPECT_EQ(message(R"({"format":"x"})"), "m.json: expected a JSON object with \"format\": \"fapkit.face\"");
-  EXPECT_EQ(message(R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[[0,0,5]]})"),
-            "m.json: triangle 0 refers to vertex 5, outside 0..0");
-  EXPECT_EQ(message(R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[],"fdp":{"99.1":[0]}})"),
-            "m.json: unknown FDP point '99.1'");
+  EXPECT_EQ(message(R"({"format":"x"})"),
+            "m.json: expected a JSON object with \"format\": \"fapkit.face\"");
+  EXPECT_EQ(
+      message(R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[[0,0,5]]})"),
+      "m.json: triangle 0 refers to vertex 5, outside 0..0");
+  EXPECT_EQ(
+      message(
+          R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[],"fdp":{"99.1":[0]}})"),
+      "m.json: unknown FDP point '99.1'");
 }
 
 TEST(Candide3, LoadsWithItsQuirks) {
@@ -130,8 +137,11 @@ TEST(Candide3, FapuMatchTheKnownValues) {
 TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
   FAPKIT_REQUIRE_SHARED(kCandide);
   const std::string wfm = read_file(kCandide), map = read_file(kCandideMap);
-  auto message = [&](const std::string& text) { return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); }); };
-  EXPECT_EQ(message(wfm.substr(0, wfm.find("# FACE LIST"))), "c.wfm:153: expected the '# FACE LIST:' section");
+  auto message = [&](const std::string& text) {
+    return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); });
+  };
+  EXPECT_EQ(message(wfm.substr(0, wfm.find("# FACE LIST"))),
+            "c.wfm:153: expected the '# FACE LIST:' section");
   std::string bad = wfm;
   bad.replace(bad.find("0.174000"), 8, "0.17x000");
   EXPECT_EQ(message(bad), "c.wfm:41: expected a vertex 'x y z'");
@@ -142,18 +152,42 @@ TEST(Candide3, TruncatedOrBrokenFilesNameTheLine) {
 // a count over the vertex limit names the option that raises it.
 TEST(Candide3, DeclaredCountsCostNothingBeyondTheFile) {
   const std::string map = "fdp\tcandide3_vertex\n2.1\t0\n";
-  auto message = [&](const std::string& text) { return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); }); };
-  EXPECT_EQ(message("# VERTEX LIST:\n900000\n0 0 0\n"), "c.wfm:2: file ends inside the vertex list");
-  EXPECT_EQ(message("# VERTEX LIST:\n99999999\n"),
-            "c.wfm:2: too many vertices (99999999; the limit is 1000000, raise it with --max-vertices)");
+  auto message = [&](const std::string& text) {
+    return message_of([&] { read_candide(text, map, "c.wfm", "c.tsv"); });
+  };
+  EXPECT_EQ(message("# VERTEX LIST:\n900000\n0 0 0\n"),
+            "c.wfm:2: file ends inside the vertex list");
+  EXPECT_EQ(
+      message("# VERTEX LIST:\n99999999\n"),
+      "c.wfm:2: too many vertices (99999999; the limit is 1000000, raise it with --max-vertices)");
   EXPECT_EQ(message("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n"), "no error");
   Limits l;
   l.vertices = 1;
   const test::ScopedLimits scoped(l);
   EXPECT_EQ(message("# VERTEX LIST:\n2\n0 0 0\n1 0 0\n# FACE LIST:\n0\n"),
             "c.wfm:2: too many vertices (2; the limit is 1, raise it with --max-vertices)");
-  EXPECT_NE(std::string(message_of([] { read_face_json(write_face_json(builtin_face()), "m.json"); })).find("too many vertices (143; the limit is 1"),
+  EXPECT_NE(std::string(message_of([] {
+              read_face_json(write_face_json(builtin_face()), "m.json");
+            })).find("too many vertices (143; the limit is 1"),
             std::string::npos);
+}
+
+// A broken .wfm without its FDP map beside it is reported as the .wfm, not as the map.
+TEST(LoadFaceModel, ABrokenWfmIsReportedBeforeItsMissingMap) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("fapkit_wfm_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "empty.wfm") << "";
+  std::ofstream(dir / "cut.wfm") << "# VERTEX LIST:\n3\n0 0 0\n";
+  std::ofstream(dir / "ok.wfm") << "# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n";
+  EXPECT_EQ(message_of([&] { load_face_model((dir / "empty.wfm").string()); }),
+            (dir / "empty.wfm").string() + ": expected the '# VERTEX LIST:' section first");
+  EXPECT_EQ(message_of([&] { load_face_model((dir / "cut.wfm").string()); }),
+            (dir / "cut.wfm").string() + ":2: file ends inside the vertex list");
+  // A sound .wfm without its map: now the map is what is missing.
+  EXPECT_EQ(message_of([&] { load_face_model((dir / "ok.wfm").string()); }),
+            (dir / "ok_fdp.tsv").string() + ": cannot open for reading");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(LoadFaceModel, UnknownFormatAndMissingFile) {

@@ -34,8 +34,8 @@ std::string error_of(const std::string& text) {
 
 TEST(FapReader, ReadsAStandardFile) {
   FapReadReport r;
-  const FapStream s = read_fap("2.1 smile 25 2\n" + mask({3, 53}) + "0 120 -30\n" + mask({3}) + "1 60\n",
-                               "t.fap", {}, &r);
+  const FapStream s = read_fap(
+      "2.1 smile 25 2\n" + mask({3, 53}) + "0 120 -30\n" + mask({3}) + "1 60\n", "t.fap", {}, &r);
   EXPECT_EQ(r.version, "2.1");
   EXPECT_TRUE(r.had_header);
   EXPECT_EQ(s.name, "smile");
@@ -70,7 +70,8 @@ TEST(FapReader, AcceptsCommentsAnywhere) {
 TEST(FapReader, NameWithSpacesOrWindowsPath) {
   EXPECT_EQ(read_fap("2.1 AU Interpolation_1111.fap 25 1\n" + mask({3}) + "0 1\n").name,
             "AU Interpolation_1111.fap");
-  EXPECT_EQ(read_fap("2.1 C:\\Users\\a b\\x 25 1\n" + mask({3}) + "0 1\n").name, "C:\\Users\\a b\\x");
+  EXPECT_EQ(read_fap("2.1 C:\\Users\\a b\\x 25 1\n" + mask({3}) + "0 1\n").name,
+            "C:\\Users\\a b\\x");
   EXPECT_EQ(read_fap("2.1 25 1\n" + mask({3}) + "0 1\n").name, "");
 }
 
@@ -151,31 +152,79 @@ TEST(FapReader, AbsurdDeclaredCountDoesNotAllocate) {
 }
 
 TEST(FapReader, ErrorsNameFileLineAndWhatWasExpected) {
-  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3, 4}) + "0 1\n"),
-            "t.fap:3: expected 3 tokens on the value line (frame number, then 2 FAP values), found 2");
-  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 1 2\n"),
-            "t.fap:3: expected 2 tokens on the value line (frame number, then 1 FAP values), found 3");
-  EXPECT_EQ(error_of("2.1 x 25 1\n0 1 0\n0 1\n"), "t.fap:2: expected a mask line of 68 bits (0 or 1), found 3 tokens");
+  EXPECT_EQ(
+      error_of("2.1 x 25 1\n" + mask({3, 4}) + "0 1\n"),
+      "t.fap:3: expected 3 tokens on the value line (frame number, then 2 FAP values), found 2");
+  EXPECT_EQ(
+      error_of("2.1 x 25 1\n" + mask({3}) + "0 1 2\n"),
+      "t.fap:3: expected 2 tokens on the value line (frame number, then 1 FAP values), found 3");
+  EXPECT_EQ(error_of("2.1 x 25 1\n0 1 0\n0 1\n"),
+            "t.fap:2: expected a mask line of 68 bits (0 or 1), found 3 tokens");
   EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 abc\n"),
             "t.fap:3: expected a number for FAP 3 (open_jaw), found 'abc'");
   EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3}) + "0 nan\n"),
             "t.fap:3: expected a number for FAP 3 (open_jaw), found 'nan'");
-  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3})), "t.fap:2: mask line without a value line after it (truncated file?)");
-  EXPECT_EQ(error_of("hello world\n"), "t.fap:1: expected a header '<version> <name> <fps> <frames>' or a mask of 68 bits");
-  EXPECT_EQ(error_of("2.1 x 0 1\n"), "t.fap:1: expected a frame rate > 0 as the header's second-to-last field, found '0'");
-  EXPECT_EQ(error_of("2.1 x 25 -1\n"), "t.fap:1: expected a frame count (integer ≥ 0) as the header's last field, found '-1'");
-  EXPECT_EQ(error_of("abc x 25 1\n"), "t.fap:1: expected a version number such as 2.1 at the start of the header, found 'abc'");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({3})),
+            "t.fap:2: mask line without a value line after it (truncated file?)");
+  EXPECT_EQ(error_of("hello world\n"),
+            "t.fap:1: expected a header '<version> <name> <fps> <frames>' or a mask line of 68 "
+            "bits, found 'hello world'");
+  EXPECT_EQ(error_of("2.1 x 0 1\n"),
+            "t.fap:1: expected a frame rate > 0 as the header's second-to-last field, found '0'");
+  EXPECT_EQ(error_of("2.1 x 25 -1\n"),
+            "t.fap:1: expected a frame count (integer ≥ 0) as the header's last field, found '-1'");
+  EXPECT_EQ(error_of("abc x 25 1\n"),
+            "t.fap:1: expected a header '<version> <name> <fps> <frames>' or a mask line of 68 "
+            "bits, found 'abc x 25 1'");
   std::string bad = mask({3});
   bad[0] = '2';
-  EXPECT_EQ(error_of("2.1 x 25 1\n" + bad + "0 1\n"), "t.fap:2: expected mask bit 0 or 1 for FAP 1, found '2'");
+  EXPECT_EQ(error_of("2.1 x 25 1\n" + bad + "0 1\n"),
+            "t.fap:2: expected mask bit 0 or 1 for FAP 1, found '2'");
   EXPECT_EQ(error_of("2.1 x 25 1\n" + mask({1}) + "0 1 2\n"),
-            "t.fap:3: expected 1 plus the FAP 1/2 fields tokens on the value line (frame number, then 0 FAP values), found 3");
+            "t.fap:3: expected 1 plus the FAP 1/2 fields tokens on the value line (frame number, "
+            "then 0 FAP values), found 3");
 }
 
-TEST(FapReader, EmptyInputIsAnEmptyStream) {
+TEST(FapReader, EmptyInputIsAnError) {
+  EXPECT_EQ(error_of(""), "t.fap: empty: no header and no frames");
+  EXPECT_EQ(error_of("# only a comment\n\n"), "t.fap: empty: no header and no frames");
+  // A header that declares no frames is a stream, not an empty file.
+  EXPECT_TRUE(read_fap("2.1 x 25 0\n").frames.empty());
+}
+
+// Stray lines before or between frames (a lone number, a timestamp, a word) are skipped
+// with a warning naming the line; the frames around them are read.
+TEST(FapReader, StrayLinesAreSkippedWithAWarning) {
+  const std::string text =
+      "2.1 x 25 2\n"
+      "100\n" +
+      mask({3}) +
+      "0 5\n"
+      "00:00:00.040\n"
+      "next\n" +
+      mask({3}) + "1 7\n";
   FapReadReport r;
-  EXPECT_TRUE(read_fap("", "t", {}, &r).frames.empty());
-  EXPECT_TRUE(read_fap("# only a comment\n", "t", {}, &r).frames.empty());
+  const FapStream s = read_fap(text, "t.fap", {}, &r);
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_EQ(s.frames[0].get(3), 5);
+  EXPECT_EQ(s.frames[1].get(3), 7);
+  EXPECT_EQ(r.skipped_lines, (std::vector<std::int64_t>{2, 5, 6}));
+  ASSERT_EQ(r.warnings.size(), 3u);
+  EXPECT_EQ(r.warnings[1],
+            "line 5: skipped, neither a header, a mask nor a value line: '00:00:00.040'");
+  // Before a headerless stream too.
+  EXPECT_EQ(read_fap("stray\n" + mask({3}) + "0 5\n", "t.fap", {}, &r).frames.size(), 1u);
+  EXPECT_EQ(r.skipped_lines, (std::vector<std::int64_t>{1}));
+  // Strict mode refuses them.
+  FapReadOptions strict;
+  strict.strict = true;
+  try {
+    read_fap(text, "t.fap", strict);
+    FAIL() << "strict mode accepted a stray line";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "t.fap:2: expected a header, a mask line of 68 bits or a value line, found '100'");
+  }
 }
 
 TEST(FapReader, StreamOverloadMatchesTextOverload) {
@@ -207,12 +256,13 @@ TEST(FapReaderRegressions, FuzzFindingsRoundTrip) {
     SCOPED_TRACE(e.path().string());
     std::ifstream in(e.path(), std::ios::binary);
     const std::string text{std::istreambuf_iterator<char>(in), {}};
-    try {
-      const FapStream s = read_fap(text, "r");
-      EXPECT_EQ(read_fap(write_fap(s), "again"), s);
-    } catch (const Error&) {
-      // Rejecting with a clear error is fine too; crashing or a mismatch is not.
-    }
+    // Each file here is an input the reader once mishandled and must accept; what it
+    // accepts, written and read again, writes the same text.
+    FapStream s;
+    ASSERT_NO_THROW(s = read_fap(text, "r"));
+    const std::string once = write_fap(s);
+    EXPECT_EQ(write_fap(read_fap(once, "again")), once);
+    EXPECT_EQ(read_fap(once, "again").frames.size(), s.frames.size());
     ++n;
   }
   EXPECT_GE(n, 1);

@@ -25,7 +25,11 @@ TEST(FapSamples, EveryFileParsesAndRoundTrips) {
     const FapStream s = read_fap_file(e.path(), {}, &r);
     EXPECT_FALSE(s.frames.empty());
     EXPECT_EQ(r.declared_frames, static_cast<std::int64_t>(s.frames.size()));
-    EXPECT_EQ(read_fap(write_fap(s)), s);
+    // Real files hold integer values: written and read back, only the name changes,
+    // made one token ("AU Interpolation" -> "AU_Interpolation").
+    FapStream expected = s;
+    expected.name = fap_header_name(s.name);
+    EXPECT_EQ(read_fap(write_fap(s)), expected);
     ++n;
   }
   EXPECT_GE(n, 8);

@@ -1,6 +1,7 @@
 #include "fapkit/app/analyze_run.h"
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,8 +21,7 @@ namespace fs = std::filesystem;
 namespace fapkit {
 namespace {
 
-constexpr double kNominalEs = 100;    // pixels per normalised x unit
-constexpr double kNominalY = 108;     // pixels per normalised y unit (ENS0 + MNS0 ≈ 1.08 ES0)
+constexpr double kNominalEs = 100;  // pixels per normalised x unit (ES0 = 100 px)
 
 }  // namespace
 
@@ -36,7 +36,8 @@ DynamicModel to_nominal(const NormalizedModel& m) {
   for (const Points2& f : m.frames) {
     Points2 p(f.rows(), 2);
     p.col(0) = (320 + kNominalEs * f.col(0).array()).matrix();
-    p.col(1) = (170 - kNominalY * f.col(1).array()).matrix();
+    p.col(1) =
+        (170 - kNominalEs * m.aspect * f.col(1).array()).matrix();  // ENS0 + MNS0 = aspect ES0
     d.frames.push_back(p);
     d.lost.emplace_back(static_cast<std::size_t>(f.rows()), 0);
   }
@@ -46,13 +47,16 @@ DynamicModel to_nominal(const NormalizedModel& m) {
 AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   const Dataset d = read_dataset(o.manifest);
+  if (d.items.empty())
+    throw Error("the manifest lists no items: nothing to analyse", o.manifest.string());
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) throw Error("cannot create the output folder", o.out.string());
   AnalyzeRunSummary summary;
   std::map<std::string, std::vector<NormalizedModel>> classes;
   std::map<std::string, std::vector<bool>> planted;
-  std::map<std::string, FaceModel> topologies;
+  std::map<std::string, FaceModel> topologies;  // by model spec
+  std::map<std::string, std::string> model_of;  // by expression class: the model of its first item
   // Progress counts the items, then the expression classes (known from the manifest).
   std::set<std::string> expressions;
   for (const DatasetItem& item : d.items) expressions.insert(item.expression);
@@ -64,29 +68,45 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
       file = item.truth;
       ++summary.from_truth;
     }
-    if (file.empty()) throw Error("item '" + item.id + "' has neither a track nor a truth file", o.manifest.string());
+    if (file.empty())
+      throw Error("item '" + item.id + "' has neither a track nor a truth file",
+                  o.manifest.string());
     DynamicModel m = read_dynamic_model_file(d.root / file);
     if (m.sequence.empty()) m.sequence = item.id;
     m.expression = item.expression;
     m.person = item.person;
     auto topo = topologies.find(m.model);
-    if (topo == topologies.end()) topo = topologies.emplace(m.model, load_face_model(m.model)).first;
+    if (topo == topologies.end())
+      topo = topologies.emplace(m.model, load_face_model(m.model)).first;
+    if (!m.frames.empty() && m.frames[0].rows() != topo->second.vertex_count())
+      throw Error("has " + std::to_string(m.frames[0].rows()) + " nodes, its model '" + m.model +
+                      "' has " + std::to_string(topo->second.vertex_count()),
+                  (d.root / file).string());
+    const auto [cls, first] = model_of.try_emplace(item.expression, m.model);
+    const FaceModel& class_model = topologies.at(cls->second);
+    if (class_model.triangles != topo->second.triangles)
+      throw Error("class '" + item.expression + "' mixes face models of different topologies ('" +
+                      cls->second + "' and, in item '" + item.id + "', '" + m.model +
+                      "'): the models of one class must share one",
+                  o.manifest.string());
     classes[item.expression].push_back(normalize(m, topo->second));
     planted[item.expression].push_back(item.outlier);
     ++summary.models;
     if (progress) progress(++done, total);
   }
-  const FaceModel& topology = topologies.begin()->second;
   nlohmann::ordered_json report;
   report["format"] = "fapkit.analysis";
   report["version"] = 1;
   report["alpha"] = o.analysis.alpha;
   auto& jexpr = report["expressions"] = nlohmann::ordered_json::array();
-  std::ostringstream csv, md;
-  csv << "expression,models,trimmed,mad_untrimmed,mad_trimmed,objective_exact,objective_greedy,objective_set_median\n";
-  md << "| expression | models | trimmed | MAD (no trimming) | MAD (trimmed) | eq. 7 exact | eq. 7 greedy |\n"
+  std::ostringstream csv, md, notes;
+  csv << "expression,models,trimmed,mad_untrimmed,mad_trimmed,objective_exact,objective_greedy,"
+         "objective_set_median\n";
+  md << "| expression | models | trimmed | MAD (no trimming) | MAD (trimmed) | eq. 7 exact | eq. 7 "
+        "greedy |\n"
         "|---|---|---|---|---|---|---|\n";
   for (auto& [expression, models] : classes) {
+    const FaceModel& topology = topologies.at(model_of.at(expression));
     ExpressionResult r;
     r.analysis = analyze_class(models, o.analysis);
     for (const auto& m : models) r.ids.push_back(m.id);
@@ -112,31 +132,44 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
       cv::Mat tile = draw_wireframe(canvas, topology, f)(cv::Rect(160, 0, 320, 480)).clone();
       strip = strip.empty() ? tile : (cv::hconcat(strip, tile, strip), strip);
     }
-    cv::putText(strip, expression + " (generalized median, 5 frames)", {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7,
-                cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    cv::putText(strip, expression + " (generalized median, 5 frames)", {10, 24},
+                cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     r.picture = o.out / (expression + "_frames.png");
     write_image(r.picture, strip);
 
     const ClassAnalysis& a = r.analysis;
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%d,%zu,%.5f,%.5f,%.6f,%.6f,%.6f\n", expression.c_str(), a.models,
-                  a.trimmed_models.size(), a.mad_untrimmed, a.mad, a.objective_exact, a.objective_greedy,
-                  a.objective_set_median);
+    std::snprintf(line, sizeof line, "%s,%d,%zu,%.5f,%.5f,%.6f,%.6f,%.6f\n", expression.c_str(),
+                  a.models, a.trimmed_models.size(), a.mad_untrimmed, a.mad, a.objective_exact,
+                  a.objective_greedy, a.objective_set_median);
     csv << line;
-    std::snprintf(line, sizeof line, "| %s | %d | %zu | %.4f | %.4f | %.5f | %.5f |\n", expression.c_str(), a.models,
-                  a.trimmed_models.size(), a.mad_untrimmed, a.mad, a.objective_exact, a.objective_greedy);
+    char mad[32] = "n/a";
+    if (!std::isnan(a.mad)) std::snprintf(mad, sizeof mad, "%.4f", a.mad);
+    std::snprintf(line, sizeof line, "| %s | %d | %zu | %.4f | %s | %.5f | %.5f |\n",
+                  expression.c_str(), a.models, a.trimmed_models.size(), a.mad_untrimmed, mad,
+                  a.objective_exact, a.objective_greedy);
     md << line;
-    jexpr.push_back({{"expression", expression}, {"models", a.models}, {"ids", r.ids}, {"trimmed", r.trimmed_ids},
-                     {"planted_outliers", r.planted_outliers}, {"mad_untrimmed", a.mad_untrimmed}, {"mad", a.mad},
-                     {"objective_exact", a.objective_exact}, {"objective_greedy", a.objective_greedy},
-                     {"objective_set_median", a.objective_set_median}, {"fap", r.fap.filename().string()},
+    if (!a.note.empty()) notes << "\n" << expression << ": " << a.note << ".\n";
+    jexpr.push_back({{"expression", expression},
+                     {"models", a.models},
+                     {"ids", r.ids},
+                     {"trimmed", r.trimmed_ids},
+                     {"planted_outliers", r.planted_outliers},
+                     {"mad_untrimmed", a.mad_untrimmed},
+                     {"mad", a.mad},
+                     {"objective_exact", a.objective_exact},
+                     {"objective_greedy", a.objective_greedy},
+                     {"objective_set_median", a.objective_set_median},
+                     {"note", a.note},
+                     {"fap", r.fap.filename().string()},
                      {"picture", r.picture.filename().string()},
                      {"representative", fs::relative(r.representative, o.out).string()}});
     summary.expressions.push_back(std::move(r));
     if (progress) progress(++done, total);
   }
   md << "\nMAD: eq. (8), in normalised units (x per ES0, y per ENS0 + MNS0); trimming α = "
-     << o.analysis.alpha << " per displacement set (eq. 6).\n";
+     << o.analysis.alpha << " per displacement set (eq. 6).\n"
+     << notes.str();
   write_file_atomic(o.out / "dispersion.csv", csv.str());
   write_file_atomic(o.out / "dispersion.md", md.str());
   write_file_atomic(o.out / "analysis.json", report.dump(1) + "\n");

@@ -10,7 +10,8 @@
 // frontal 2-D view can see are solved and masked: the x/y translations. Not depth (14,
 // 16, 17, 27, 28), pupil size, head rotation, tongue or ears — nor the eyeball
 // rotations: a pupil node moves with the lids and brows in tracked data, and the small
-// eyeball radius turns that noise into angles far outside the standard's range. Values are rounded to integers, unidirectional ones ≥ 0.
+// eyeball radius turns that noise into angles far outside the standard's range. Values are
+// rounded to integers, unidirectional ones ≥ 0.
 #pragma once
 
 #include <vector>
@@ -26,7 +27,11 @@ namespace fapkit {
 std::vector<int> observable_faps(const FaceModel& topology);
 
 // `frames_up`: N × 2 shapes with +y up (frame 0 the neutral). One FAP frame per shape.
-FapStream encode_faps(const std::vector<Points2>& frames_up, const FaceModel& topology, double fps);
+// `aspect`: the ratio of the x and y scales the frames carry (NormalizedModel::aspect;
+// 1 for pixels), so that FAPs along x in vertical units (61, 62, 64: x in ENS) and
+// along y in horizontal ones are measured in their true FAPU.
+FapStream encode_faps(const std::vector<Points2>& frames_up, const FaceModel& topology, double fps,
+                      double aspect = 1);
 
 struct EncodeOptions {
   double fps = 25;
@@ -36,8 +41,10 @@ struct EncodeOptions {
 };
 
 // A tracked (pixel) dynamic model: turned upright about its neutral eye line, then encoded.
-FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology, const EncodeOptions& options = {});
+FapStream encode_dynamic_model(const DynamicModel& m, const FaceModel& topology,
+                               const EncodeOptions& options = {});
 // A normalised model (e.g. a representative one): its 5 key frames.
-FapStream encode_normalized(const NormalizedModel& m, const FaceModel& topology, const EncodeOptions& options = {});
+FapStream encode_normalized(const NormalizedModel& m, const FaceModel& topology,
+                            const EncodeOptions& options = {});
 
 }  // namespace fapkit

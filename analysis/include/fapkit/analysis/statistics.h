@@ -32,6 +32,10 @@ constexpr int kNormalizedFrames = 5;
 struct NormalizedModel {
   std::string id, person, expression;
   std::vector<Points2> frames;
+  // (ENS0 + MNS0) / ES0 of the neutral face: the ratio of the x and y scales the
+  // normalisation applied, which FAPs moving along one axis in units measured along the
+  // other (stretch_nose: x, in ENS) need back. A representative carries its class's median.
+  double aspect = 1;
 };
 
 // How a face's neutral maps to the normalised frame: p_norm = S R (p_up − origin).
@@ -39,9 +43,13 @@ struct Normalization {
   Eigen::Matrix2d rotation = Eigen::Matrix2d::Identity();
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   Eigen::Vector2d scale = Eigen::Vector2d::Ones();  // 1/ES0, 1/(ENS0 + MNS0)
-  Eigen::Vector2d apply(const Eigen::Vector2d& p_up) const { return scale.cwiseProduct(rotation * (p_up - origin)); }
+  Eigen::Vector2d apply(const Eigen::Vector2d& p_up) const {
+    return scale.cwiseProduct(rotation * (p_up - origin));
+  }
   // A displacement (no origin), normalised.
-  Eigen::Vector2d apply_vector(const Eigen::Vector2d& d_up) const { return scale.cwiseProduct(rotation * d_up); }
+  Eigen::Vector2d apply_vector(const Eigen::Vector2d& d_up) const {
+    return scale.cwiseProduct(rotation * d_up);
+  }
   Eigen::Vector2d invert_vector(const Eigen::Vector2d& d_norm) const {
     return rotation.transpose() * d_norm.cwiseQuotient(scale);
   }
@@ -63,7 +71,7 @@ double frame_distance(const NormalizedModel& a, const NormalizedModel& b, int m)
 double model_distance(const NormalizedModel& a, const NormalizedModel& b);
 
 struct AnalysisOptions {
-  double alpha = 0.10;            // trimmed share per displacement set, eq. (6)
+  double alpha = 0.10;  // trimmed share per displacement set, eq. (6)
   int weiszfeld_iterations = 200;
   double weiszfeld_tolerance = 1e-10;
 };
@@ -74,20 +82,24 @@ struct ClassAnalysis {
   int models = 0;
   // kept[m][i]: whether model i survived trimming in displacement set m.
   std::vector<std::vector<bool>> kept;
-  std::vector<int> trimmed_models;        // indices trimmed in at least one set
-  NormalizedModel median;                 // exact (Weiszfeld), after trimming
-  NormalizedModel median_untrimmed;       // exact, without trimming
-  double objective_exact = 0;             // Σ over kept of eq. (5)-distance terms, exact median
-  double objective_greedy = 0;            // the same objective, greedy median
-  double objective_set_median = 0;        // the best single input model
-  double mad = 0;                         // eq. (8), after trimming (models kept in every set)
-  double mad_untrimmed = 0;               // eq. (8), all models, untrimmed median
+  std::vector<int> trimmed_models;   // indices trimmed in at least one set
+  NormalizedModel median;            // exact (Weiszfeld), after trimming
+  NormalizedModel median_untrimmed;  // exact, without trimming
+  double objective_exact = 0;        // Σ over kept of eq. (5)-distance terms, exact median
+  double objective_greedy = 0;       // the same objective, greedy median
+  double objective_set_median = 0;   // the best single input model
+  double mad = 0;                    // eq. (8), after trimming (models kept in every set);
+                                     // NaN when no model is kept in every set (see note)
+  double mad_untrimmed = 0;          // eq. (8), all models, untrimmed median
+  std::string note;                  // why a figure is missing (the trimmed MAD), else empty
 };
 
-ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const AnalysisOptions& options = {});
+ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models,
+                            const AnalysisOptions& options = {});
 
 // Eq. (7) objective for a candidate (per displacement set, only kept models count).
-double median_objective(const NormalizedModel& candidate, const std::vector<NormalizedModel>& models,
+double median_objective(const NormalizedModel& candidate,
+                        const std::vector<NormalizedModel>& models,
                         const std::vector<std::vector<bool>>& kept);
 
 // Geometric median of 2-D points (Weiszfeld, with the Vardi–Zhang fix at data points).

@@ -1,6 +1,9 @@
-// The one exception type of fapkit: bad input or a broken contract.
+// fapkit's exception types. `Error`: bad input or a broken contract (the command line
+// exits 2). `Failure`, an `Error` too: the input was fine but the machine failed — a
+// full disk, a file that could not be written or moved into place, an OpenGL context
+// that could not be made, an encoder that failed (the command line exits 1).
 //
-// Its message names the file and line of the input at fault when there is one:
+// The message names the file and line of the input at fault when there is one:
 //   "anger.fap:12: expected 68 mask bits, found 40"
 #pragma once
 
@@ -24,6 +27,11 @@ class Error : public std::runtime_error {
   std::string file_;
   std::int64_t line_;
   std::string reason_;
+};
+
+class Failure : public Error {
+ public:
+  using Error::Error;
 };
 
 }  // namespace fapkit
