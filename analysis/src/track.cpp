@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +13,7 @@
 #include "fapkit/face/deform.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/limits.h"
+#include "track_internal.h"
 
 namespace fs = std::filesystem;
 
@@ -35,8 +37,10 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
   if (fs::is_directory(input, ec)) {
     for (const auto& e : fs::directory_iterator(input)) {
       std::string ext = e.path().extension().string();
-      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp") impl_->files.push_back(e.path());
+      std::transform(ext.begin(), ext.end(), ext.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
+      if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp")
+        impl_->files.push_back(e.path());
     }
     if (impl_->files.empty()) throw Error("folder holds no .png/.jpg/.bmp frames", input);
     check_frames(static_cast<std::int64_t>(impl_->files.size()), input);
@@ -55,17 +59,20 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
       std::stable_sort(by_number.begin(), by_number.end(),
                        [&](const fs::path& a, const fs::path& b) { return number(a) < number(b); });
       if (by_number != impl_->files) {
-        impl_->warnings.push_back("frames taken in the order of their numbers, not their names (e.g. " +
-                                  by_number[1].filename().string() + " after " + by_number[0].filename().string() + ")");
+        impl_->warnings.push_back(
+            "frames taken in the order of their numbers, not their names (e.g. " +
+            by_number[1].filename().string() + " after " + by_number[0].filename().string() + ")");
         impl_->files = by_number;
       }
       for (std::size_t i = 1; i < impl_->files.size(); ++i) {
         const long long gap = number(impl_->files[i]) - number(impl_->files[i - 1]);
         if (gap > 1)
-          impl_->warnings.push_back(impl_->files[i].filename().string() + ": " + std::to_string(gap - 1) +
+          impl_->warnings.push_back(impl_->files[i].filename().string() + ": " +
+                                    std::to_string(gap - 1) +
                                     " frame(s) missing before it (dropped?)");
         else if (gap == 0)
-          impl_->warnings.push_back(impl_->files[i].filename().string() + ": same frame number as " +
+          impl_->warnings.push_back(impl_->files[i].filename().string() +
+                                    ": same frame number as " +
                                     impl_->files[i - 1].filename().string());
       }
     }
@@ -73,7 +80,8 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
     return;
   }
   if (!fs::exists(input, ec)) throw Error("cannot open for reading", input);
-  if (!impl_->video.open(input, cv::CAP_FFMPEG)) throw Error("not a video OpenCV's FFmpeg backend can read", input);
+  if (!impl_->video.open(input, cv::CAP_FFMPEG))
+    throw Error("not a video OpenCV's FFmpeg backend can read", input);
   // The size the container declares, before the first frame is decoded (0 when unknown).
   const auto width = static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_WIDTH));
   const auto height = static_cast<std::int64_t>(impl_->video.get(cv::CAP_PROP_FRAME_HEIGHT));
@@ -105,7 +113,8 @@ const std::vector<std::string>& FrameSource::warnings() const { return impl_->wa
 const std::string& FrameSource::input() const { return impl_->input; }
 
 std::string FrameSource::current_name() const {
-  if (!impl_->files.empty() && impl_->next > 0) return impl_->files[impl_->next - 1].filename().string();
+  if (!impl_->files.empty() && impl_->next > 0)
+    return impl_->files[impl_->next - 1].filename().string();
   return "frame " + std::to_string(impl_->index);
 }
 
@@ -123,62 +132,60 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace& init, const TrackOptions& o,
-                   TrackSummary* summary, const Progress& progress) {
-  check_matches(init, model, init.image);
-  const int n = model.vertex_count();
-  DynamicModel out;
-  out.model = init.model;
-  out.fps = frames.fps();
-  out.image_width = init.image_width;
-  out.image_height = init.image_height;
-  TrackSummary local;
-  TrackSummary& sum = summary ? *summary : local;
-  sum = {};
-  sum.warnings = frames.warnings();
+namespace {
 
-  cv::Mat frame, grey, prev_grey;
-  if (!frames.next(frame)) throw Error("the video has no frames", frames.input());
-  if (frame.cols != init.image_width || frame.rows != init.image_height)
-    throw Error("the video is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-                    ", the face was fitted on a " + std::to_string(init.image_width) + "x" +
-                    std::to_string(init.image_height) + " photo",
+// Checks one frame against the first, notes black and duplicated frames.
+void check_frame(const FrameSource& frames, const cv::Mat& frame, const cv::Mat& grey,
+                 const cv::Mat& prev_grey, TrackSummary& sum) {
+  if (frame.size() != prev_grey.size())
+    throw Error(frames.current_name() + " is " + std::to_string(frame.cols) + "x" +
+                    std::to_string(frame.rows) + ", earlier frames " +
+                    std::to_string(prev_grey.cols) + "x" + std::to_string(prev_grey.rows),
                 frames.input());
-  cv::cvtColor(frame, prev_grey, cv::COLOR_BGR2GRAY);
+  if (cv::mean(grey)[0] < 4) sum.warnings.push_back(frames.current_name() + ": black frame");
+  if (cv::norm(grey, prev_grey, cv::NORM_L1) == 0)
+    sum.warnings.push_back(frames.current_name() + ": same as the previous frame (duplicated?)");
+}
 
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+}  // namespace
+
+namespace {
+
+// The paper's tracker: KLT on every node, forward–backward check, robust test, and the
+// spring mesh pulled by the well-tracked nodes (or plain KLT without `deform`).
+void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& o,
+               TrackSummary& sum, const Progress& progress, DynamicModel& out, Points2 pos,
+               cv::Mat prev_grey, int& index) {
+  const int n = model.vertex_count();
   std::vector<cv::Point2f> prev(n), next, back;
-  Points2 pos(n, 2);
-  for (int v = 0; v < n; ++v) {
-    pos(v, 0) = init.positions(v, 0);
-    pos(v, 1) = init.positions(v, 1);
+  for (int v = 0; v < n; ++v)
     prev[v] = {static_cast<float>(pos(v, 0)), static_cast<float>(pos(v, 1))};
-  }
-  out.frames.push_back(pos);
-  out.lost.emplace_back(n, 0);
+  cv::Mat frame, grey;
 
   // The spring mesh at the neutral (fitted) configuration; neighbours for the robust test.
   Vertices rest = Vertices::Zero(n, 3);
   rest.leftCols(2) = pos;
   const SpringMesh mesh(rest, model.triangles);
   std::vector<std::vector<int>> neighbours(n);
-  for (const auto& e : mesh.edges()) neighbours[e[0]].push_back(e[1]), neighbours[e[1]].push_back(e[0]);
+  for (const auto& e : mesh.edges())
+    neighbours[e[0]].push_back(e[1]), neighbours[e[1]].push_back(e[0]);
 
   const cv::Size win(o.window, o.window);
   std::vector<cv::Mat> prev_pyr, next_pyr;
   cv::buildOpticalFlowPyramid(prev_grey, prev_pyr, win, o.levels);
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
   double lost_total = 0;
-  int index = 0;
   const int total = frames.count();
   while (frames.next(frame)) {
     ++index;
-    if (frame.size() != prev_grey.size())
-      throw Error(frames.current_name() + " is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
-                  ", earlier frames " + std::to_string(prev_grey.cols) + "x" + std::to_string(prev_grey.rows));
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
-    if (cv::mean(grey)[0] < 4) sum.warnings.push_back(frames.current_name() + ": black frame");
-    if (cv::norm(grey, prev_grey, cv::NORM_L1) == 0)
-      sum.warnings.push_back(frames.current_name() + ": same as the previous frame (duplicated?)");
+    check_frame(frames, frame, grey, prev_grey, sum);
+    const auto t0 = Clock::now();
     cv::buildOpticalFlowPyramid(grey, next_pyr, win, o.levels);
     std::vector<unsigned char> status, status_back;
     std::vector<float> err;
@@ -190,7 +197,8 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
     for (int v = 0; v < n; ++v) {
       d[v] = {next[v].x - prev[v].x, next[v].y - prev[v].y};
       const double fb = std::hypot(back[v].x - prev[v].x, back[v].y - prev[v].y);
-      const bool inside = next[v].x >= 0 && next[v].y >= 0 && next[v].x < static_cast<float>(grey.cols) &&
+      const bool inside = next[v].x >= 0 && next[v].y >= 0 &&
+                          next[v].x < static_cast<float>(grey.cols) &&
                           next[v].y < static_cast<float>(grey.rows);
       lost[v] = !status[v] || !status_back[v] || fb > o.fb_max_px || !inside;
     }
@@ -221,7 +229,8 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
         pulls.push_back({v, o.pull_weight});
       }
       if (pulls.empty()) {
-        sum.warnings.push_back(frames.current_name() + ": every node lost; the face is held where it was");
+        sum.warnings.push_back(frames.current_name() +
+                               ": every node lost; the face is held where it was");
       } else {
         const Deformer deformer(mesh, pulls);
         const Vertices u = deformer.solve(targets.topRows(static_cast<Eigen::Index>(pulls.size())));
@@ -231,26 +240,86 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
       for (int v = 0; v < n; ++v)
         if (status[v]) pos.row(v) << next[v].x, next[v].y;
     }
-    for (int v = 0; v < n; ++v) prev[v] = {static_cast<float>(pos(v, 0)), static_cast<float>(pos(v, 1))};
+    for (int v = 0; v < n; ++v)
+      prev[v] = {static_cast<float>(pos(v, 0)), static_cast<float>(pos(v, 1))};
     lost_total += static_cast<double>(std::count(lost.begin(), lost.end(), 1)) / n;
+    sum.track_seconds += since(t0);
     out.frames.push_back(pos);
     out.lost.push_back(std::move(lost));
     std::swap(prev_pyr, next_pyr);
     std::swap(prev_grey, grey);
     if (progress) progress(index + 1, total);
   }
+  sum.lost_fraction = index > 0 ? lost_total / index : 0;
+}
+
+}  // namespace
+
+DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace& init,
+                   const TrackOptions& o, TrackSummary* summary, const Progress& progress) {
+  check_matches(init, model, init.image);
+  const int n = model.vertex_count();
+  DynamicModel out;
+  out.model = init.model;
+  out.fps = frames.fps();
+  out.image_width = init.image_width;
+  out.image_height = init.image_height;
+  TrackSummary local;
+  TrackSummary& sum = summary ? *summary : local;
+  sum = {};
+  sum.warnings = frames.warnings();
+
+  cv::Mat frame, grey, prev_grey;
+  if (!frames.next(frame)) throw Error("the video has no frames", frames.input());
+  if (frame.cols != init.image_width || frame.rows != init.image_height)
+    throw Error("the video is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                    ", the face was fitted on a " + std::to_string(init.image_width) + "x" +
+                    std::to_string(init.image_height) + " photo",
+                frames.input());
+  cv::cvtColor(frame, prev_grey, cv::COLOR_BGR2GRAY);
+  Points2 pos = init.positions.leftCols(2);
+  out.frames.push_back(pos);
+  out.lost.emplace_back(n, 0);
+  const int total = frames.count();
+  int index = 0;
+
+  if (o.method == TrackMethod::Model) {
+    auto t0 = Clock::now();
+    ModelTracker tracker(model, init, prev_grey, o);
+    sum.track_seconds += since(t0);
+    double residual_total = 0;
+    while (frames.next(frame)) {
+      ++index;
+      cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+      check_frame(frames, frame, grey, prev_grey, sum);
+      t0 = Clock::now();
+      double residual = 0;
+      bool lost = false;
+      pos = tracker.update(grey, &residual, &lost);
+      sum.track_seconds += since(t0);
+      if (lost) sum.warnings.push_back(frames.current_name() + ": the face is not seen; held where it was");
+      residual_total += lost ? 0 : residual;
+      out.frames.push_back(pos);
+      out.lost.emplace_back(n, lost ? 1 : 0);
+      std::swap(prev_grey, grey);
+      if (progress) progress(index + 1, total);
+    }
+    sum.mean_residual = index > 0 ? residual_total / index : 0;
+  } else {
+    track_klt(frames, model, o, sum, progress, out, pos, prev_grey, index);
+  }
   sum.frames = static_cast<int>(out.frames.size());
   if (frames.count() > sum.frames)
-    sum.warnings.push_back(frames.input() + ": ended after " + std::to_string(sum.frames) + " of the " +
-                           std::to_string(frames.count()) + " frames its header declares (truncated?)");
-  sum.lost_fraction = index > 0 ? lost_total / index : 0;
+    sum.warnings.push_back(frames.input() + ": ended after " + std::to_string(sum.frames) +
+                           " of the " + std::to_string(frames.count()) +
+                           " frames its header declares (truncated?)");
   return out;
 }
 
 std::vector<double> tracking_error(const DynamicModel& tracked, const DynamicModel& truth) {
   if (tracked.node_count() != truth.node_count())
-    throw Error("tracked model has " + std::to_string(tracked.node_count()) + " nodes, the ground truth " +
-                std::to_string(truth.node_count()));
+    throw Error("tracked model has " + std::to_string(tracked.node_count()) +
+                " nodes, the ground truth " + std::to_string(truth.node_count()));
   std::vector<double> e;
   const std::size_t frames = std::min(tracked.frames.size(), truth.frames.size());
   for (std::size_t f = 0; f < frames; ++f) {
@@ -260,8 +329,9 @@ std::vector<double> tracking_error(const DynamicModel& tracked, const DynamicMod
   return e;
 }
 
-cv::Mat plot_series(const std::vector<std::vector<double>>& series, const std::vector<std::string>& labels,
-                    const std::string& title, const std::string& y_label, cv::Size size) {
+cv::Mat plot_series(const std::vector<std::vector<double>>& series,
+                    const std::vector<std::string>& labels, const std::string& title,
+                    const std::string& y_label, cv::Size size) {
   cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
   const int left = 64, right = 16, top = 36, bottom = 44;
   const cv::Rect area(left, top, size.width - left - right, size.height - top - bottom);
@@ -283,26 +353,30 @@ cv::Mat plot_series(const std::vector<std::vector<double>>& series, const std::v
   const auto last = static_cast<double>(std::max<std::size_t>(1, n - 1));
   for (int k = 0; k <= 5; ++k) {
     const int x = area.x + k * area.width / 5;
-    cv::putText(img, std::to_string(static_cast<int>(std::lround(last * k / 5))), {x - 6, area.y + area.height + 16},
-                cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+    cv::putText(img, std::to_string(static_cast<int>(std::lround(last * k / 5))),
+                {x - 6, area.y + area.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1,
+                cv::LINE_AA);
   }
   cv::rectangle(img, area, ink);
   cv::putText(img, title, {left, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, ink, 1, cv::LINE_AA);
-  cv::putText(img, "frame", {area.x + area.width / 2 - 20, size.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
-              cv::LINE_AA);
+  cv::putText(img, "frame", {area.x + area.width / 2 - 20, size.height - 8},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   cv::putText(img, y_label, {4, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
-  const cv::Scalar colours[] = {{200, 90, 30}, {40, 40, 210}, {40, 160, 40}, {160, 40, 160}, {0, 140, 220}, {120, 120, 0}};
+  const cv::Scalar colours[] = {{200, 90, 30},  {40, 40, 210}, {40, 160, 40},
+                                {160, 40, 160}, {0, 140, 220}, {120, 120, 0}};
   for (std::size_t s = 0; s < series.size(); ++s) {
     std::vector<cv::Point> pts;
     for (std::size_t i = 0; i < series[s].size(); ++i)
-      pts.emplace_back(area.x + static_cast<int>(std::lround(area.width * static_cast<double>(i) / last)),
-                       area.y + area.height - static_cast<int>(std::lround(area.height * series[s][i] / ymax)));
+      pts.emplace_back(
+          area.x + static_cast<int>(std::lround(area.width * static_cast<double>(i) / last)),
+          area.y + area.height - static_cast<int>(std::lround(area.height * series[s][i] / ymax)));
     const cv::Scalar c = colours[s % 6];
     cv::polylines(img, pts, false, c, 2, cv::LINE_AA);
     const int ly = top + 16 + static_cast<int>(s) * 18;
     cv::line(img, {area.x + 10, ly - 4}, {area.x + 35, ly - 4}, c, 2, cv::LINE_AA);
     if (s < labels.size())
-      cv::putText(img, labels[s], {area.x + 40, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+      cv::putText(img, labels[s], {area.x + 40, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+                  cv::LINE_AA);
   }
   return img;
 }

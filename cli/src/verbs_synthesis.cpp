@@ -51,6 +51,13 @@ void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                          r.analysis.mad_untrimmed, r.analysis.mad, r.analysis.objective_exact,
                          r.analysis.objective_greedy);
            for (const ExpressionResult& r : s.expressions)
+             if (r.has_prototype)
+               std::printf(
+                   "%-9s against its prototype: mean |peak - prototype| / |prototype| %.0f %%, %d "
+                   "FAPs flipped\n",
+                   r.analysis.expression.c_str(), 100 * r.round_trip.mean_relative_error,
+                   r.round_trip.flipped);
+           for (const ExpressionResult& r : s.expressions)
              if (!r.analysis.note.empty())
                std::printf("note: %s: %s\n", r.analysis.expression.c_str(),
                            r.analysis.note.c_str());

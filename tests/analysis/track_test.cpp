@@ -5,9 +5,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "fapkit/analysis/encode.h"
 #include "fapkit/app/synth_run.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
@@ -28,6 +31,7 @@ class TrackTest : public ::testing::Test {
     o.synth.persons = 1;
     o.synth.expressions = {"surprise"};
     o.synth.outlier_share = 0;
+    o.synth.min_frames = o.synth.max_frames = 24;
     run_synth(o);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -35,28 +39,73 @@ class TrackTest : public ::testing::Test {
 };
 fs::path TrackTest::dir_;
 
-TEST_F(TrackTest, FollowsTheGroundTruthAndDeformationHelps) {
+// The model-based tracker (the default) from the true fit: within half a pixel at the
+// last frame (the figure), better than KLT + deformation, which is no worse than
+// plain KLT; and encode of its track gives back the FAPs the truth gives.
+TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
   const Dataset d = read_dataset(dir_ / "manifest.json");
   ASSERT_EQ(d.items.size(), 1u);
   const fs::path seq = d.root / d.items[0].id;
   const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
   const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
-  FrameSource a((seq / "frames").string());
-  TrackSummary summary;
-  const DynamicModel with = track(a, builtin_face(), init, {}, &summary);
-  EXPECT_EQ(with.frames.size(), truth.frames.size());
-  EXPECT_TRUE(summary.warnings.empty());
-  TrackOptions plain;
-  plain.deform = false;
-  FrameSource b((seq / "frames").string());
-  const DynamicModel without = track(b, builtin_face(), init, plain);
-  const auto e_with = tracking_error(with, truth), e_without = tracking_error(without, truth);
-  EXPECT_NEAR(e_with[0], 0, 1e-3);  // frame 0 is the fitted neutral
-  // The jaw drops tens of pixels; the tracked nodes stay within a couple of pixels.
-  const double motion = (truth.frames.back() - truth.frames.front()).rowwise().norm().maxCoeff();
-  EXPECT_GT(motion, 20);
-  EXPECT_LT(e_with.back(), 2.5);
-  EXPECT_LE(e_with.back(), e_without.back());
+  auto run = [&](TrackMethod method, bool deform) {
+    FrameSource frames((seq / "frames").string());
+    TrackOptions o;
+    o.method = method;
+    o.deform = deform;
+    TrackSummary summary;
+    DynamicModel m = track(frames, builtin_face(), init, o, &summary);
+    EXPECT_TRUE(summary.warnings.empty());
+    EXPECT_EQ(m.frames.size(), truth.frames.size());
+    return m;
+  };
+  const DynamicModel model = run(TrackMethod::Model, true);
+  const auto e_model = tracking_error(model, truth);
+  const auto e_klt = tracking_error(run(TrackMethod::Klt, true), truth);
+  const auto e_plain = tracking_error(run(TrackMethod::Klt, false), truth);
+  EXPECT_NEAR(e_model[0], 0, 1e-3);  // frame 0 is the fitted neutral
+  // The jaw drops tens of pixels.
+  EXPECT_GT((truth.frames.back() - truth.frames.front()).rowwise().norm().maxCoeff(), 20);
+  EXPECT_LE(e_model.back(), 0.5);
+  EXPECT_LT(e_model.back(), e_klt.back());
+  EXPECT_LE(e_klt.back(), e_plain.back());
+  const FapStream from_track = encode_dynamic_model(model, builtin_face());
+  const FapStream from_truth = encode_dynamic_model(truth, builtin_face());
+  for (int fap : {3, 5, 19, 31, 33}) {
+    const double want = from_truth.frames.back().get(fap);
+    EXPECT_NEAR(from_track.frames.back().get(fap), want, 0.1 * std::abs(want) + 5) << fap_info(fap).name;
+  }
+}
+
+// A patch over a fifth of the nodes for five frames: the robust weights keep the face,
+// and it is back within a pixel of the truth after the occlusion.
+TEST_F(TrackTest, RecoversFromAnOcclusion) {
+  const fs::path seq = dir_ / "p00_surprise";
+  const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
+  const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+  // The leftmost 20 % of the nodes (by x in the neutral), covered by a flat grey box.
+  std::vector<double> xs;
+  for (Eigen::Index v = 0; v < init.positions.rows(); ++v) xs.push_back(init.positions(v, 0));
+  std::sort(xs.begin(), xs.end());
+  const double x_cut = xs[xs.size() / 5];
+  double y0 = 1e9, y1 = -1e9;
+  for (Eigen::Index v = 0; v < init.positions.rows(); ++v)
+    if (init.positions(v, 0) <= x_cut) y0 = std::min(y0, init.positions(v, 1)), y1 = std::max(y1, init.positions(v, 1));
+  const fs::path occluded = dir_ / "occluded";
+  fs::create_directories(occluded);
+  for (const auto& e : fs::directory_iterator(seq / "frames")) {
+    cv::Mat img = cv::imread(e.path().string());
+    const int k = std::stoi(e.path().stem().string().substr(6));
+    if (k >= 8 && k < 13)
+      cv::rectangle(img, cv::Point(0, static_cast<int>(y0) - 10), cv::Point(static_cast<int>(x_cut) + 4, static_cast<int>(y1) + 10),
+                    cv::Scalar(90, 110, 140), cv::FILLED);
+    cv::imwrite((occluded / e.path().filename()).string(), img);
+  }
+  FrameSource frames(occluded.string());
+  const auto e = tracking_error(track(frames, builtin_face(), init), truth);
+  ASSERT_EQ(e.size(), 24u);
+  EXPECT_LT(*std::max_element(e.begin() + 8, e.begin() + 13), 3.0) << "held through the occlusion";
+  for (std::size_t f = 13; f < e.size(); ++f) EXPECT_LE(e[f], 1.0) << "frame " << f;
 }
 
 TEST_F(TrackTest, DynamicModelRoundTripsThroughJson) {
@@ -74,13 +123,23 @@ TEST_F(TrackTest, ReportsDuplicatedAndBlackFrames) {
   fs::copy_file(src / "frame_00000.png", odd / "a0.png");
   fs::copy_file(src / "frame_00000.png", odd / "a1.png");
   cv::imwrite((odd / "a2.png").string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)));
-  FrameSource frames(odd.string());
-  TrackSummary s;
-  track(frames, builtin_face(), read_fitted_face_file(dir_ / "p00_surprise" / "fitted_truth.json"), {}, &s);
-  ASSERT_EQ(s.warnings.size(), 3u);
-  EXPECT_NE(s.warnings[0].find("a1.png: same as the previous frame"), std::string::npos) << s.warnings[0];
-  EXPECT_NE(s.warnings[1].find("a2.png: black frame"), std::string::npos) << s.warnings[1];
-  EXPECT_NE(s.warnings[2].find("a2.png: every node lost"), std::string::npos) << s.warnings[2];
+  const FittedFace face = read_fitted_face_file(dir_ / "p00_surprise" / "fitted_truth.json");
+  for (const TrackMethod method : {TrackMethod::Model, TrackMethod::Klt}) {
+    FrameSource frames(odd.string());
+    TrackSummary s;
+    TrackOptions o;
+    o.method = method;
+    const DynamicModel m = track(frames, builtin_face(), face, o, &s);
+    ASSERT_EQ(s.warnings.size(), 3u);
+    EXPECT_NE(s.warnings[0].find("a1.png: same as the previous frame"), std::string::npos) << s.warnings[0];
+    EXPECT_NE(s.warnings[1].find("a2.png: black frame"), std::string::npos) << s.warnings[1];
+    EXPECT_NE(s.warnings[2].find(method == TrackMethod::Model ? "a2.png: the face is not seen; held where it was"
+                                                              : "a2.png: every node lost"),
+              std::string::npos)
+        << s.warnings[2];
+    // Held where it was: the black frame's shape is the one before it.
+    EXPECT_LT((m.frames[2] - m.frames[1]).cwiseAbs().maxCoeff(), 1e-9);
+  }
 }
 
 TEST(Track, ErrorIsEquationOne) {

@@ -99,7 +99,7 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
   report["version"] = 1;
   report["alpha"] = o.analysis.alpha;
   auto& jexpr = report["expressions"] = nlohmann::ordered_json::array();
-  std::ostringstream csv, md, notes;
+  std::ostringstream csv, md, notes, rt;
   csv << "expression,models,trimmed,mad_untrimmed,mad_trimmed,objective_exact,objective_greedy,"
          "objective_set_median\n";
   md << "| expression | models | trimmed | MAD (no trimming) | MAD (trimmed) | eq. 7 exact | eq. 7 "
@@ -125,6 +125,19 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
     stream.name = expression;
     r.fap = o.out / (expression + ".fap");
     write_fap_file(r.fap, stream);
+    if (const fs::path proto = d.root / d.prototypes / (expression + ".fap");
+        !d.prototypes.empty() && fs::exists(proto)) {
+      r.has_prototype = true;
+      r.round_trip = compare_with_prototype(stream, read_fap_file(proto));
+      rt << "\n### " << expression << ": mean |peak − prototype| / |prototype| "
+         << std::lround(100 * r.round_trip.mean_relative_error) << " %, " << r.round_trip.flipped
+         << " flipped\n\n| FAP | name | prototype | representative | error "
+            "|\n|---|---|---|---|---|\n";
+      for (const FapComparison& c : r.round_trip.faps)
+        rt << "| " << c.fap << " | " << fap_info(c.fap).name << " | " << c.prototype << " | "
+           << c.peak << " | " << std::lround(100 * c.relative_error) << " %"
+           << (c.flipped ? " (flipped)" : "") << " |\n";
+    }
     // Fig. 5: the representative's frames as wireframes.
     cv::Mat strip;
     for (const Points2& f : nominal.frames) {
@@ -173,6 +186,12 @@ AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& o, const Progress& progre
   write_file_atomic(o.out / "dispersion.csv", csv.str());
   write_file_atomic(o.out / "dispersion.md", md.str());
   write_file_atomic(o.out / "analysis.json", report.dump(1) + "\n");
+  if (!rt.str().empty())
+    write_file_atomic(o.out / "roundtrip.md",
+                      "# Round trip: representatives against the prototypes\n\nPeak = the signed "
+                      "value of largest "
+                      "magnitude over the stream.\n" +
+                          rt.str());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

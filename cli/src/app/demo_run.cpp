@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
 #include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/roundtrip.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/app/analyze_run.h"
@@ -27,7 +29,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // The points a person would click (paper §2: 5–8 correspondences), with noise.
-std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& truth, std::mt19937& rng, double sigma) {
+std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& truth,
+                                         std::mt19937& rng, double sigma) {
   std::normal_distribution<double> g(0, sigma);
   std::vector<Correspondence> out;
   for (const char* n : {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4", "4.1", "4.2"}) {
@@ -42,10 +45,14 @@ std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& trut
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
   }
   return o;
 }
@@ -57,7 +64,8 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   DemoSummary summary;
   auto stage_start = Clock::now();
   auto finish_stage = [&](const std::string& name) {
-    summary.stages.push_back({name, std::chrono::duration<double>(Clock::now() - stage_start).count()});
+    summary.stages.push_back(
+        {name, std::chrono::duration<double>(Clock::now() - stage_start).count()});
     stage_start = Clock::now();
   };
   std::error_code ec;
@@ -76,72 +84,123 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
     so.synth.max_frames = 14;
     so.texture_size = 256;
   }
-  const SynthRunSummary synth = run_synth(so, [&](int d, int t) { if (progress) progress("synth", d, t); });
+  const SynthRunSummary synth = run_synth(so, [&](int d, int t) {
+    if (progress) progress("synth", d, t);
+  });
   summary.sequences = synth.sequences;
   summary.frames = synth.frames;
-  finish_stage("synth: " + std::to_string(synth.sequences) + " sequences, " + std::to_string(synth.frames) + " frames");
+  finish_stage("synth: " + std::to_string(synth.sequences) + " sequences, " +
+               std::to_string(synth.frames) + " frames");
 
-  // 2. Fit and track every sequence.
+  // 2. Fit and track every sequence, with the model-based tracker and with the paper's
+  // KLT + deformation beside it.
   Dataset d = read_dataset(so.dir / "manifest.json");
+  Dataset d_klt = d;
   std::mt19937 rng(o.seed + 5);
-  std::vector<std::vector<double>> err_deform, err_klt;
+  std::vector<std::vector<double>> err_model, err_klt;
+  std::map<std::string, std::vector<double>> followed_model, followed_klt;  // per FDP point
+  double track_seconds_model = 0, track_seconds_klt = 0;
+  int tracked_frames = 0;
   int done = 0;
-  for (DatasetItem& item : d.items) {
+  TrackOptions klt;
+  klt.method = TrackMethod::Klt;
+  for (std::size_t i = 0; i < d.items.size(); ++i) {
+    DatasetItem& item = d.items[i];
     const fs::path seq = d.root / item.id;
     const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
     FittedFace face = fit_face(base, noisy_clicks(base, truth.frames[0], rng, 1.0), so.size);
     face.image = (seq / "frames" / "frame_00000.png").string();
     write_file_atomic(seq / "fitted.json", write_fitted_face(face));
-    FrameSource a((seq / "frames").string());
-    DynamicModel tracked = track(a, base, face);
-    tracked.sequence = item.id;
-    tracked.person = item.person;
-    tracked.expression = item.expression;
-    write_file_atomic(seq / "track.json", write_dynamic_model(tracked, &base));
-    item.track = item.id + "/track.json";
-    TrackOptions plain;
-    plain.deform = false;
-    FrameSource b((seq / "frames").string());
-    err_deform.push_back(tracking_error(tracked, truth));
-    err_klt.push_back(tracking_error(track(b, base, face, plain), truth));
+    for (const bool model_based : {true, false}) {
+      FrameSource frames((seq / "frames").string());
+      TrackSummary ts;
+      DynamicModel tracked = track(frames, base, face, model_based ? TrackOptions{} : klt, &ts);
+      tracked.sequence = item.id;
+      tracked.person = item.person;
+      tracked.expression = item.expression;
+      const std::string name = model_based ? "track.json" : "track_klt.json";
+      write_file_atomic(seq / name, write_dynamic_model(tracked, &base));
+      (model_based ? item.track : d_klt.items[i].track) = item.id + "/" + name;
+      (model_based ? err_model : err_klt).push_back(tracking_error(tracked, truth));
+      for (const PointMotion& p : followed_motion(tracked, truth, base))
+        (model_based ? followed_model : followed_klt)[p.fdp].push_back(p.followed);
+      (model_based ? track_seconds_model : track_seconds_klt) += ts.track_seconds;
+      if (model_based) tracked_frames += ts.frames - 1;
+    }
     if (progress) progress("fit + track", ++done, static_cast<int>(d.items.size()));
   }
   write_dataset(so.dir / "manifest.json", d);
+  write_dataset(so.dir / "manifest_klt.json", d_klt);
+  summary.track_fps_model = tracked_frames / std::max(track_seconds_model, 1e-9);
+  summary.track_fps_klt = tracked_frames / std::max(track_seconds_klt, 1e-9);
   // Mean error per frame index over the sequences that reach it (Fig. 3).
-  std::size_t longest = 0;
-  for (const auto& e : err_deform) longest = std::max(longest, e.size());
-  std::vector<double> mean_deform(longest, 0), mean_klt(longest, 0);
-  for (std::size_t f = 0; f < longest; ++f) {
-    int n = 0;
-    for (std::size_t s = 0; s < err_deform.size(); ++s)
-      if (f < err_deform[s].size()) mean_deform[f] += err_deform[s][f], mean_klt[f] += err_klt[s][f], ++n;
-    mean_deform[f] /= std::max(1, n);
-    mean_klt[f] /= std::max(1, n);
-  }
-  for (std::size_t s = 0; s < err_deform.size(); ++s) {
-    summary.mean_error_deform += err_deform[s].back() / static_cast<double>(err_deform.size());
-    summary.mean_error_klt += err_klt[s].back() / static_cast<double>(err_klt.size());
+  auto mean_per_frame = [](const std::vector<std::vector<double>>& e) {
+    std::size_t longest = 0;
+    for (const auto& s : e) longest = std::max(longest, s.size());
+    std::vector<double> m(longest, 0);
+    for (std::size_t f = 0; f < longest; ++f) {
+      int n = 0;
+      for (const auto& s : e)
+        if (f < s.size()) m[f] += s[f], ++n;
+      m[f] /= std::max(1, n);
+    }
+    return m;
+  };
+  for (std::size_t i = 0; i < err_model.size(); ++i) {
+    summary.mean_error_model += err_model[i].back() / static_cast<double>(err_model.size());
+    summary.mean_error_klt += err_klt[i].back() / static_cast<double>(err_klt.size());
   }
   write_image(o.out / "tracking_error.png",
-              plot_series({mean_deform, mean_klt}, {"KLT + deformation", "KLT only"},
-                          "Tracking error, eq. (1), mean over " + std::to_string(err_deform.size()) + " sequences",
+              plot_series({mean_per_frame(err_model), mean_per_frame(err_klt)},
+                          {"model-based", "KLT + deformation"},
+                          "Tracking error, eq. (1), mean over " + std::to_string(err_model.size()) +
+                              " sequences",
                           "pixels"));
-  finish_stage("fit + track: " + std::to_string(d.items.size()) + " sequences, twice (with and without deformation)");
+  auto median_of = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty()      ? 0.0
+           : v.size() % 2 ? v[v.size() / 2]
+                          : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+  };
+  for (const auto& [fdp, v] : followed_model) {
+    const auto k = followed_klt.find(fdp);
+    summary.motion.push_back({fdp, static_cast<int>(v.size()), median_of(v),
+                              k == followed_klt.end() ? 0.0 : median_of(k->second)});
+  }
+  std::sort(
+      summary.motion.begin(), summary.motion.end(),
+      [](const DemoMotion& a, const DemoMotion& b) { return a.followed_model < b.followed_model; });
+  finish_stage("fit + track: " + std::to_string(d.items.size()) +
+               " sequences, twice (model-based and KLT + deformation)");
 
-  // 3. Analysis.
+  // 3. Analysis, of both sets of tracks.
   AnalyzeRunOptions ao;
   ao.manifest = so.dir / "manifest.json";
   ao.out = o.out / "analysis";
-  const AnalyzeRunSummary analysis = run_analyze(ao, [&](int dd, int t) { if (progress) progress("analyze", dd, t); });
-  finish_stage("analyze: " + std::to_string(analysis.models) + " models, " + std::to_string(analysis.expressions.size()) +
-               " classes");
+  const AnalyzeRunSummary analysis = run_analyze(ao, [&](int dd, int t) {
+    if (progress) progress("analyze", dd, t);
+  });
+  AnalyzeRunOptions ao_klt = ao;
+  ao_klt.manifest = so.dir / "manifest_klt.json";
+  ao_klt.out = o.out / "analysis_klt";
+  const AnalyzeRunSummary analysis_klt = run_analyze(ao_klt);
+  for (std::size_t i = 0; i < analysis.expressions.size(); ++i) {
+    const ExpressionResult& r = analysis.expressions[i];
+    const ExpressionResult& k = analysis_klt.expressions[i];
+    summary.round_trip.push_back({r.analysis.expression, r.round_trip.mean_relative_error,
+                                  r.round_trip.flipped, k.round_trip.mean_relative_error,
+                                  k.round_trip.flipped});
+  }
+  finish_stage("analyze: " + std::to_string(analysis.models) + " models, " +
+               std::to_string(analysis.expressions.size()) + " classes, for each tracker");
 
   // 4. A target face outside the population: render its photo, fit it from clicks.
   Person stranger = make_persons({.persons = 1, .seed = o.seed + 1000})[0];
   stranger.id = 99;
   const FaceModel stranger_model = person_model(base, stranger);
   Renderer photographer(stranger_model, synth_camera(so.size));
-  photographer.set_texture(skin_texture(stranger_model, stranger, so.texture_size), stranger_model.uvs_top_down());
+  photographer.set_texture(skin_texture(stranger_model, stranger, so.texture_size),
+                           stranger_model.uvs_top_down());
   const cv::Mat photo = photographer.render(stranger_model.vertices);
   const fs::path target_dir = o.out / "target";
   fs::create_directories(target_dir, ec);
@@ -152,7 +211,8 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   FittedFace target = fit_face(base, noisy_clicks(base, truth_px, rng, 1.0), photo.size());
   target.image = (target_dir / "photo.png").string();
   write_file_atomic(target_dir / "fitted.json", write_fitted_face(target));
-  write_image(target_dir / "fitted_overlay.png", draw_wireframe(photo, base, target.positions.leftCols(2)));
+  write_image(target_dir / "fitted_overlay.png",
+              draw_wireframe(photo, base, target.positions.leftCols(2)));
   const FaceModel target_model = target.as_model(base);
   finish_stage("target: photo and fit");
 
@@ -163,7 +223,8 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   ro.image_width = target.image_width;
   ro.image_height = target.image_height;
   {  // Frame the face: its bounding box with a margin, in y-up pixels.
-    const Eigen::RowVector3d lo = target_model.vertices.colwise().minCoeff(), hi = target_model.vertices.colwise().maxCoeff();
+    const Eigen::RowVector3d lo = target_model.vertices.colwise().minCoeff(),
+                             hi = target_model.vertices.colwise().maxCoeff();
     ro.view_center = {(lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2};
     ro.view_half_height = 0.6 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) * ro.height / ro.width);
   }
@@ -192,24 +253,31 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
     write_gltf(target_dir / (e + ".glb"), fap_morph_animation(animator, &stream), go);
     summary.glbs.push_back(target_dir / (e + ".glb"));
     summary.faps.push_back(r.fap);
-    if (progress) progress("apply + play + export", ++done, static_cast<int>(analysis.expressions.size()));
+    if (progress)
+      progress("apply + play + export", ++done, static_cast<int>(analysis.expressions.size()));
   }
   finish_stage("apply, play (PNG, video, contact sheet) and export (.glb) for " +
                std::to_string(analysis.expressions.size()) + " expressions");
 
   // 6. The report.
   std::ostringstream h;
-  h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>fapkit demo</title>\n"
-       "<style>body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px;text-align:right}"
+  h << "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>fapkit "
+       "demo</title>\n"
+       "<style>body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 "
+       "1em;color:#222}"
+       "table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px "
+       "8px;text-align:right}"
        "th{background:#f3f3f3}img,video{max-width:100%}.grid{display:flex;flex-wrap:wrap;gap:12px}"
        ".card{flex:1 1 320px}</style></head><body>\n"
-       "<h1>fapkit demo</h1>\n<p>Krinidis &amp; Pitas, <i>Facial expression synthesis through facial expressions "
+       "<h1>fapkit demo</h1>\n<p>Krinidis &amp; Pitas, <i>Facial expression synthesis through "
+       "facial expressions "
        "statistical analysis</i>, run end to end on fapkit's synthetic population: "
-    << summary.sequences << " sequences (" << synth.outliers << " deliberate outliers), " << summary.frames
-    << " frames.</p>\n";
-  h << "<h2>Dispersion of the dynamic models (Table 1)</h2>\n<table><tr><th>expression</th><th>models</th>"
-       "<th>trimmed</th><th>planted outliers trimmed</th><th>MAD, no trimming</th><th>MAD, trimmed</th>"
+    << summary.sequences << " sequences (" << synth.outliers << " deliberate outliers), "
+    << summary.frames << " frames.</p>\n";
+  h << "<h2>Dispersion of the dynamic models (Table "
+       "1)</h2>\n<table><tr><th>expression</th><th>models</th>"
+       "<th>trimmed</th><th>planted outliers trimmed</th><th>MAD, no trimming</th><th>MAD, "
+       "trimmed</th>"
        "<th>eq. 7, exact</th><th>eq. 7, greedy</th></tr>\n";
   for (const ExpressionResult& r : analysis.expressions) {
     int caught = 0;
@@ -217,33 +285,77 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
       caught += std::find(r.trimmed_ids.begin(), r.trimmed_ids.end(), p) != r.trimmed_ids.end();
     char row[512];
     std::snprintf(row, sizeof row,
-                  "<tr><td style=\"text-align:left\">%s</td><td>%d</td><td>%zu</td><td>%d of %zu</td><td>%.4f</td>"
+                  "<tr><td style=\"text-align:left\">%s</td><td>%d</td><td>%zu</td><td>%d of "
+                  "%zu</td><td>%.4f</td>"
                   "<td>%.4f</td><td>%.5f</td><td>%.5f</td></tr>\n",
                   r.analysis.expression.c_str(), r.analysis.models, r.trimmed_ids.size(), caught,
-                  r.planted_outliers.size(), r.analysis.mad_untrimmed, r.analysis.mad, r.analysis.objective_exact,
-                  r.analysis.objective_greedy);
+                  r.planted_outliers.size(), r.analysis.mad_untrimmed, r.analysis.mad,
+                  r.analysis.objective_exact, r.analysis.objective_greedy);
     h << row;
   }
-  h << "</table>\n<p>MAD: eq. (8) in normalised units (x per ES0, y per ENS0 + MNS0). Trimming: α = "
-    << ao.analysis.alpha << " per displacement set, eq. (6). <a href=\"analysis/dispersion.csv\">CSV</a>, "
+  h << "</table>\n<p>MAD: eq. (8) in normalised units (x per ES0, y per ENS0 + MNS0). Trimming: α "
+       "= "
+    << ao.analysis.alpha
+    << " per displacement set, eq. (6). <a href=\"analysis/dispersion.csv\">CSV</a>, "
        "<a href=\"analysis/dispersion.md\">Markdown</a>.</p>\n";
+  h << "<h2>Round trip: the representatives against the prototypes</h2>\n<p>Each expression's "
+       "representative "
+       "<code>.fap</code> against the prototype the population was made from: mean |peak − "
+       "prototype| / "
+       "|prototype| over the prototype's FAPs, and FAPs whose sign flipped, for the model-based "
+       "tracker (the "
+       "default) and the paper's KLT + deformation. Per FAP: <a "
+       "href=\"analysis/roundtrip.md\">model-based</a>, "
+       "<a "
+       "href=\"analysis_klt/roundtrip.md\">KLT</a>.</p>\n<table><tr><th>expression</th><th>error, "
+       "model-based</th>"
+       "<th>flipped</th><th>error, KLT + deformation</th><th>flipped</th></tr>\n";
+  for (const DemoRoundTrip& r : summary.round_trip) {
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "<tr><td style=\"text-align:left\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f "
+                  "%%</td><td>%d</td></tr>\n",
+                  r.expression.c_str(), 100 * r.error_model, r.flipped_model, 100 * r.error_klt,
+                  r.flipped_klt);
+    h << row;
+  }
+  h << "</table>\n<h3>How much of each feature point's motion the tracks follow</h3>\n<p>Tracked "
+       "displacement "
+       "projected on the true one at the frame of largest motion, / its length; median over the "
+       "sequences where "
+       "the point moves more than 2 px.</p>\n<table><tr><th>FDP "
+       "point</th><th>sequences</th><th>model-based</th>"
+       "<th>KLT + deformation</th></tr>\n";
+  for (const DemoMotion& m : summary.motion) {
+    char row[512];
+    std::snprintf(
+        row, sizeof row,
+        "<tr><td style=\"text-align:left\">%s</td><td>%d</td><td>%.2f</td><td>%.2f</td></tr>\n",
+        m.fdp.c_str(), m.sequences, m.followed_model, m.followed_klt);
+    h << row;
+  }
   char err[256];
-  std::snprintf(err, sizeof err, "%.2f px with deformation, %.2f px with KLT only", summary.mean_error_deform,
-                summary.mean_error_klt);
-  h << "<h2>Tracking error (Fig. 3)</h2>\n<p>Mean eq. (1) error at the last frame: " << err
-    << ".</p>\n<img src=\"tracking_error.png\" alt=\"tracking error\">\n";
+  std::snprintf(err, sizeof err,
+                "%.2f px model-based (%.0f frames/s), %.2f px KLT + deformation (%.0f frames/s)",
+                summary.mean_error_model, summary.track_fps_model, summary.mean_error_klt,
+                summary.track_fps_klt);
+  h << "</table>\n<h2>Tracking error (Fig. 3)</h2>\n<p>Mean eq. (1) error at the last frame: "
+    << err << ".</p>\n<img src=\"tracking_error.png\" alt=\"tracking error\">\n";
   h << "<h2>Representative models (Fig. 5)</h2>\n";
   for (const ExpressionResult& r : analysis.expressions)
-    h << "<p><img src=\"analysis/" << r.picture.filename().string() << "\" alt=\"" << r.analysis.expression
-      << "\"></p>\n";
-  h << "<h2>Synthesis on a new face (§5)</h2>\n<p>The target: <a href=\"target/photo.png\">photo</a>, fitted "
-       "from 8 clicks: <a href=\"target/fitted_overlay.png\">overlay</a>.</p>\n<div class=\"grid\">\n";
+    h << "<p><img src=\"analysis/" << r.picture.filename().string() << "\" alt=\""
+      << r.analysis.expression << "\"></p>\n";
+  h << "<h2>Synthesis on a new face (§5)</h2>\n<p>The target: <a "
+       "href=\"target/photo.png\">photo</a>, fitted "
+       "from 8 clicks: <a href=\"target/fitted_overlay.png\">overlay</a>.</p>\n<div "
+       "class=\"grid\">\n";
   for (const ExpressionResult& r : analysis.expressions) {
     const std::string e = r.analysis.expression;
     h << "<div class=\"card\"><h3>" << e << "</h3><video src=\"target/" << e
-      << ".mp4\" controls loop muted playsinline></video><img src=\"target/" << e << "_sheet.png\" alt=\"" << e
-      << " contact sheet\"><p><a href=\"analysis/" << e << ".fap\">" << e << ".fap</a> · <a href=\"target/" << e
-      << ".glb\">" << e << ".glb</a> · <a href=\"target/" << e << "_frames/frame_00000.png\">frames</a></p></div>\n";
+      << ".mp4\" controls loop muted playsinline></video><img src=\"target/" << e
+      << "_sheet.png\" alt=\"" << e << " contact sheet\"><p><a href=\"analysis/" << e << ".fap\">"
+      << e << ".fap</a> · <a href=\"target/" << e << ".glb\">" << e
+      << ".glb</a> · <a href=\"target/" << e << "_frames/frame_00000.png\">frames</a></p></div>\n";
   }
   h << "</div>\n<h2>Timings</h2>\n<table><tr><th>stage</th><th>seconds</th></tr>\n";
   double total = 0;
@@ -255,7 +367,8 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
     total += s.seconds;
   }
   char tot[128];
-  std::snprintf(tot, sizeof tot, "<tr><th style=\"text-align:left\">total</th><th>%.2f</th></tr>\n", total);
+  std::snprintf(tot, sizeof tot, "<tr><th style=\"text-align:left\">total</th><th>%.2f</th></tr>\n",
+                total);
   h << tot << "</table>\n</body></html>\n";
   summary.report = o.out / "index.html";
   write_file_atomic(summary.report, h.str());

@@ -1,17 +1,18 @@
 #include "fapkit/app/synth_run.h"
 
 #include <chrono>
-#include "fapkit/face/json_document.h"
 
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/face/animate.h"
+#include "fapkit/face/json_document.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"
-#include "fapkit/fap/limits.h"
 
 namespace fs = std::filesystem;
 
@@ -68,7 +69,8 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
         add_camera_noise(img, o.noise_sigma, rng);
         sink->write(img);
         Points2 px(shape.rows(), 2);
-        for (Eigen::Index v = 0; v < shape.rows(); ++v) px.row(v) = renderer.project(shape.row(v).transpose()).transpose();
+        for (Eigen::Index v = 0; v < shape.rows(); ++v)
+          px.row(v) = renderer.project(shape.row(v).transpose()).transpose();
         truth.frames.push_back(px);
         truth.lost.emplace_back(static_cast<std::size_t>(px.rows()), 0);
         if (progress) progress(++done, total_frames);
@@ -92,6 +94,17 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
       summary.outliers += s.outlier;
     }
   }
+  // Each expression's prototype, what the analysis should give back (intensity 1, symmetric).
+  fs::create_directories(o.dir / "prototypes", ec);
+  for (const std::string& e : o.synth.expressions) {
+    Sequence s;
+    s.expression = e;
+    s.frames = o.synth.max_frames;
+    FapStream p = sequence_stream(s, o.fps);
+    p.name = e;
+    write_fap_file(o.dir / "prototypes" / (e + ".fap"), p);
+  }
+  dataset.prototypes = "prototypes";
   write_dataset(o.dir / "manifest.json", dataset);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
@@ -103,37 +116,45 @@ Dataset read_dataset(const fs::path& manifest) {
 
 Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_view source) {
   const std::string src(source);
-  return read_json_document(text, source, "fapkit.dataset", "a manifest from fapkit synth", [&](const nlohmann::json& j) {
-    Dataset d;
-    d.root = root;
-    d.fps = j.value("fps", 25.0);
-    if (j.contains("image_size")) d.size = {j["image_size"].at(0).get<int>(), j["image_size"].at(1).get<int>()};
-    if (j.contains("image_size")) check_image_size(d.size.width, d.size.height, src);
-    for (const auto& it : j.at("items")) {
-      DatasetItem i;
-      i.id = it.value("id", "");
-      i.person = it.value("person", "");
-      i.expression = it.value("expression", "");
-      if (i.expression.empty()) throw Error("item '" + i.id + "' has no expression label", src);
-      i.outlier = it.value("outlier", false);
-      i.frames = it.value("frames", "");
-      i.truth = it.value("truth", "");
-      i.fitted_truth = it.value("fitted_truth", "");
-      i.track = it.value("track", "");
-      d.items.push_back(i);
-    }
-    return d;
-  });
+  return read_json_document(
+      text, source, "fapkit.dataset", "a manifest from fapkit synth", [&](const nlohmann::json& j) {
+        Dataset d;
+        d.root = root;
+        d.fps = j.value("fps", 25.0);
+        d.prototypes = j.value("prototypes", "");
+        if (j.contains("image_size"))
+          d.size = {j["image_size"].at(0).get<int>(), j["image_size"].at(1).get<int>()};
+        if (j.contains("image_size")) check_image_size(d.size.width, d.size.height, src);
+        for (const auto& it : j.at("items")) {
+          DatasetItem i;
+          i.id = it.value("id", "");
+          i.person = it.value("person", "");
+          i.expression = it.value("expression", "");
+          if (i.expression.empty()) throw Error("item '" + i.id + "' has no expression label", src);
+          i.outlier = it.value("outlier", false);
+          i.frames = it.value("frames", "");
+          i.truth = it.value("truth", "");
+          i.fitted_truth = it.value("fitted_truth", "");
+          i.track = it.value("track", "");
+          d.items.push_back(i);
+        }
+        return d;
+      });
 }
 
 void write_dataset(const fs::path& manifest, const Dataset& d) {
   nlohmann::ordered_json j = json_document("fapkit.dataset");
   j["fps"] = d.fps;
   j["image_size"] = {d.size.width, d.size.height};
+  if (!d.prototypes.empty()) j["prototypes"] = d.prototypes;
   auto& items = j["items"] = nlohmann::ordered_json::array();
   for (const DatasetItem& i : d.items) {
-    nlohmann::ordered_json ji = {{"id", i.id}, {"person", i.person}, {"expression", i.expression},
-                                 {"outlier", i.outlier}, {"frames", i.frames}, {"truth", i.truth},
+    nlohmann::ordered_json ji = {{"id", i.id},
+                                 {"person", i.person},
+                                 {"expression", i.expression},
+                                 {"outlier", i.outlier},
+                                 {"frames", i.frames},
+                                 {"truth", i.truth},
                                  {"fitted_truth", i.fitted_truth}};
     if (!i.track.empty()) ji["track"] = i.track;
     items.push_back(ji);

@@ -12,12 +12,13 @@
 namespace fapkit {
 
 struct DynamicModel {
-  std::string model = "builtin";    // model spec (topology)
+  std::string model = "builtin";  // model spec (topology)
   std::string person, expression, sequence;
   double fps = 25;
   int image_width = 0, image_height = 0;
-  std::vector<Points2> frames;      // per frame, N × 2 node positions (pixels, y down)
-  std::vector<std::vector<unsigned char>> lost;  // per frame, per node: 1 = lost (placed by deformation)
+  std::vector<Points2> frames;  // per frame, N × 2 node positions (pixels, y down)
+  std::vector<std::vector<unsigned char>>
+      lost;  // per frame, per node: 1 = lost (placed by deformation)
 
   int node_count() const { return frames.empty() ? 0 : static_cast<int>(frames[0].rows()); }
 };

@@ -14,7 +14,7 @@ namespace fapkit {
 // One clicked point: an FDP point name ("8.3") or a vertex index, and where it is in
 // the photo (pixels, y down).
 struct Correspondence {
-  std::string fdp;     // empty when `vertex` is used
+  std::string fdp;  // empty when `vertex` is used
   int vertex = -1;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
 };
@@ -32,19 +32,22 @@ struct FitSummary {
 
 // Needs at least 2 correspondences (3+ recommended, 5–8 as the paper); throws
 // fapkit::Error for unknown FDP points or vertices.
-FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks, cv::Size image_size,
-                    const FitOptions& options = {}, FitSummary* summary = nullptr);
+FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks,
+                    cv::Size image_size, const FitOptions& options = {},
+                    FitSummary* summary = nullptr);
 
 // Correspondences from JSON: {"8.3": [x, y], "12": [x, y], …}, optionally under
 // "points"; FDP names contain a dot, vertex indices do not.
-std::vector<Correspondence> read_correspondences(std::string_view text, std::string_view source = "<memory>");
+std::vector<Correspondence> read_correspondences(std::string_view text,
+                                                 std::string_view source = "<memory>");
 
 // Correspondences found without clicks: OpenCV's Haar cascades (frontal face, eyes) in
 // `cascade_dir` give the pupils (3.5, 3.6) and, from the face box and the mean face's
 // proportions, the chin (2.1), nose bottom (9.15) and mouth corners (8.3, 8.4).
 // `confidence` in [0, 1] says how sure the detector is (two eyes found at a plausible
 // place: high). Throws fapkit::Error when no face is found.
-std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr, const std::string& cascade_dir,
+std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
+                                                   const std::string& cascade_dir,
                                                    double* confidence);
 
 // The fitted wireframe drawn on the photo (the paper's Fig. 1), FDP points in red.

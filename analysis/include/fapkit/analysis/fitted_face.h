@@ -14,12 +14,12 @@
 namespace fapkit {
 
 struct FittedFace {
-  std::string model = "builtin";     // model spec it was fitted with (builtin, path)
-  std::string image;                 // the photo, as given
+  std::string model = "builtin";  // model spec it was fitted with (builtin, path)
+  std::string image;              // the photo, as given
   int image_width = 0, image_height = 0;
-  Vertices positions;                // N × 3: x, y in pixels (y down), z = depth in pixels
-  double scale = 1;                  // pixels per model unit (the similarity's scale)
-  double confidence = 1;             // 1 for clicks; the detector's estimate for --auto
+  Vertices positions;     // N × 3: x, y in pixels (y down), z = depth in pixels
+  double scale = 1;       // pixels per model unit (the similarity's scale)
+  double confidence = 1;  // 1 for clicks; the detector's estimate for --auto
 
   // The model with this face's shape as its neutral, in the y-up image frame, with UVs
   // at the photo positions (v up, as FaceModel keeps them).

@@ -24,7 +24,8 @@ std::vector<std::pair<int, double>> expression_prototype(const std::string& expr
 struct Person {
   int id = 0;
   // Shape variation, as offsets in eye-distance units.
-  double face_width = 0, eye_spacing = 0, mouth_width = 0, nose_length = 0, chin_length = 0, brow_height = 0;
+  double face_width = 0, eye_spacing = 0, mouth_width = 0, nose_length = 0, chin_length = 0,
+         brow_height = 0;
   cv::Vec3d skin{0.55, 0.67, 0.86};  // BGR in [0, 1]
   unsigned texture_seed = 1;
 };
@@ -32,12 +33,12 @@ struct Person {
 struct Sequence {
   int person = 0;
   std::string expression;
-  int frames = 20;                   // neutral (frame 0) to apex (last frames)
-  double intensity = 1;              // × the prototype
-  double asymmetry = 0;              // left × (1 + a), right × (1 − a)
-  double apex_at = 0.85;             // share of the sequence at which the apex is reached
-  bool outlier = false;              // a deliberately wrong performance
-  std::string id() const;            // "p03_joy"
+  int frames = 20;         // neutral (frame 0) to apex (last frames)
+  double intensity = 1;    // × the prototype
+  double asymmetry = 0;    // left × (1 + a), right × (1 − a)
+  double apex_at = 0.85;   // share of the sequence at which the apex is reached
+  bool outlier = false;    // a deliberately wrong performance
+  std::string id() const;  // "p03_joy"
 };
 
 struct SynthOptions {
@@ -45,11 +46,12 @@ struct SynthOptions {
   std::vector<std::string> expressions = basic_expressions();
   unsigned seed = 1;
   int min_frames = 12, max_frames = 24;
-  double outlier_share = 0.1;        // of the sequences
+  double outlier_share = 0.1;  // of the sequences
 };
 
 std::vector<Person> make_persons(const SynthOptions& options);
-std::vector<Sequence> plan_sequences(const std::vector<Person>& persons, const SynthOptions& options);
+std::vector<Sequence> plan_sequences(const std::vector<Person>& persons,
+                                     const SynthOptions& options);
 
 // The person's neutral face: the base model with its FDP points moved by the person's
 // offsets and the spring mesh carrying the rest.

@@ -17,8 +17,8 @@ namespace fapkit {
 // photo's pixels (x right, y down) with depth.
 struct Animation {
   std::string model = "builtin";
-  std::string face;             // the fitted face file it animates
-  std::string image;            // that face's photo
+  std::string face;   // the fitted face file it animates
+  std::string image;  // that face's photo
   int image_width = 0, image_height = 0;
   double fps = 25;
   std::vector<Vertices> frames;
@@ -41,6 +41,7 @@ Animation apply_stream(const FapStream& stream, const FaceModel& base, const Fit
 // §5, first kind: the source's displacement vectors from its neutral, turned upright
 // and scaled by the FAPU ratio (x by ES0, y by ENS0 + MNS0, as in the analysis's
 // normalisation), turned into the target's frame and added to its neutral.
-Animation clone_expression(const DynamicModel& source, const FaceModel& base, const FittedFace& target);
+Animation clone_expression(const DynamicModel& source, const FaceModel& base,
+                           const FittedFace& target);
 
 }  // namespace fapkit

@@ -1,6 +1,15 @@
-// Model-based tracking (paper §3): pyramidal KLT on every node, a forward–backward
+// Tracking a fitted face through a video.
+//
+// Default (TrackMethod::Model): analysis by synthesis. Per frame, a 2-D head pose
+// (similarity + small yaw and pitch) and the fitted face's FAP values are estimated by
+// aligning the frame with the neutral appearance (frame 0 seen through the mesh), by
+// Gauss–Newton with robust weights, coarse to fine; the nodes follow from the FAPs, so
+// `encode` of such a track returns them. See track_model.cpp.
+//
+// TrackMethod::Klt, the paper's §3: pyramidal KLT on every node, a forward–backward
 // check and a robust test on the displacements mark lost nodes, and the spring mesh,
-// pulled by the well-tracked nodes, places every node in each frame.
+// pulled by the well-tracked nodes, places every node in each frame (`deform` false:
+// plain KLT, the paper's baseline).
 #pragma once
 
 #include <functional>
@@ -13,18 +22,37 @@
 
 namespace fapkit {
 
+enum class TrackMethod { Model, Klt };
+
 struct TrackOptions {
-  bool deform = true;           // false: plain KLT, the paper's comparison baseline
-  int window = 21;              // KLT window (pixels)
-  int levels = 3;               // pyramid levels above the base
-  double fb_max_px = 1.0;       // forward–backward error above this: lost
-  double robust_k = 3.0;        // displacement further than k·MAD from the median: lost
-  double pull_weight = 20;      // soft pull of well-tracked nodes (× the mean spring)
+  TrackMethod method = TrackMethod::Model;
+  // Model-based tracker.
+  int iterations = 10;  // Gauss–Newton iterations per pyramid level (at most)
+  double converged_px =
+      0.01;  // stop when no vertex moves further in an iteration (pixels of the level)
+  int search_margin = 32;     // pixels around the last frame's face searched in the next
+  int sample_step = 2;        // template pixels sampled every this many pixels
+  double min_gradient = 1.0;  // template samples flatter than this (grey levels/px) are skipped
+  double tukey_c = 4.685;       // Tukey biweight cut-off in robust standard deviations
+  double lip_weight =
+      1.0;                // pull of the inner lips to the mouth opening's edges (× mean curvature)
+  double lip_dark = 0.6;  // the opening is darker than this share of the lips' shade
+  double lost_residual = 25;    // RMS residual (grey levels) above which the face is not seen
+  double prior = 1e-3;    // weak pull of the FAP values towards 0 (× their own curvature)
+  // KLT (+ deformation).
+  bool deform = true;       // false: plain KLT, the paper's comparison baseline
+  int window = 21;          // KLT window (pixels)
+  int levels = 3;           // pyramid levels above the base
+  double fb_max_px = 1.0;   // forward–backward error above this: lost
+  double robust_k = 3.0;    // displacement further than k·MAD from the median: lost
+  double pull_weight = 20;  // soft pull of well-tracked nodes (× the mean spring)
 };
 
 struct TrackSummary {
   int frames = 0;
-  double lost_fraction = 0;     // mean share of nodes lost per frame
+  double lost_fraction = 0;           // KLT: mean share of nodes lost per frame
+  double mean_residual = 0;           // model: mean robust RMS intensity residual (grey levels)
+  double track_seconds = 0;           // time spent tracking, decoding excluded
   std::vector<std::string> warnings;  // black, duplicated, … frames
 };
 
@@ -37,7 +65,7 @@ class FrameSource {
   // The next frame (8-bit BGR) or false at the end.
   bool next(cv::Mat& frame);
   double fps() const { return fps_; }
-  const std::string& input() const;  // the video or folder, as given
+  const std::string& input() const;     // the video or folder, as given
   int count() const { return count_; }  // -1 when unknown
   // Name of the frame last returned (file name, or "frame N").
   std::string current_name() const;
@@ -64,7 +92,8 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
 std::vector<double> tracking_error(const DynamicModel& tracked, const DynamicModel& truth);
 
 // A line plot (PNG-ready image) of several series against frame index, like Fig. 3.
-cv::Mat plot_series(const std::vector<std::vector<double>>& series, const std::vector<std::string>& labels,
-                    const std::string& title, const std::string& y_label, cv::Size size = {640, 400});
+cv::Mat plot_series(const std::vector<std::vector<double>>& series,
+                    const std::vector<std::string>& labels, const std::string& title,
+                    const std::string& y_label, cv::Size size = {640, 400});
 
 }  // namespace fapkit

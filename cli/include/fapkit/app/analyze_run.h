@@ -7,12 +7,15 @@
 // OUT/<expression>.fap                  its FAP stream (PCHIP over `duration_s` at `fps`)
 // OUT/<expression>_frames.png           its 5 frames as wireframes
 // OUT/dispersion.csv, dispersion.md     the table; OUT/analysis.json everything else
+// OUT/roundtrip.md                      with the dataset's prototypes: each .fap against its
+//                                       prototype, FAP by FAP
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "fapkit/analysis/roundtrip.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/app/synth_run.h"
 
@@ -26,15 +29,17 @@ struct AnalyzeRunOptions {
 
 struct ExpressionResult {
   ClassAnalysis analysis;
-  std::vector<std::string> ids;           // model ids in the class, in analysis order
-  std::vector<std::string> trimmed_ids;   // trimmed in at least one displacement set
+  std::vector<std::string> ids;          // model ids in the class, in analysis order
+  std::vector<std::string> trimmed_ids;  // trimmed in at least one displacement set
   std::vector<std::string> planted_outliers;
+  bool has_prototype = false;  // the dataset names one: `round_trip` holds the comparison
+  FapRoundTrip round_trip;     // the .fap against the prototype, FAP by FAP
   std::filesystem::path fap, picture, representative;
 };
 
 struct AnalyzeRunSummary {
   std::vector<ExpressionResult> expressions;
-  int models = 0, from_truth = 0;         // items analysed from ground truth (no track)
+  int models = 0, from_truth = 0;  // items analysed from ground truth (no track)
   double seconds = 0;
 };
 

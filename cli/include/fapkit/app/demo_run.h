@@ -2,8 +2,10 @@
 //
 //  1. synth: a population of persons × the six expressions, with ground truth;
 //  2. fit every sequence's neutral frame from ground-truth clicks with click-like
-//     noise, track it (KLT + deformation, and plain KLT for comparison), eq. (1) errors;
-//  3. analyze: normalise, trim, generalized median, MAD; six .fap streams at 25 fps;
+//     noise, track it (model-based, and the paper's KLT + deformation for comparison),
+//     eq. (1) errors and how much of each feature point's true motion the tracks follow;
+//  3. analyze both sets of tracks: normalise, trim, generalized median, MAD; six .fap
+//     streams at 25 fps each, compared FAP by FAP with the prototypes;
 //  4. a target face outside the population: fit, apply each stream, play to PNG
 //     frames, a video and a contact sheet;
 //  5. export each as .glb with the target's photo;
@@ -20,7 +22,7 @@ namespace fapkit {
 struct DemoOptions {
   std::filesystem::path out;
   int persons = 10;
-  bool quick = false;      // 4 persons, 320×240, short sequences: about 10 s
+  bool quick = false;  // 4 persons, 320×240, short sequences: about 10 s
   unsigned seed = 1;
 };
 
@@ -29,10 +31,28 @@ struct DemoStage {
   double seconds = 0;
 };
 
+struct DemoRoundTrip {
+  std::string expression;
+  double error_model = 0;  // mean |peak − prototype| / |prototype|, model-based tracks
+  int flipped_model = 0;
+  double error_klt = 0;  // the same with KLT + deformation
+  int flipped_klt = 0;
+};
+
+struct DemoMotion {
+  std::string fdp;
+  int sequences = 0;          // where the point truly moves > 2 px
+  double followed_model = 0;  // median share of its motion followed
+  double followed_klt = 0;
+};
+
 struct DemoSummary {
   std::vector<DemoStage> stages;
   int sequences = 0, frames = 0;
-  double mean_error_deform = 0, mean_error_klt = 0;  // eq. (1) at the last frame, pixels
+  double mean_error_model = 0, mean_error_klt = 0;  // eq. (1) at the last frame, pixels
+  double track_fps_model = 0, track_fps_klt = 0;    // frames/s, decoding excluded
+  std::vector<DemoRoundTrip> round_trip;            // per expression
+  std::vector<DemoMotion> motion;                   // per moving FDP point, least followed first
   std::vector<std::filesystem::path> faps, glbs, videos;
   std::filesystem::path report;
   double seconds = 0;

@@ -21,7 +21,7 @@ struct SynthRunOptions {
   SynthOptions synth;
   cv::Size size{640, 480};
   double fps = 25;
-  double noise_sigma = 2.0;      // camera noise, grey levels
+  double noise_sigma = 2.0;  // camera noise, grey levels
   int texture_size = 512;
 };
 
@@ -34,7 +34,7 @@ using Progress = std::function<void(int, int)>;
 
 SynthRunSummary run_synth(const SynthRunOptions& options, const Progress& progress = {});
 
-// The manifest: {"format": "fapkit.dataset", "version": 1, "fps", "image_size",
+// The manifest: {"format": "fapkit.dataset", "version": 1, "fps", "image_size", "prototypes"?,
 //   "items": [{"id", "person", "expression", "outlier", "frames", "truth", "fitted_truth",
 //              "track"?}]} — paths relative to the manifest's folder.
 struct DatasetItem {
@@ -47,10 +47,13 @@ struct Dataset {
   cv::Size size;
   std::vector<DatasetItem> items;
   std::filesystem::path root;  // folder the paths are relative to
+  std::string
+      prototypes;  // folder of <expression>.fap prototype streams (synth writes one); may be empty
 };
 Dataset read_dataset(const std::filesystem::path& manifest);
 // The same from text; `root` is the folder the paths are relative to.
-Dataset parse_dataset(std::string_view text, const std::filesystem::path& root, std::string_view source);
+Dataset parse_dataset(std::string_view text, const std::filesystem::path& root,
+                      std::string_view source);
 void write_dataset(const std::filesystem::path& manifest, const Dataset& dataset);
 
 // The camera the synthetic sequences are rendered with (ES0 ≈ 110 px at 640×480).

@@ -1,0 +1,32 @@
+// The model-based tracker's per-frame engine (track_model.cpp), used by track().
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+
+#include "fapkit/analysis/fitted_face.h"
+#include "fapkit/analysis/track.h"
+#include "fapkit/fap/stream.h"
+
+namespace fapkit {
+
+class ModelTracker {
+ public:
+  // `first_grey`: the 8-bit grey neutral frame the face was fitted on: the appearance
+  // every later frame is aligned with.
+  ModelTracker(const FaceModel& model, const FittedFace& init, const cv::Mat& first_grey, const TrackOptions& options);
+  ~ModelTracker();
+  // Aligns the next frame (8-bit grey) starting from the last frame's parameters; returns
+  // every vertex's position (pixels), in `residual` the robust RMS intensity residual, and
+  // in `lost` whether the face was not found (then it is held where it was).
+  Points2 update(const cv::Mat& grey, double* residual = nullptr, bool* lost = nullptr);
+  // The FAP values of the last frame (the deformation columns; head rotations excluded).
+  FapFrame faps() const;
+  int sample_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fapkit

@@ -1,0 +1,475 @@
+// The model-based tracker: analysis by synthesis over head pose + FAP values.
+//
+// The fitted face's shape in a frame is a linear model of its parameters,
+//   P_v = c + t + S (X_v − c + Σ_k a_k D_kv),   S = [[1 + ρ, −σ], [σ, 1 + ρ]],
+// with X the fitted neutral (pixels), c its centroid, t, ρ, σ a 2-D similarity and D_k
+// the pixel displacement fields of the FAPs encode can see (the FAP → vertex map is
+// linear: the morph targets) plus two small-angle head rotations (yaw, pitch). Each frame
+// is aligned with the neutral appearance — frame 0 seen through the mesh, pixels sampled
+// inside every non-eye triangle — by Gauss–Newton on
+//   Σ_j w_j (I(W_j(θ)) − (1 + g) T_j − b)²,   W_j = Σ_i β_ji P_i,
+// with a photometric gain g and bias b, Tukey weights w_j against occlusion and
+// appearance change, coarse to fine over two pyramid levels, starting from the previous
+// frame's parameters. Aligning with frame 0 rather than the previous frame is what keeps
+// it from drifting. The normal equations are formed in vertex space (each sample touches
+// three vertices) and projected on the parameters: H = Bᵀ H_P B.
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/track.h"
+#include "fapkit/face/animate.h"
+#include "fapkit/fap/error.h"
+#include "track_internal.h"
+
+namespace fapkit {
+namespace {
+
+constexpr int kLevels = 2;  // pyramid levels aligned, coarse to fine
+
+// One template pixel: where it sits on the mesh and what it looked like.
+struct Sample {
+  int tri;  // index into the triangles (samples are stored triangle by triangle)
+  int v[3];
+  float b[3];  // barycentric weights
+  float t;     // template intensity
+};
+
+// Bilinear value and gradient of a float image at (x, y); false outside.
+inline bool sample_at(const cv::Mat& img, const cv::Mat& gx, const cv::Mat& gy, double x, double y,
+                      double& v, double& dx, double& dy) {
+  if (!(x >= 0 && y >= 0 && x < img.cols - 1 && y < img.rows - 1)) return false;
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+  auto lerp = [&](const cv::Mat& m) {
+    const float* r0 = m.ptr<float>(y0) + x0;
+    const float* r1 = m.ptr<float>(y0 + 1) + x0;
+    return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+  };
+  v = lerp(img);
+  dx = lerp(gx);
+  dy = lerp(gy);
+  return true;
+}
+
+struct Level {
+  cv::Mat image, gx, gy;  // smoothed grey, its gradients, over the region of interest
+  cv::Point2d origin;     // where the region starts, in this level's pixels
+};
+
+// The pyramid over `roi` (full-resolution pixels; its corner a multiple of 2^(levels−1)).
+void make_levels(const cv::Mat& grey8, cv::Rect roi, Level (&levels)[kLevels]) {
+  cv::Mat f;
+  grey8(roi).convertTo(f, CV_32F);
+  cv::GaussianBlur(f, levels[0].image, {0, 0}, 1.0);
+  for (int l = 1; l < kLevels; ++l) cv::pyrDown(levels[l - 1].image, levels[l].image);
+  for (int l = 0; l < kLevels; ++l) {
+    Level& lv = levels[l];
+    cv::Scharr(lv.image, lv.gx, CV_32F, 1, 0, 1.0 / 32);
+    cv::Scharr(lv.image, lv.gy, CV_32F, 0, 1, 1.0 / 32);
+    lv.origin = {static_cast<double>(roi.x >> l), static_cast<double>(roi.y >> l)};
+  }
+}
+
+// The bounding box of `shape` with a margin, its corner aligned for the pyramid, in the image.
+cv::Rect region_of(const Points2& shape, cv::Size image, int margin) {
+  const int align = 1 << (kLevels - 1);
+  int x0 = static_cast<int>(std::floor(shape.col(0).minCoeff())) - margin;
+  int y0 = static_cast<int>(std::floor(shape.col(1).minCoeff())) - margin;
+  int x1 = static_cast<int>(std::ceil(shape.col(0).maxCoeff())) + margin;
+  int y1 = static_cast<int>(std::ceil(shape.col(1).maxCoeff())) + margin;
+  x0 = std::clamp(x0 - (((x0 % align) + align) % align), 0, image.width);
+  y0 = std::clamp(y0 - (((y0 % align) + align) % align), 0, image.height);
+  x1 = std::clamp(x1, x0, image.width);
+  y1 = std::clamp(y1, y0, image.height);
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+}  // namespace
+
+struct ModelTracker::Impl {
+  TrackOptions o;
+  int n = 0;        // vertices
+  Points2 neutral;  // N × 2 pixels
+  Eigen::Vector2d center;
+  std::vector<int> faps;     // FAP of each deformation column (0: yaw, −1: pitch)
+  std::vector<double> unit;  // FAP value per parameter unit of each column
+  Eigen::MatrixXd fields;    // 2N × K pixel displacement per parameter unit
+  std::vector<Sample> samples[kLevels];
+  std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
+  Eigen::VectorXd theta;                   // tx, ty, ρ, σ, a_1..a_K, g, b
+  int K = 0;
+  Eigen::MatrixXd HP;  // scratch: the vertex-space normal equations
+  Eigen::VectorXd gP;
+
+  int dims() const { return 4 + K + 2; }
+
+  Points2 shape(const Eigen::VectorXd& th) const {
+    const Eigen::VectorXd y = fields * th.segment(4, K);
+    const double p = 1 + th(2), q = th(3);
+    Points2 out(n, 2);
+    for (int v = 0; v < n; ++v) {
+      const double yx = neutral(v, 0) - center.x() + y(2 * v),
+                   yy = neutral(v, 1) - center.y() + y(2 * v + 1);
+      out(v, 0) = center.x() + th(0) + p * yx - q * yy;
+      out(v, 1) = center.y() + th(1) + q * yx + p * yy;
+    }
+    return out;
+  }
+
+  // ∂P/∂θ: (2N + 2) × D, the last two rows the photometric parameters.
+  Eigen::MatrixXd jacobian(const Eigen::VectorXd& th) const {
+    const int D = dims();
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * n + 2, D);
+    const Eigen::VectorXd y = fields * th.segment(4, K);
+    const double p = 1 + th(2), q = th(3);
+    for (int v = 0; v < n; ++v) {
+      const double yx = neutral(v, 0) - center.x() + y(2 * v),
+                   yy = neutral(v, 1) - center.y() + y(2 * v + 1);
+      B(2 * v, 0) = 1;
+      B(2 * v + 1, 1) = 1;
+      B(2 * v, 2) = yx;
+      B(2 * v + 1, 2) = yy;
+      B(2 * v, 3) = -yy;
+      B(2 * v + 1, 3) = yx;
+      for (int k = 0; k < K; ++k) {
+        const double fx = fields(2 * v, k), fy = fields(2 * v + 1, k);
+        B(2 * v, 4 + k) = p * fx - q * fy;
+        B(2 * v + 1, 4 + k) = q * fx + p * fy;
+      }
+    }
+    B(2 * n, D - 2) = 1;
+    B(2 * n + 1, D - 1) = 1;
+    return B;
+  }
+
+  void build_samples(const Level (&levels)[kLevels], const FaceModel& model) {
+    for (int l = 0; l < kLevels; ++l) {
+      const double s = 1.0 / (1 << l);
+      const int step = o.sample_step;
+      for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+        if (!model.regions.empty() && model.regions[t] == Region::Eye) continue;
+        const Triangle& tri = model.triangles[t];
+        const Eigen::Vector2d a = s * neutral.row(tri[0]).transpose(),
+                              b = s * neutral.row(tri[1]).transpose(),
+                              c = s * neutral.row(tri[2]).transpose();
+        const double det = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+        if (std::abs(det) < 0.5) continue;
+        const int x0 = static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()})));
+        const int x1 = static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()})));
+        const int y0 = static_cast<int>(std::ceil(std::min({a.y(), b.y(), c.y()})));
+        const int y1 = static_cast<int>(std::floor(std::max({a.y(), b.y(), c.y()})));
+        for (int y = y0 - y0 % step; y <= y1; y += step)
+          for (int x = x0 - x0 % step; x <= x1; x += step) {
+            const Eigen::Vector2d p(x, y);
+            const double w1 = ((p - a).x() * (c - a).y() - (p - a).y() * (c - a).x()) / det;
+            const double w2 = ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x()) / det;
+            const double w0 = 1 - w1 - w2;
+            if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+            double v, dx, dy;
+            const Level& lv = levels[l];
+            if (!sample_at(lv.image, lv.gx, lv.gy, x - lv.origin.x, y - lv.origin.y, v, dx, dy))
+              continue;
+            if (std::hypot(dx, dy) < o.min_gradient) continue;  // flat: says nothing about motion
+            samples[l].push_back(
+                {static_cast<int>(t),
+                 {tri[0], tri[1], tri[2]},
+                 {static_cast<float>(w0), static_cast<float>(w1), static_cast<float>(w2)},
+                 static_cast<float>(v)});
+          }
+      }
+    }
+    std::vector<std::array<int, 2>> pairs;
+    for (const Triangle& t : model.triangles)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          if (t[i] <= t[j]) pairs.push_back({t[i], t[j]});
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    blocks = pairs;
+  }
+
+  // The inner lips border the mouth's dark opening, not the template's skin, so the
+  // template alone leaves them unseen: each facing pair of inner-lip points (2.2/2.3,
+  // 2.6/2.8, 2.7/2.9) is searched for a dark run down its column, between the outer
+  // lips; its edges become targets for the two points, or, without one, their meeting
+  // (a closed mouth).
+  struct LipTarget {
+    int vertex;
+    double y;
+  };
+  std::vector<std::array<int, 2>> lip_pairs;  // (upper, lower) inner-lip vertices
+  std::vector<double> lip_reference;          // the lips' neutral intensity at each pair
+  int outer_top = -1, outer_bottom = -1;      // 8.1, 8.2
+  std::vector<LipTarget> lip_targets;
+
+  void find_lip_pairs(const FaceModel& model, const Level& neutral_level) {
+    auto vertex = [&](const char* name) {
+      const auto it = model.fdp.find(name);
+      return it == model.fdp.end() || it->second.size() != 1 ? -1 : it->second[0];
+    };
+    outer_top = vertex("8.1");
+    outer_bottom = vertex("8.2");
+    if (outer_top < 0 || outer_bottom < 0) return;
+    for (auto [u, l] : {std::pair{"2.2", "2.3"}, {"2.6", "2.8"}, {"2.7", "2.9"}}) {
+      const int a = vertex(u), b = vertex(l);
+      if (a < 0 || b < 0) continue;
+      double v, dx, dy;
+      const double x = (neutral(a, 0) + neutral(b, 0)) / 2, y = (neutral(a, 1) + neutral(b, 1)) / 2;
+      // The lip's own shade: just above and below the line the two points share.
+      double lip = 0;
+      int k = 0;
+      for (double off : {-2.0, 2.0})
+        if (sample_at(neutral_level.image, neutral_level.gx, neutral_level.gy,
+                      x - neutral_level.origin.x, y + off - neutral_level.origin.y, v, dx, dy))
+          lip += v, ++k;
+      if (k == 0) continue;
+      lip_pairs.push_back({a, b});
+      lip_reference.push_back(lip / k);
+    }
+  }
+
+  void measure_lips(const Level& lv, const Points2& P) {
+    lip_targets.clear();
+    if (lip_pairs.empty()) return;
+    const double h = 0.35 * std::abs(P(outer_bottom, 1) - P(outer_top, 1));
+    for (std::size_t p = 0; p < lip_pairs.size(); ++p) {
+      const auto [u, l] = lip_pairs[p];
+      const int col = static_cast<int>(std::lround((P(u, 0) + P(l, 0)) / 2 - lv.origin.x));
+      const int r0 = static_cast<int>(std::floor(std::min(P(u, 1), P(l, 1)) - h - lv.origin.y));
+      const int r1 = static_cast<int>(std::ceil(std::max(P(u, 1), P(l, 1)) + h - lv.origin.y));
+      if (col < 0 || col >= lv.image.cols || r0 < 1 || r1 >= lv.image.rows - 1) continue;
+      const double thr = o.lip_dark * lip_reference[p];
+      auto at = [&](int r) { return static_cast<double>(lv.image.at<float>(r, col)); };
+      int best_start = -1, best_len = 0;
+      for (int r = r0; r <= r1;) {
+        if (at(r) >= thr) {
+          ++r;
+          continue;
+        }
+        int e = r;
+        while (e + 1 <= r1 && at(e + 1) < thr) ++e;
+        if (e - r + 1 > best_len) best_len = e - r + 1, best_start = r;
+        r = e + 1;
+      }
+      if (best_len >= 2 && best_start > r0 && best_start + best_len - 1 < r1) {
+        const int a = best_start, b = best_start + best_len - 1;
+        // Sub-pixel edges: where the profile crosses the threshold.
+        const double top = a - 1 + (at(a - 1) - thr) / std::max(at(a - 1) - at(a), 1e-6);
+        const double bottom = b + (at(b) - thr) / std::min(at(b) - at(b + 1), -1e-6);
+        lip_targets.push_back({u, top + lv.origin.y});
+        lip_targets.push_back({l, bottom + lv.origin.y});
+      } else if (best_len == 0) {
+        const double mid = (P(u, 1) + P(l, 1)) / 2;  // closed: the two points meet
+        lip_targets.push_back({u, mid});
+        lip_targets.push_back({l, mid});
+      }
+    }
+  }
+
+  // Gauss–Newton iterations on one level; returns the robust RMS residual.
+  double align(const Level& lv, int l, int iterations) {
+    const double s = 1.0 / (1 << l);
+    const int D = dims();
+    const std::vector<Sample>& S = samples[l];
+    std::vector<double> res(S.size());
+    std::vector<float> gxv(S.size()), gyv(S.size());
+    std::vector<char> valid(S.size());
+    double rms = 0;
+    for (int it = 0; it < iterations; ++it) {
+      const Points2 P = shape(theta);
+      const double gain = 1 + theta(D - 2), bias = theta(D - 1);
+      for (std::size_t j = 0; j < S.size(); ++j) {
+        const Sample& q = S[j];
+        const double x =
+            s * (q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0)) -
+            lv.origin.x;
+        const double y =
+            s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) -
+            lv.origin.y;
+        double v, dx, dy;
+        valid[j] = sample_at(lv.image, lv.gx, lv.gy, x, y, v, dx, dy);
+        res[j] = valid[j] ? v - (gain * q.t + bias) : 0;
+        gxv[j] = static_cast<float>(dx * s);
+        gyv[j] = static_cast<float>(dy * s);
+      }
+      // Robust scale: MAD of the valid residuals.
+      std::vector<double> a;
+      a.reserve(S.size());
+      for (std::size_t j = 0; j < S.size(); ++j)
+        if (valid[j]) a.push_back(std::abs(res[j]));
+      if (a.size() < 50) return std::numeric_limits<double>::infinity();
+      std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), a.end());
+      const double sigma = std::max(1.4826 * a[a.size() / 2], 0.5);
+      const double k = o.tukey_c * sigma;
+      // Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by
+      // triangle (8 × 8: its three vertices' x, y, then gain and bias).
+      HP.setZero(2 * n + 2, 2 * n + 2);
+      gP.setZero(2 * n + 2);
+      double wsum = 0, r2 = 0;
+      Eigen::Matrix<double, 8, 8> Ht;
+      Eigen::Matrix<double, 8, 1> gt;
+      auto flush = [&](const Sample& q) {
+        Ht.triangularView<Eigen::StrictlyUpper>() = Ht.transpose();
+        int idx[8];
+        for (int i = 0; i < 3; ++i) idx[2 * i] = 2 * q.v[i], idx[2 * i + 1] = 2 * q.v[i] + 1;
+        idx[6] = 2 * n;
+        idx[7] = 2 * n + 1;
+        for (int u = 0; u < 8; ++u) {
+          gP(idx[u]) += gt(u);
+          for (int v = 0; v < 8; ++v) HP(idx[u], idx[v]) += Ht(u, v);
+        }
+      };
+      Ht.setZero();
+      gt.setZero();
+      for (std::size_t j = 0; j < S.size(); ++j) {
+        const Sample& q = S[j];
+        if (j > 0 && q.tri != S[j - 1].tri) {
+          flush(S[j - 1]);
+          Ht.setZero();
+          gt.setZero();
+        }
+        if (!valid[j]) continue;
+        const double r = res[j];
+        // Tukey's biweight: what does not match at all (an occluder) has no say.
+        const double z = r / k;
+        if (z * z >= 1) continue;
+        const double w = (1 - z * z) * (1 - z * z);
+        wsum += w;
+        r2 += w * r * r;
+        Eigen::Matrix<double, 8, 1> J;
+        for (int i = 0; i < 3; ++i) J(2 * i) = q.b[i] * gxv[j], J(2 * i + 1) = q.b[i] * gyv[j];
+        J(6) = -q.t;
+        J(7) = -1;
+        Ht.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+        gt.noalias() += (w * r) * J;
+      }
+      if (!S.empty()) flush(S.back());
+      if (l == 0 && !lip_targets.empty()) {
+        const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
+        for (const LipTarget& t : lip_targets) {
+          HP(2 * t.vertex + 1, 2 * t.vertex + 1) += stiff;
+          gP(2 * t.vertex + 1) += stiff * (P(t.vertex, 1) - t.y);
+        }
+      }
+      rms = std::sqrt(r2 / std::max(wsum, 1.0));
+      const Eigen::MatrixXd B = jacobian(theta);
+      // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric rows.
+      Eigen::MatrixXd HB = Eigen::MatrixXd::Zero(2 * n + 2, D);
+      for (const auto& [u, v] : blocks) {
+        HB.middleRows(2 * u, 2).noalias() += HP.block(2 * u, 2 * v, 2, 2) * B.middleRows(2 * v, 2);
+        if (u != v)
+          HB.middleRows(2 * v, 2).noalias() +=
+              HP.block(2 * v, 2 * u, 2, 2) * B.middleRows(2 * u, 2);
+      }
+      HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
+      HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
+      Eigen::MatrixXd H = B.transpose() * HB;
+      const Eigen::VectorXd grad = B.transpose() * gP;
+      // A weak prior keeps directions the image cannot see (a FAP under a flat patch)
+      // still; relative to each FAP's own curvature, so it biases none of them.
+      const double scale = H.diagonal().mean();
+      for (int d = 4; d < 4 + K; ++d) H(d, d) += o.prior * H(d, d) + 1e-9 * scale;
+      const Eigen::VectorXd step = -H.ldlt().solve(grad);
+      if (!step.allFinite()) break;
+      theta += step;
+      // Unidirectional FAPs do not go negative.
+      for (int c = 0; c < K; ++c)
+        if (faps[c] > 0 && !fap_info(faps[c]).bidirectional)
+          theta(4 + c) = std::max(0.0, theta(4 + c));
+      // Converged when no vertex moves by more than a hundredth of a pixel (at this level).
+      const Eigen::VectorXd moved = B.topRows(2 * n) * step;
+      if (moved.cwiseAbs().maxCoeff() * s < o.converged_px) break;
+    }
+    return rms;
+  }
+};
+
+ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
+                           const cv::Mat& first_grey, const TrackOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.o = options;
+  m.n = model.vertex_count();
+  m.neutral = init.positions.leftCols(2);
+  m.center = m.neutral.colwise().mean().transpose();
+  // Deformation columns: the FAPs encode solves for, on this fitted face, in pixels.
+  const FaceModel fitted = init.as_model(model);
+  const FaceAnimator animator(fitted);
+  std::vector<Eigen::VectorXd> cols;
+  for (const int fap : observable_faps(model)) {
+    if (!animator.has_field(fap)) continue;
+    const Vertices& f = animator.field(fap);  // y-up image frame, pixels per FAP unit
+    Eigen::VectorXd c(2 * m.n);
+    for (int v = 0; v < m.n; ++v) c(2 * v) = f(v, 0), c(2 * v + 1) = -f(v, 1);
+    const double peak = c.cwiseAbs().maxCoeff();
+    if (!(peak > 0)) continue;
+    m.faps.push_back(fap);
+    m.unit.push_back(1 / peak);  // one parameter unit moves the FAP's furthest vertex by a pixel
+    cols.push_back(c / peak);
+  }
+  // Small head rotations about the pivot: yaw moves x by the depth, pitch y.
+  const Eigen::Vector3d pivot_up = animator.pivot();
+  const double zc = pivot_up.z();
+  Eigen::VectorXd yaw(2 * m.n), pitch(2 * m.n);
+  for (int v = 0; v < m.n; ++v) {
+    const double dz = init.positions(v, 2) - zc;
+    yaw(2 * v) = dz, yaw(2 * v + 1) = 0;
+    pitch(2 * v) = 0, pitch(2 * v + 1) = dz;
+  }
+  for (auto [col, tag] : {std::pair{yaw, 0}, std::pair{pitch, -1}}) {
+    const double peak = col.cwiseAbs().maxCoeff();
+    if (!(peak > 0)) continue;
+    m.faps.push_back(tag);
+    m.unit.push_back(1 / peak);
+    cols.push_back(col / peak);
+  }
+  m.K = static_cast<int>(cols.size());
+  m.fields.resize(2 * m.n, m.K);
+  for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k];
+  m.theta = Eigen::VectorXd::Zero(m.dims());
+  Level levels[kLevels];
+  make_levels(first_grey, region_of(m.neutral, first_grey.size(), 8), levels);
+  m.build_samples(levels, model);
+  m.find_lip_pairs(model, levels[0]);
+  if (m.samples[0].size() < 100)
+    throw Error("the fitted face covers too little textured image to track (" +
+                std::to_string(m.samples[0].size()) + " samples)");
+}
+
+ModelTracker::~ModelTracker() = default;
+
+Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost) {
+  Impl& m = *impl_;
+  const Eigen::VectorXd before = m.theta;
+  Level levels[kLevels];
+  // Only the face and a margin for its motion since the last frame.
+  make_levels(grey, region_of(m.shape(m.theta), grey.size(), m.o.search_margin), levels);
+  double rms = 0;
+  for (int l = kLevels - 1; l >= 0; --l) {
+    if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
+    rms = m.align(levels[l], l, m.o.iterations);
+  }
+  // Not the face any more (a black frame, a cut, a hand over all of it): the light it
+  // would take is implausible or nothing matches. Held where it was.
+  const double gain = 1 + m.theta(m.dims() - 2);
+  const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
+  if (gone) m.theta = before;
+  if (lost) *lost = gone;
+  if (residual) *residual = rms;
+  return m.shape(m.theta);
+}
+
+FapFrame ModelTracker::faps() const {
+  const Impl& m = *impl_;
+  FapFrame f;
+  for (int c = 0; c < m.K; ++c)
+    if (m.faps[c] > 0) f.set(m.faps[c], static_cast<float>(m.theta(4 + c) * m.unit[c]));
+  return f;
+}
+
+int ModelTracker::sample_count() const { return static_cast<int>(impl_->samples[0].size()); }
+
+}  // namespace fapkit
