@@ -100,6 +100,7 @@ struct ModelTracker::Impl {
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
   Eigen::VectorXd theta;                   // tx, ty, ρ, σ, a_1..a_K, g, b
+  Eigen::VectorXd previous;                // theta one frame earlier
   int K = 0;
   Eigen::MatrixXd HP;  // scratch: the vertex-space normal equations
   Eigen::VectorXd gP;
@@ -194,8 +195,7 @@ struct ModelTracker::Impl {
   // The inner lips border the mouth's dark opening, not the template's skin, so the
   // template alone leaves them unseen: each facing pair of inner-lip points (2.2/2.3,
   // 2.6/2.8, 2.7/2.9) is searched for a dark run down its column, between the outer
-  // lips; its edges become targets for the two points, or, without one, their meeting
-  // (a closed mouth).
+  // lips; its edges become targets for the two points.
   struct LipTarget {
     int vertex;
     double y;
@@ -234,12 +234,15 @@ struct ModelTracker::Impl {
   void measure_lips(const Level& lv, const Points2& P) {
     lip_targets.clear();
     if (lip_pairs.empty()) return;
-    const double h = 0.35 * std::abs(P(outer_bottom, 1) - P(outer_top, 1));
+    // Between the outer lips (8.1, 8.2: well seen, the lips' outer edges border the skin).
+    const double top_y = P(outer_top, 1), bottom_y = P(outer_bottom, 1);
     for (std::size_t p = 0; p < lip_pairs.size(); ++p) {
       const auto [u, l] = lip_pairs[p];
       const int col = static_cast<int>(std::lround((P(u, 0) + P(l, 0)) / 2 - lv.origin.x));
-      const int r0 = static_cast<int>(std::floor(std::min(P(u, 1), P(l, 1)) - h - lv.origin.y));
-      const int r1 = static_cast<int>(std::ceil(std::max(P(u, 1), P(l, 1)) + h - lv.origin.y));
+      const int r0 =
+          static_cast<int>(std::floor(std::min({top_y, P(u, 1), P(l, 1)}) - lv.origin.y));
+      const int r1 =
+          static_cast<int>(std::ceil(std::max({bottom_y, P(u, 1), P(l, 1)}) - lv.origin.y));
       if (col < 0 || col >= lv.image.cols || r0 < 1 || r1 >= lv.image.rows - 1) continue;
       const double thr = o.lip_dark * lip_reference[p];
       auto at = [&](int r) { return static_cast<double>(lv.image.at<float>(r, col)); };
@@ -254,18 +257,16 @@ struct ModelTracker::Impl {
         if (e - r + 1 > best_len) best_len = e - r + 1, best_start = r;
         r = e + 1;
       }
-      if (best_len >= 2 && best_start > r0 && best_start + best_len - 1 < r1) {
+      if (best_len >= 1 && best_start > r0 && best_start + best_len - 1 < r1) {
         const int a = best_start, b = best_start + best_len - 1;
         // Sub-pixel edges: where the profile crosses the threshold.
         const double top = a - 1 + (at(a - 1) - thr) / std::max(at(a - 1) - at(a), 1e-6);
         const double bottom = b + (at(b) - thr) / std::min(at(b) - at(b + 1), -1e-6);
         lip_targets.push_back({u, top + lv.origin.y});
         lip_targets.push_back({l, bottom + lv.origin.y});
-      } else if (best_len == 0) {
-        const double mid = (P(u, 1) + P(l, 1)) / 2;  // closed: the two points meet
-        lip_targets.push_back({u, mid});
-        lip_targets.push_back({l, mid});
       }
+      // No opening: the lips touch or press together, which the image does not measure;
+      // the template's evidence alone places them.
     }
   }
 
@@ -444,6 +445,11 @@ ModelTracker::~ModelTracker() = default;
 Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
+  // Start where the face would be at the last frame's speed (the photometric terms stay).
+  if (m.previous.size() == m.theta.size()) {
+    const Eigen::VectorXd velocity = m.theta - m.previous;
+    m.theta.head(m.dims() - 2) += m.o.velocity * velocity.head(m.dims() - 2);
+  }
   Level levels[kLevels];
   // Only the face and a margin for its motion since the last frame.
   make_levels(grey, region_of(m.shape(m.theta), grey.size(), m.o.search_margin), levels);
@@ -457,6 +463,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost) 
   const double gain = 1 + m.theta(m.dims() - 2);
   const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
   if (gone) m.theta = before;
+  m.previous = before;
   if (lost) *lost = gone;
   if (residual) *residual = rms;
   return m.shape(m.theta);

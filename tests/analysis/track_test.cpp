@@ -2,13 +2,12 @@
 #include "fapkit/analysis/track.h"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
-#include <opencv2/imgproc.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/encode.h"
 #include "fapkit/app/synth_run.h"
@@ -73,7 +72,8 @@ TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
   const FapStream from_truth = encode_dynamic_model(truth, builtin_face());
   for (int fap : {3, 5, 19, 31, 33}) {
     const double want = from_truth.frames.back().get(fap);
-    EXPECT_NEAR(from_track.frames.back().get(fap), want, 0.1 * std::abs(want) + 5) << fap_info(fap).name;
+    EXPECT_NEAR(from_track.frames.back().get(fap), want, 0.1 * std::abs(want) + 5)
+        << fap_info(fap).name;
   }
 }
 
@@ -90,14 +90,16 @@ TEST_F(TrackTest, RecoversFromAnOcclusion) {
   const double x_cut = xs[xs.size() / 5];
   double y0 = 1e9, y1 = -1e9;
   for (Eigen::Index v = 0; v < init.positions.rows(); ++v)
-    if (init.positions(v, 0) <= x_cut) y0 = std::min(y0, init.positions(v, 1)), y1 = std::max(y1, init.positions(v, 1));
+    if (init.positions(v, 0) <= x_cut)
+      y0 = std::min(y0, init.positions(v, 1)), y1 = std::max(y1, init.positions(v, 1));
   const fs::path occluded = dir_ / "occluded";
   fs::create_directories(occluded);
   for (const auto& e : fs::directory_iterator(seq / "frames")) {
     cv::Mat img = cv::imread(e.path().string());
     const int k = std::stoi(e.path().stem().string().substr(6));
     if (k >= 8 && k < 13)
-      cv::rectangle(img, cv::Point(0, static_cast<int>(y0) - 10), cv::Point(static_cast<int>(x_cut) + 4, static_cast<int>(y1) + 10),
+      cv::rectangle(img, cv::Point(0, static_cast<int>(y0) - 10),
+                    cv::Point(static_cast<int>(x_cut) + 4, static_cast<int>(y1) + 10),
                     cv::Scalar(90, 110, 140), cv::FILLED);
     cv::imwrite((occluded / e.path().filename()).string(), img);
   }
@@ -131,10 +133,12 @@ TEST_F(TrackTest, ReportsDuplicatedAndBlackFrames) {
     o.method = method;
     const DynamicModel m = track(frames, builtin_face(), face, o, &s);
     ASSERT_EQ(s.warnings.size(), 3u);
-    EXPECT_NE(s.warnings[0].find("a1.png: same as the previous frame"), std::string::npos) << s.warnings[0];
+    EXPECT_NE(s.warnings[0].find("a1.png: same as the previous frame"), std::string::npos)
+        << s.warnings[0];
     EXPECT_NE(s.warnings[1].find("a2.png: black frame"), std::string::npos) << s.warnings[1];
-    EXPECT_NE(s.warnings[2].find(method == TrackMethod::Model ? "a2.png: the face is not seen; held where it was"
-                                                              : "a2.png: every node lost"),
+    EXPECT_NE(s.warnings[2].find(method == TrackMethod::Model
+                                     ? "a2.png: the face is not seen; held where it was"
+                                     : "a2.png: every node lost"),
               std::string::npos)
         << s.warnings[2];
     // Held where it was: the black frame's shape is the one before it.
@@ -154,15 +158,19 @@ TEST(Track, ErrorIsEquationOne) {
 
 TEST(Track, BadInputsAreNamed) {
   EXPECT_THROW(FrameSource("/nonexistent/video.mp4"), Error);
-  const fs::path empty = fs::temp_directory_path() / ("fapkit_empty_frames_" + std::to_string(::getpid()));
+  const fs::path empty =
+      fs::temp_directory_path() / ("fapkit_empty_frames_" + std::to_string(::getpid()));
   fs::create_directories(empty);
   EXPECT_THROW(FrameSource(empty.string()), Error);
   fs::remove_all(empty);
   FittedFace f;
   f.positions.resize(3, 3);
   EXPECT_THROW(check_matches(f, builtin_face(), "x.json"), Error);
-  EXPECT_THROW(read_fitted_face(R"({"format":"fapkit.fitted","version":1,"image_size":[0,0],"positions":[]})"), Error);
-  EXPECT_THROW(read_dynamic_model(R"({"format":"fapkit.track","frames":[{"positions":[[1]]}]})"), Error);
+  EXPECT_THROW(read_fitted_face(
+                   R"({"format":"fapkit.fitted","version":1,"image_size":[0,0],"positions":[]})"),
+               Error);
+  EXPECT_THROW(read_dynamic_model(R"({"format":"fapkit.track","frames":[{"positions":[[1]]}]})"),
+               Error);
 }
 
 }  // namespace
@@ -172,15 +180,19 @@ namespace fapkit {
 namespace {
 
 TEST(FrameSource, ReportsDroppedAndOutOfOrderFrames) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fapkit_frames_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fapkit_frames_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const cv::Mat img(48, 64, CV_8UC3, cv::Scalar(90, 90, 90));
-  for (const char* n : {"f9.png", "f10.png", "f11.png", "f14.png"}) cv::imwrite((dir / n).string(), img);
+  for (const char* n : {"f9.png", "f10.png", "f11.png", "f14.png"})
+    cv::imwrite((dir / n).string(), img);
   FrameSource frames(dir.string());
   ASSERT_EQ(frames.warnings().size(), 2u);
-  EXPECT_NE(frames.warnings()[0].find("order of their numbers"), std::string::npos) << frames.warnings()[0];
-  EXPECT_NE(frames.warnings()[1].find("f14.png: 2 frame(s) missing"), std::string::npos) << frames.warnings()[1];
+  EXPECT_NE(frames.warnings()[0].find("order of their numbers"), std::string::npos)
+      << frames.warnings()[0];
+  EXPECT_NE(frames.warnings()[1].find("f14.png: 2 frame(s) missing"), std::string::npos)
+      << frames.warnings()[1];
   cv::Mat f;
   ASSERT_TRUE(frames.next(f));
   EXPECT_EQ(frames.current_name(), "f9.png");  // by number: 9, 10, 11, 14

@@ -27,18 +27,19 @@ enum class TrackMethod { Model, Klt };
 struct TrackOptions {
   TrackMethod method = TrackMethod::Model;
   // Model-based tracker.
-  int iterations = 10;  // Gauss–Newton iterations per pyramid level (at most)
+  int iterations = 5;  // Gauss–Newton iterations per pyramid level (at most)
   double converged_px =
-      0.01;  // stop when no vertex moves further in an iteration (pixels of the level)
+      0.01;               // stop when no vertex moves further in an iteration (pixels of the level)
+  double velocity = 1.0;  // share of the last frame's motion each frame starts from
   int search_margin = 32;     // pixels around the last frame's face searched in the next
   int sample_step = 2;        // template pixels sampled every this many pixels
   double min_gradient = 1.0;  // template samples flatter than this (grey levels/px) are skipped
-  double tukey_c = 4.685;       // Tukey biweight cut-off in robust standard deviations
+  double tukey_c = 4.685;     // Tukey biweight cut-off in robust standard deviations
   double lip_weight =
       1.0;                // pull of the inner lips to the mouth opening's edges (× mean curvature)
   double lip_dark = 0.6;  // the opening is darker than this share of the lips' shade
-  double lost_residual = 25;    // RMS residual (grey levels) above which the face is not seen
-  double prior = 1e-3;    // weak pull of the FAP values towards 0 (× their own curvature)
+  double lost_residual = 25;  // RMS residual (grey levels) above which the face is not seen
+  double prior = 1e-3;        // weak pull of the FAP values towards 0 (× their own curvature)
   // KLT (+ deformation).
   bool deform = true;       // false: plain KLT, the paper's comparison baseline
   int window = 21;          // KLT window (pixels)
