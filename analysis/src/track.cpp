@@ -10,6 +10,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "fapkit/analysis/image_io.h"
+#include "fapkit/analysis/landmarks.h"
 #include "fapkit/face/deform.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/limits.h"
@@ -286,19 +287,76 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   if (o.method == TrackMethod::Model) {
     auto t0 = Clock::now();
     ModelTracker tracker(model, init, prev_grey, o);
+    std::unique_ptr<LandmarkDetector> detector;
+    if (!o.landmark_model.empty()) detector = std::make_unique<LandmarkDetector>(o.landmark_model);
+    // The points anchoring pulls: rigid enough to hold the pose, seen by any detector.
+    std::vector<std::pair<std::string, int>> anchor_points;
+    for (const char* fdp : {"3.7", "3.11", "3.8", "3.12", "9.15", "8.3", "8.4"})
+      if (const auto it = model.fdp.find(fdp); it != model.fdp.end() && it->second.size() == 1)
+        anchor_points.emplace_back(fdp, it->second[0]);
     sum.track_seconds += since(t0);
     double residual_total = 0;
+    std::vector<double> recent;  // residuals of the last frames, for "degraded"
+    bool warned_no_face = false;
     while (frames.next(frame)) {
       ++index;
       cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
       check_frame(frames, frame, grey, prev_grey, sum);
       t0 = Clock::now();
+      std::vector<std::pair<int, Eigen::Vector2d>> anchors;
+      double median_residual = 0;
+      if (!recent.empty()) {
+        std::vector<double> r = recent;
+        std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+        median_residual = r[r.size() / 2];
+      }
+      const bool degraded = !recent.empty() && recent.back() > o.anchor_residual * median_residual;
+      if (detector && (index % std::max(1, o.anchor_every) == 0 || degraded)) {
+        const auto ta = Clock::now();
+        ++sum.anchor_attempts;
+        const auto lm = detector->detect(frame);
+        sum.anchor_seconds += since(ta);
+        // Only a face where the tracked one is (its eyes inside the tracked face's box).
+        const Eigen::Vector2d lo = pos.colwise().minCoeff().transpose(),
+                              hi = pos.colwise().maxCoeff().transpose();
+        const Eigen::Vector2d eyes =
+            lm ? Eigen::Vector2d(((*lm)[36] + (*lm)[45]) / 2) : Eigen::Vector2d::Zero();
+        // A face where the tracked one is (its eyes inside the tracked face's box), or any
+        // face when the tracked one has become implausible (larger than the image).
+        const bool wild = (hi - lo).x() > frame.cols || (hi - lo).y() > frame.rows;
+        if (lm &&
+            (wild || ((eyes.array() > lo.array()).all() && (eyes.array() < hi.array()).all()))) {
+          const auto targets = landmarks_to_correspondences(*lm, model);
+          for (const auto& [fdp, v] : anchor_points)
+            for (const Correspondence& c : targets)
+              if (c.fdp == fdp) anchors.emplace_back(v, c.pixel);
+          out.anchored.push_back(index);
+          // Far from where the detector sees the face: lost; start again from the detection.
+          double off = 0;
+          for (const auto& [v, target] : anchors) off += (pos.row(v).transpose() - target).norm();
+          if (!anchors.empty() &&
+              off / static_cast<double>(anchors.size()) > o.reinit_distance * interocular(*lm)) {
+            tracker.reset(anchors);
+            ++sum.reinitialised;
+          }
+        } else if (!warned_no_face && !lm) {
+          warned_no_face = true;
+          sum.warnings.push_back(
+              frames.current_name() +
+              ": dlib finds no face here; tracking goes on without anchoring where it finds none");
+        }
+      }
       double residual = 0;
       bool lost = false;
-      pos = tracker.update(grey, &residual, &lost);
+      pos = tracker.update(grey, &residual, &lost, anchors.empty() ? nullptr : &anchors);
       sum.track_seconds += since(t0);
-      if (lost) sum.warnings.push_back(frames.current_name() + ": the face is not seen; held where it was");
+      if (lost)
+        sum.warnings.push_back(frames.current_name() + ": the face is not seen; held where it was");
       residual_total += lost ? 0 : residual;
+      if (!lost) {
+        recent.push_back(residual);
+        if (recent.size() > 50) recent.erase(recent.begin());
+      }
       out.frames.push_back(pos);
       out.lost.emplace_back(n, lost ? 1 : 0);
       std::swap(prev_grey, grey);

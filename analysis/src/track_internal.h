@@ -14,12 +14,18 @@ class ModelTracker {
  public:
   // `first_grey`: the 8-bit grey neutral frame the face was fitted on: the appearance
   // every later frame is aligned with.
-  ModelTracker(const FaceModel& model, const FittedFace& init, const cv::Mat& first_grey, const TrackOptions& options);
+  ModelTracker(const FaceModel& model, const FittedFace& init, const cv::Mat& first_grey,
+               const TrackOptions& options);
   ~ModelTracker();
   // Aligns the next frame (8-bit grey) starting from the last frame's parameters; returns
   // every vertex's position (pixels), in `residual` the robust RMS intensity residual, and
   // in `lost` whether the face was not found (then it is held where it was).
-  Points2 update(const cv::Mat& grey, double* residual = nullptr, bool* lost = nullptr);
+  // `anchors`: vertex → pixel targets (detected landmarks) to pull the face to in this frame.
+  Points2 update(const cv::Mat& grey, double* residual = nullptr, bool* lost = nullptr,
+                 const std::vector<std::pair<int, Eigen::Vector2d>>* anchors = nullptr);
+  // Starts again from a similarity placing the neutral's `anchors` vertices on their
+  // targets, FAPs at rest (after the face was lost).
+  void reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anchors);
   // The FAP values of the last frame (the deformation columns; head rotations excluded).
   FapFrame faps() const;
   int sample_count() const;

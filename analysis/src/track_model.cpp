@@ -204,6 +204,7 @@ struct ModelTracker::Impl {
   std::vector<double> lip_reference;          // the lips' neutral intensity at each pair
   int outer_top = -1, outer_bottom = -1;      // 8.1, 8.2
   std::vector<LipTarget> lip_targets;
+  std::vector<std::pair<int, Eigen::Vector2d>> anchors;  // this frame's landmark targets
 
   void find_lip_pairs(const FaceModel& model, const Level& neutral_level) {
     auto vertex = [&](const char* name) {
@@ -348,6 +349,15 @@ struct ModelTracker::Impl {
         gt.noalias() += (w * r) * J;
       }
       if (!S.empty()) flush(S.back());
+      if (!anchors.empty()) {  // detected landmarks, at every level
+        const double stiff = o.anchor_weight * HP.diagonal().head(2 * n).mean();
+        for (const auto& [v, target] : anchors) {
+          HP(2 * v, 2 * v) += stiff;
+          HP(2 * v + 1, 2 * v + 1) += stiff;
+          gP(2 * v) += stiff * (P(v, 0) - target.x());
+          gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
+        }
+      }
       if (l == 0 && !lip_targets.empty()) {
         const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
         for (const LipTarget& t : lip_targets) {
@@ -442,9 +452,11 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
 
 ModelTracker::~ModelTracker() = default;
 
-Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost) {
+Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
+                             const std::vector<std::pair<int, Eigen::Vector2d>>* anchors) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
+  m.anchors = anchors ? *anchors : std::vector<std::pair<int, Eigen::Vector2d>>{};
   // Start where the face would be at the last frame's speed (the photometric terms stay).
   if (m.previous.size() == m.theta.size()) {
     const Eigen::VectorXd velocity = m.theta - m.previous;
@@ -467,6 +479,26 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost) 
   if (lost) *lost = gone;
   if (residual) *residual = rms;
   return m.shape(m.theta);
+}
+
+void ModelTracker::reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anchors) {
+  Impl& m = *impl_;
+  if (anchors.size() < 2) return;
+  // target − c = t + (1 + ρ) (X − c) + σ (−(X − c).y, (X − c).x): linear in t, ρ, σ.
+  Eigen::MatrixXd A(2 * anchors.size(), 4);
+  Eigen::VectorXd b(2 * anchors.size());
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    const Eigen::Vector2d x = m.neutral.row(anchors[i].first).transpose() - m.center;
+    const Eigen::Vector2d y = anchors[i].second - m.center;
+    A.row(2 * i) << 1, 0, x.x(), -x.y();
+    A.row(2 * i + 1) << 0, 1, x.y(), x.x();
+    b(2 * i) = y.x() - x.x();
+    b(2 * i + 1) = y.y() - x.y();
+  }
+  const Eigen::Vector4d pose = A.colPivHouseholderQr().solve(b);
+  m.theta.head(4) = pose;
+  m.theta.segment(4, m.K).setZero();
+  m.previous.resize(0);  // no speed to carry over
 }
 
 FapFrame ModelTracker::faps() const {

@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/image_io.h"
+#include "fapkit/analysis/landmarks.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/app/synth_run.h"
 #include "fapkit/face/model_io.h"
@@ -49,12 +50,18 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         "fit", "Fit the face wireframe to a neutral photo (clicked points or --auto)");
     static std::string image, points, model = "builtin", fdp_map, output, overlay;
     static std::string cascades = "/usr/share/opencv4/haarcascades";
+    static std::string landmark_model = kDefaultLandmarkModel;
     static bool automatic = false;
     cmd->add_option("--image", image, "the neutral photo (or a video: its first frame)")
         ->required();
     cmd->add_option("--points", points,
                     "correspondences JSON {\"8.3\": [x, y], \"12\": [x, y], ...}");
-    cmd->add_flag("--auto", automatic, "find the correspondences with OpenCV's Haar cascades");
+    cmd->add_flag("--auto", automatic,
+                  "find the correspondences with dlib's 68 landmarks (Haar cascades where dlib "
+                  "finds no face)");
+    cmd->add_option("--landmark-model", landmark_model,
+                    "dlib's 68-point shape predictor (Debian libdlib-data)")
+        ->capture_default_str();
     cmd->add_option("--cascades", cascades, "folder of the Haar cascades (Debian opencv-data)")
         ->capture_default_str();
     cmd->add_option("--model", model, "builtin, a fapkit .json model, or a Candide-3 .wfm")
@@ -80,9 +87,24 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
              photo = read_image(image);
            }
            double confidence = 1;
-           const std::vector<Correspondence> clicks =
-               automatic ? detect_correspondences(photo, cascades, &confidence)
-                         : read_correspondences(read_file(points), points);
+           std::vector<Correspondence> clicks;
+           std::string how;
+           if (automatic) {
+             const LandmarkDetector detector(landmark_model);
+             if (const auto lm = detector.detect(photo)) {
+               clicks = landmarks_to_correspondences(*lm, m);
+               how = " (auto: dlib landmarks)";
+             } else {
+               std::fprintf(stderr,
+                            "fit: warning: dlib finds no face in %s; Haar cascades and mean "
+                            "proportions instead\n",
+                            image.c_str());
+               clicks = detect_correspondences(photo, cascades, &confidence);
+               how = " (auto: Haar cascades)";
+             }
+           } else {
+             clicks = read_correspondences(read_file(points), points);
+           }
            FitSummary summary;
            FittedFace face = fit_face(m, clicks, photo.size(), {}, &summary);
            face.model = model;
@@ -96,7 +118,7 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                "fitted %s to %s from %d correspondences%s: similarity residual %.2f px, after "
                "deformation "
                "%.2f px, scale %.1f px/unit%s -> %s\n",
-               m.name.c_str(), image.c_str(), summary.correspondences, automatic ? " (auto)" : "",
+               m.name.c_str(), image.c_str(), summary.correspondences, how.c_str(),
                summary.similarity_rms_px, summary.final_rms_px, face.scale,
                automatic ? (", confidence " + std::to_string(confidence).substr(0, 4)).c_str() : "",
                output.c_str());
@@ -108,6 +130,9 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                                    "Track a fitted face through a video (model-based by default; "
                                    "--method klt: the paper's KLT + deformation)");
     static std::string video, init, model, fdp_map, output, overlay, truth, plot, method = "model";
+    static std::string landmark_model = kDefaultLandmarkModel;
+    static bool anchor = false;
+    static int compare_every = 0;
     static bool no_deform = false;
     static TrackOptions options;
     cmd->add_option("--video", video, "a video file or a folder of frames")->required();
@@ -129,6 +154,17 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         "--truth", truth,
         "ground truth (fapkit.track JSON): print eq. (1) errors of both methods and plot them");
     cmd->add_option("--plot", plot, "error plot PNG (with --truth; default: beside the output)");
+    cmd->add_flag("--anchor", anchor,
+                  "model-based: re-anchor to dlib's 68 landmarks periodically and when the "
+                  "residual degrades");
+    cmd->add_option("--anchor-every", options.anchor_every, "frames between anchorings")
+        ->capture_default_str();
+    cmd->add_option("--landmark-model", landmark_model,
+                    "dlib's 68-point shape predictor (Debian libdlib-data)")
+        ->capture_default_str();
+    cmd->add_option("--compare-landmarks", compare_every,
+                    "afterwards, measure the track against dlib's detections on every N-th frame "
+                    "not anchored on");
     cmd->add_option("-o,--output", output, "dynamic model JSON")->required();
     verbs.push_back(
         {cmd, [] {
@@ -139,6 +175,7 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
            TrackOptions o = options;
            o.method = method == "klt" ? TrackMethod::Klt : TrackMethod::Model;
            o.deform = !no_deform;
+           if (anchor) o.landmark_model = landmark_model;
            FrameSource frames(video);
            ProgressBar bar("track");
            TrackSummary summary;
@@ -162,6 +199,25 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                  "decoding -> %s (%.2f s)\n",
                  summary.frames, o.deform ? " + deformation" : " only", 100 * summary.lost_fraction,
                  fps, output.c_str(), bar.seconds());
+           if (anchor)
+             std::printf("anchored on %zu of %d frames looked at (%.1f ms per look)\n",
+                         tracked.anchored.size(), summary.anchor_attempts,
+                         summary.anchor_attempts
+                             ? 1000 * summary.anchor_seconds / summary.anchor_attempts
+                             : 0.0);
+           if (compare_every > 0) {
+             const LandmarkDetector detector(landmark_model);
+             FrameSource again(video);
+             const LandmarkAgreement a =
+                 compare_with_landmarks(again, tracked, m, detector, compare_every);
+             std::printf(
+                 "against dlib's landmarks on %zu frames (no face on %d): median %.3f of the "
+                 "inter-ocular "
+                 "distance, %.1f%% of frames above 0.10; per 600 frames:",
+                 a.error.size(), a.no_face, a.median, 100 * a.above_010);
+             for (double b : a.block_medians) std::printf(" %.3f", b);
+             std::printf("\n");
+           }
            if (!truth.empty()) {
              const DynamicModel gt = read_dynamic_model_file(truth);
              // The other method beside it: model-based vs the paper's KLT + deformation.

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/landmarks.h"
 #include "fapkit/app/synth_run.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
@@ -75,7 +76,8 @@ TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
   for (auto [fap, share] :
        std::vector<std::pair<int, double>>{{3, 0.1}, {31, 0.1}, {33, 0.1}, {5, 0.2}, {19, 0.2}}) {
     const double want = from_truth.frames.back().get(fap);
-    EXPECT_NEAR(from_track.frames.back().get(fap), want, share * std::abs(want) + 5) << fap_info(fap).name;
+    EXPECT_NEAR(from_track.frames.back().get(fap), want, share * std::abs(want) + 5)
+        << fap_info(fap).name;
   }
 }
 
@@ -199,6 +201,58 @@ TEST(FrameSource, ReportsDroppedAndOutOfOrderFrames) {
   ASSERT_TRUE(frames.next(f));
   EXPECT_EQ(frames.current_name(), "f9.png");  // by number: 9, 10, 11, 14
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+// dlib's detector on a rendered synthetic face: a face, 27 FDP correspondences, the eye
+// corners near the truth (dlib sees the synthetic face about 0.16 of the inter-ocular
+// distance off; real faces, 0.035); anchoring pulls a face placed 40 px off back onto it.
+class LandmarkTest : public TrackTest {};
+
+TEST_F(LandmarkTest, DlibFindsTheSyntheticFaceAndAnchoringRecoversABadStart) {
+  if (!fs::exists(kDefaultLandmarkModel))
+    GTEST_SKIP() << "needs " << kDefaultLandmarkModel
+                 << " (Debian package libdlib-data); absent, so skipped";
+  const fs::path seq = dir_ / "p00_surprise";
+  const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+  const LandmarkDetector detector;
+  const cv::Mat first = cv::imread((seq / "frames" / "frame_00000.png").string());
+  const auto lm = detector.detect(first);
+  ASSERT_TRUE(lm.has_value()) << "dlib finds no face in the synthetic frame";
+  const auto clicks = landmarks_to_correspondences(*lm, builtin_face());
+  EXPECT_EQ(clicks.size(), 27u);
+  const double iod = interocular(*lm);
+  EXPECT_GT(iod, 100);
+  for (const Correspondence& c : clicks)
+    if (c.fdp == "3.7" || c.fdp == "3.12") {
+      const Eigen::Vector2d want = truth.frames[0].row(builtin_face().fdp.at(c.fdp)[0]).transpose();
+      EXPECT_LT((c.pixel - want).norm(), 0.25 * iod)
+          << c.fdp;  // measured 0.16: the synthetic face is odd to dlib
+    }
+
+  // A start 40 px to the right of the face: without anchoring it stays off; with it,
+  // the tracker is re-initialised on the detection and ends near the truth.
+  FittedFace off = read_fitted_face_file(seq / "fitted_truth.json");
+  off.positions.col(0).array() += 40;
+  TrackOptions o;
+  FrameSource a((seq / "frames").string());
+  const double e_plain = tracking_error(track(a, builtin_face(), off, o), truth).back();
+  o.landmark_model = kDefaultLandmarkModel;
+  o.anchor_every = 5;
+  FrameSource b((seq / "frames").string());
+  TrackSummary summary;
+  const DynamicModel anchored = track(b, builtin_face(), off, o, &summary);
+  const double e_anchored = tracking_error(anchored, truth).back();
+  EXPECT_GT(e_plain, 20);
+  EXPECT_LT(e_anchored, 0.5 * e_plain);  // down to dlib's own offset on this face
+  EXPECT_GE(summary.reinitialised, 1);
+  EXPECT_FALSE(anchored.anchored.empty());
+  EXPECT_EQ(read_dynamic_model(write_dynamic_model(anchored, nullptr)).anchored, anchored.anchored);
 }
 
 }  // namespace

@@ -18,14 +18,15 @@ struct DynamicModel {
   int image_width = 0, image_height = 0;
   std::vector<Points2> frames;  // per frame, N × 2 node positions (pixels, y down)
   std::vector<std::vector<unsigned char>>
-      lost;  // per frame, per node: 1 = lost (placed by deformation)
+      lost;                   // per frame, per node: 1 = lost (placed by deformation)
+  std::vector<int> anchored;  // frames where the tracker was pulled to detected landmarks
 
   int node_count() const { return frames.empty() ? 0 : static_cast<int>(frames[0].rows()); }
 };
 
 // JSON: {"format": "fapkit.track", "version": 1, "model", "person", "expression",
 //        "sequence", "fps", "image_size", "frames": [{"positions": [[x, y], …],
-//        "lost": [0, 1, …], "fdp": {"8.3": [x, y], …}}, …]}
+//        "lost": [0, 1, …], "fdp": {"8.3": [x, y], …}}, …], "anchored": [frame, …]?}
 // The FDP positions are written for other tools (FAP extraction needs them); reading
 // uses "positions". `model` supplies the FDP map when writing; it may be null.
 std::string write_dynamic_model(const DynamicModel& m, const FaceModel* model);

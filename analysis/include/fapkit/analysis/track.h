@@ -38,8 +38,16 @@ struct TrackOptions {
   double lip_weight =
       1.0;                // pull of the inner lips to the mouth opening's edges (× mean curvature)
   double lip_dark = 0.6;  // the opening is darker than this share of the lips' shade
-  double lost_residual = 25;  // RMS residual (grey levels) above which the face is not seen
-  double prior = 1e-3;        // weak pull of the FAP values towards 0 (× their own curvature)
+  // Anchoring (model-based): dlib's 68 landmarks detected every `anchor_every` frames, and
+  // whenever the residual exceeds `anchor_residual` × its running median, pull the face
+  // (eye corners, nose, mouth corners) to them. Empty model path: no anchoring.
+  std::string landmark_model;
+  int anchor_every = 30;
+  double anchor_residual = 1.5;
+  double anchor_weight = 0.5;    // × mean curvature per vertex coordinate
+  double reinit_distance = 0.2;  // anchor points further off than this × inter-ocular: start again
+  double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
+  double prior = 1e-3;           // weak pull of the FAP values towards 0 (× their own curvature)
   // KLT (+ deformation).
   bool deform = true;       // false: plain KLT, the paper's comparison baseline
   int window = 21;          // KLT window (pixels)
@@ -53,7 +61,10 @@ struct TrackSummary {
   int frames = 0;
   double lost_fraction = 0;           // KLT: mean share of nodes lost per frame
   double mean_residual = 0;           // model: mean robust RMS intensity residual (grey levels)
-  double track_seconds = 0;           // time spent tracking, decoding excluded
+  double track_seconds = 0;           // time spent tracking, decoding excluded (anchoring included)
+  double anchor_seconds = 0;          // of which landmark detection
+  int anchor_attempts = 0;            // frames where landmarks were looked for
+  int reinitialised = 0;              // anchorings that found the face lost and started again
   std::vector<std::string> warnings;  // black, duplicated, … frames
 };
 
