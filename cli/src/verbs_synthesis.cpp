@@ -70,7 +70,9 @@ void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          }});
   }
   {
-    auto* cmd = app.add_subcommand("encode", "A dynamic model (track file) -> .fap, via FAPU");
+    auto* cmd = app.add_subcommand("encode",
+                                   "A dynamic model (track file) -> .fap, via FAPU: the frontal "
+                                   "x/y FAPs (not depth, eyeball or head-rotation FAPs)");
     static std::string track, model, out;
     static EncodeOptions o;
     cmd->add_option("--track", track, "dynamic model (fapkit track, or a representative.json)")

@@ -157,6 +157,14 @@ TEST_F(CliTest, AFailedWriteExits1) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 0) << "nothing left behind";
 }
 
+// encode's help says what encode does: it does not encode eyeball FAPs.
+TEST_F(CliTest, EncodeHelpSaysWhichFapsItEncodes) {
+  const auto r = run_fapkit("encode --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("not depth, eyeball or head-rotation FAPs"), std::string::npos)
+      << r.output;
+}
+
 TEST_F(CliTest, UsageErrorsExit2) {
   EXPECT_EQ(run_fapkit("").exit_code, 2);
   EXPECT_EQ(run_fapkit("frobnicate").exit_code, 2);
