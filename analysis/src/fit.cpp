@@ -21,7 +21,8 @@ struct Similarity {
   Eigen::Vector2d operator()(const Eigen::Vector2d& p) const { return s * r * p + t; }
 };
 
-Similarity umeyama(const std::vector<Eigen::Vector2d>& src, const std::vector<Eigen::Vector2d>& dst) {
+Similarity umeyama(const std::vector<Eigen::Vector2d>& src,
+                   const std::vector<Eigen::Vector2d>& dst) {
   const auto n = static_cast<double>(src.size());
   Eigen::Vector2d ms = Eigen::Vector2d::Zero(), md = Eigen::Vector2d::Zero();
   for (std::size_t i = 0; i < src.size(); ++i) ms += src[i], md += dst[i];
@@ -47,8 +48,8 @@ Similarity umeyama(const std::vector<Eigen::Vector2d>& src, const std::vector<Ei
 
 }  // namespace
 
-FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks, cv::Size image_size,
-                    const FitOptions& options, FitSummary* summary) {
+FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks,
+                    cv::Size image_size, const FitOptions& options, FitSummary* summary) {
   if (clicks.size() < 2) throw Error("fitting needs at least 2 correspondences (5–8 work well)");
   if (image_size.width <= 0 || image_size.height <= 0) throw Error("fitting needs the image size");
   // Resolve each click to its vertices; the model point is their mean, (x, −y) so that
@@ -62,11 +63,13 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
     Click k;
     if (!c.fdp.empty()) {
       auto it = model.fdp.find(c.fdp);
-      if (it == model.fdp.end()) throw Error("model '" + model.name + "' has no FDP point " + c.fdp);
+      if (it == model.fdp.end())
+        throw Error("model '" + model.name + "' has no FDP point " + c.fdp);
       k.vertices = it->second;
     } else {
       if (c.vertex < 0 || c.vertex >= model.vertex_count())
-        throw Error("vertex " + std::to_string(c.vertex) + " is outside 0.." + std::to_string(model.vertex_count() - 1));
+        throw Error("vertex " + std::to_string(c.vertex) + " is outside 0.." +
+                    std::to_string(model.vertex_count() - 1));
       k.vertices = {c.vertex};
     }
     if (!c.pixel.allFinite()) throw Error("correspondence position is not finite");
@@ -79,7 +82,8 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
   std::vector<Eigen::Vector2d> src, dst;
   for (const Click& c : cs) src.push_back(c.model_xy), dst.push_back(c.pixel);
   const Similarity sim = umeyama(src, dst);
-  if (!(sim.s > 0) || !std::isfinite(sim.s)) throw Error("the correspondences do not determine a placement (all at one point?)");
+  if (!(sim.s > 0) || !std::isfinite(sim.s))
+    throw Error("the correspondences do not determine a placement (all at one point?)");
 
   // Scale pre-processing: the whole model placed by the similarity.
   const int n = model.vertex_count();
@@ -106,7 +110,8 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
   std::vector<Pull> pulls;
   Vertices targets(static_cast<Eigen::Index>(pull_sum.size()), 3);
   for (const auto& [v, sum] : pull_sum) {
-    targets.row(static_cast<Eigen::Index>(pulls.size())) << sum.x() / pull_count[v], sum.y() / pull_count[v], 0;
+    targets.row(static_cast<Eigen::Index>(pulls.size())) << sum.x() / pull_count[v],
+        sum.y() / pull_count[v], 0;
     pulls.push_back({v, options.pull_weight});
   }
   const Deformer deformer(SpringMesh(rest, model.triangles), pulls);
@@ -149,7 +154,8 @@ std::vector<Correspondence> read_correspondences(std::string_view text, std::str
         c.vertex = std::stoi(key, &used);
         if (used != key.size() || c.vertex < 0) throw std::invalid_argument(key);
       } catch (const std::exception&) {
-        throw Error("key '" + key + "' is neither an FDP point (\"8.3\") nor a vertex index (\"12\")", src);
+        throw Error(
+            "key '" + key + "' is neither an FDP point (\"8.3\") nor a vertex index (\"12\")", src);
       }
     }
     if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
@@ -162,14 +168,16 @@ std::vector<Correspondence> read_correspondences(std::string_view text, std::str
   return out;
 }
 
-std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr, const std::string& cascade_dir,
+std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
+                                                   const std::string& cascade_dir,
                                                    double* confidence) {
   cv::CascadeClassifier face_cascade, eye_cascade;
   const std::string face_file = cascade_dir + "/haarcascade_frontalface_default.xml";
   const std::string eye_file = cascade_dir + "/haarcascade_eye.xml";
   if (!face_cascade.load(face_file))
     throw Error("cannot load the Haar cascade (Debian package opencv-data)", face_file);
-  if (!eye_cascade.load(eye_file)) throw Error("cannot load the Haar cascade (Debian package opencv-data)", eye_file);
+  if (!eye_cascade.load(eye_file))
+    throw Error("cannot load the Haar cascade (Debian package opencv-data)", eye_file);
   cv::Mat grey;
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
   cv::equalizeHist(grey, grey);
@@ -180,8 +188,9 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr, const std
   std::vector<cv::Rect> faces;
   face_cascade.detectMultiScale(small, faces, 1.1, 4, 0, {48, 48});
   if (faces.empty()) throw Error("no face found (try clicked correspondences with --points)");
-  const cv::Rect f = *std::max_element(faces.begin(), faces.end(),
-                                        [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
+  const cv::Rect f =
+      *std::max_element(faces.begin(), faces.end(),
+                        [](const cv::Rect& a, const cv::Rect& b) { return a.area() < b.area(); });
   std::vector<cv::Rect> eyes;
   const cv::Rect upper(f.x, f.y, f.width, f.height * 6 / 10);
   eye_cascade.detectMultiScale(small(upper), eyes, 1.1, 3, 0, {f.width / 10, f.width / 10});
@@ -200,7 +209,8 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr, const std
     eye_r = {left_img.x / k, left_img.y / k};
     eye_l = {right_img.x / k, right_img.y / k};
     const double d = (eye_l - eye_r).norm() * k;
-    const bool plausible = d > 0.25 * f.width && d < 0.65 * f.width && std::abs(right_img.y - left_img.y) < 0.15 * f.width;
+    const bool plausible = d > 0.25 * f.width && d < 0.65 * f.width &&
+                           std::abs(right_img.y - left_img.y) < 0.15 * f.width;
     conf = plausible ? 0.9 : 0.55;
   }
   if (!two_eyes || conf < 0.6) {
@@ -211,11 +221,13 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr, const std
   }
   // The rest from the mean frontal face, in eye-distance units (reference/mean_face_68.tsv).
   const Eigen::Vector2d mid = (eye_l + eye_r) / 2;
-  const Eigen::Vector2d across = eye_l - eye_r;              // towards the face's left (image right)
-  const Eigen::Vector2d down(-across.y(), across.x());        // image down, same length
-  auto at = [&](double x, double y_down) { return Eigen::Vector2d(mid + x * across + y_down * down); };
+  const Eigen::Vector2d across = eye_l - eye_r;         // towards the face's left (image right)
+  const Eigen::Vector2d down(-across.y(), across.x());  // image down, same length
+  auto at = [&](double x, double y_down) {
+    return Eigen::Vector2d(mid + x * across + y_down * down);
+  };
   std::vector<Correspondence> out = {
-      {"3.5", -1, eye_l}, {"3.6", -1, eye_r}, {"9.15", -1, at(0, 0.72)},
+      {"3.5", -1, eye_l},        {"3.6", -1, eye_r},          {"9.15", -1, at(0, 0.72)},
       {"2.1", -1, at(0, 1.766)}, {"8.3", -1, at(0.40, 1.13)}, {"8.4", -1, at(-0.40, 1.13)},
   };
   if (confidence) *confidence = conf;
@@ -231,9 +243,13 @@ cv::Mat draw_wireframe(const cv::Mat& photo, const FaceModel& model, const Point
   for (const auto& e : mesh_edges(model.triangles))
     cv::line(out, pt(e[0]), pt(e[1]), cv::Scalar(60, 220, 60), static_cast<int>(lw), cv::LINE_AA);
   for (const auto& [name, vs] : model.fdp)
-    for (int v : vs) cv::circle(out, pt(v), static_cast<int>(2 * lw), cv::Scalar(40, 40, 230), cv::FILLED, cv::LINE_AA);
+    for (int v : vs)
+      cv::circle(out, pt(v), static_cast<int>(2 * lw), cv::Scalar(40, 40, 230), cv::FILLED,
+                 cv::LINE_AA);
   for (std::size_t v = 0; v < lost.size(); ++v)
-    if (lost[v]) cv::circle(out, pt(static_cast<int>(v)), static_cast<int>(3 * lw), cv::Scalar(0, 160, 255), 1, cv::LINE_AA);
+    if (lost[v])
+      cv::circle(out, pt(static_cast<int>(v)), static_cast<int>(3 * lw), cv::Scalar(0, 160, 255), 1,
+                 cv::LINE_AA);
   return out;
 }
 

@@ -1,8 +1,8 @@
 #include "fapkit/analysis/fitted_face.h"
 
 #include <cmath>
-#include "fapkit/face/json_document.h"
 
+#include "fapkit/face/json_document.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/limits.h"
@@ -48,9 +48,9 @@ std::vector<Eigen::Vector2d> FittedFace::photo_uvs() const {
 
 void check_matches(const FittedFace& face, const FaceModel& model, const std::string& source) {
   if (face.positions.rows() != model.vertex_count())
-    throw Error("fitted face has " + std::to_string(face.positions.rows()) + " vertices, model '" + model.name +
-                    "' has " + std::to_string(model.vertex_count()) + " (fitted with another model? it says '" +
-                    face.model + "')",
+    throw Error("fitted face has " + std::to_string(face.positions.rows()) + " vertices, model '" +
+                    model.name + "' has " + std::to_string(model.vertex_count()) +
+                    " (fitted with another model? it says '" + face.model + "')",
                 source);
 }
 
@@ -63,37 +63,41 @@ std::string write_fitted_face(const FittedFace& f) {
   j["confidence"] = f.confidence;
   auto& ps = j["positions"] = nlohmann::ordered_json::array();
   for (Eigen::Index i = 0; i < f.positions.rows(); ++i)
-    ps.push_back({std::round(f.positions(i, 0) * 1000) / 1000, std::round(f.positions(i, 1) * 1000) / 1000,
+    ps.push_back({std::round(f.positions(i, 0) * 1000) / 1000,
+                  std::round(f.positions(i, 1) * 1000) / 1000,
                   std::round(f.positions(i, 2) * 1000) / 1000});
   return j.dump(1) + "\n";
 }
 
 FittedFace read_fitted_face(std::string_view text, std::string_view source) {
   const std::string src(source);
-  return read_json_document(text, source, "fapkit.fitted", "a file from fapkit fit", [&](const nlohmann::json& j) {
-    FittedFace f;
-    f.model = j.value("model", "builtin");
-    f.image = j.value("image", "");
-    const auto& size = j.at("image_size");
-    f.image_width = size.at(0).get<int>();
-    f.image_height = size.at(1).get<int>();
-    check_image_size(f.image_width, f.image_height, src);
-    f.scale = j.value("scale", 1.0);
-    f.confidence = j.value("confidence", 1.0);
-    const auto& ps = j.at("positions");
-    check_vertices(static_cast<std::int64_t>(ps.size()), src);
-    f.positions.resize(static_cast<Eigen::Index>(ps.size()), 3);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps[i].size() != 3) throw Error("position " + std::to_string(i) + " needs [x, y, z]", src);
-      for (int c = 0; c < 3; ++c) {
-        const double v = ps[i][c].get<double>();
-        if (!std::isfinite(v) || std::abs(v) > 1e7) throw Error("position " + std::to_string(i) + " is not finite", src);
-        f.positions(static_cast<Eigen::Index>(i), c) = v;
-      }
-    }
-    if (!(f.scale > 0)) throw Error("scale must be > 0", src);
-    return f;
-  });
+  return read_json_document(
+      text, source, "fapkit.fitted", "a file from fapkit fit", [&](const nlohmann::json& j) {
+        FittedFace f;
+        f.model = j.value("model", "builtin");
+        f.image = j.value("image", "");
+        const auto& size = j.at("image_size");
+        f.image_width = size.at(0).get<int>();
+        f.image_height = size.at(1).get<int>();
+        check_image_size(f.image_width, f.image_height, src);
+        f.scale = j.value("scale", 1.0);
+        f.confidence = j.value("confidence", 1.0);
+        const auto& ps = j.at("positions");
+        check_vertices(static_cast<std::int64_t>(ps.size()), src);
+        f.positions.resize(static_cast<Eigen::Index>(ps.size()), 3);
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          if (ps[i].size() != 3)
+            throw Error("position " + std::to_string(i) + " needs [x, y, z]", src);
+          for (int c = 0; c < 3; ++c) {
+            const double v = ps[i][c].get<double>();
+            if (!std::isfinite(v) || std::abs(v) > 1e7)
+              throw Error("position " + std::to_string(i) + " is not finite", src);
+            f.positions(static_cast<Eigen::Index>(i), c) = v;
+          }
+        }
+        if (!(f.scale > 0)) throw Error("scale must be > 0", src);
+        return f;
+      });
 }
 
 FittedFace read_fitted_face_file(const std::filesystem::path& path) {

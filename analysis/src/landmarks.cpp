@@ -10,6 +10,7 @@
 #include <set>
 
 #include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/statistics.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/fap/error.h"
 
@@ -140,18 +141,14 @@ LandmarkAgreement compare_with_landmarks(FrameSource& frames, const DynamicModel
     a.error.push_back(e);
     blocks[f / block].push_back(e);
   }
-  auto median = [](std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  a.median = median(a.error);
+
+  a.median = median_of(a.error);
   a.above_010 = a.error.empty()
                     ? 0
                     : static_cast<double>(std::count_if(a.error.begin(), a.error.end(),
                                                         [](double e) { return e > 0.10; })) /
                           static_cast<double>(a.error.size());
-  for (const auto& [b, v] : blocks) a.block_medians.push_back(median(v));
+  for (const auto& [b, v] : blocks) a.block_medians.push_back(median_of(v));
   return a;
 }
 

@@ -18,14 +18,14 @@ Eigen::Vector2d fdp2(const Points2& p, const FaceModel& m, const char* name) {
   return s / static_cast<double>(it->second.size());
 }
 
+}  // namespace
+
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-
-}  // namespace
 
 Points2 flip_y(const Points2& p) {
   Points2 q = p;

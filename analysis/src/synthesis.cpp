@@ -1,10 +1,10 @@
 #include "fapkit/analysis/synthesis.h"
 
 #include <cmath>
-#include "fapkit/face/json_document.h"
 
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/face/animate.h"
+#include "fapkit/face/json_document.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/limits.h"
@@ -30,33 +30,37 @@ std::string write_animation(const Animation& a) {
 
 Animation read_animation(std::string_view text, std::string_view source) {
   const std::string src(source);
-  return read_json_document(text, source, "fapkit.anim", "from fapkit apply or clone", [&](const nlohmann::json& j) {
-    Animation a;
-    a.model = j.value("model", "builtin");
-    a.face = j.value("face", "");
-    a.image = j.value("image", "");
-    a.image_width = j.at("image_size").at(0).get<int>();
-    a.image_height = j.at("image_size").at(1).get<int>();
-    a.fps = j.value("fps", 25.0);
-    if (!(a.fps > 0) || a.fps > 1e4) throw Error("fps must be within 0..10000", src);
-    check_image_size(a.image_width, a.image_height, src);
-    check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
-    for (const auto& jf : j.at("frames")) {
-      check_vertices(static_cast<std::int64_t>(jf.size()), src);
-      Vertices f(static_cast<Eigen::Index>(jf.size()), 3);
-      for (std::size_t i = 0; i < jf.size(); ++i) {
-        if (jf[i].size() != 3) throw Error("a vertex is [x, y, z]", src);
-        for (int c = 0; c < 3; ++c) {
-          const double v = jf[i][c].get<double>();
-          if (!std::isfinite(v)) throw Error("a vertex is not finite", src);
-          f(static_cast<Eigen::Index>(i), c) = v;
-        }
-      }
-      if (!a.frames.empty() && f.rows() != a.frames[0].rows()) throw Error("frames differ in vertex count", src);
-      a.frames.push_back(std::move(f));
-    }
-    return a;
-  });
+  return read_json_document(text, source, "fapkit.anim", "from fapkit apply or clone",
+                            [&](const nlohmann::json& j) {
+                              Animation a;
+                              a.model = j.value("model", "builtin");
+                              a.face = j.value("face", "");
+                              a.image = j.value("image", "");
+                              a.image_width = j.at("image_size").at(0).get<int>();
+                              a.image_height = j.at("image_size").at(1).get<int>();
+                              a.fps = j.value("fps", 25.0);
+                              if (!(a.fps > 0) || a.fps > 1e4)
+                                throw Error("fps must be within 0..10000", src);
+                              check_image_size(a.image_width, a.image_height, src);
+                              check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
+                              for (const auto& jf : j.at("frames")) {
+                                check_vertices(static_cast<std::int64_t>(jf.size()), src);
+                                Vertices f(static_cast<Eigen::Index>(jf.size()), 3);
+                                for (std::size_t i = 0; i < jf.size(); ++i) {
+                                  if (jf[i].size() != 3) throw Error("a vertex is [x, y, z]", src);
+                                  for (int c = 0; c < 3; ++c) {
+                                    const double v = jf[i][c].get<double>();
+                                    if (!std::isfinite(v))
+                                      throw Error("a vertex is not finite", src);
+                                    f(static_cast<Eigen::Index>(i), c) = v;
+                                  }
+                                }
+                                if (!a.frames.empty() && f.rows() != a.frames[0].rows())
+                                  throw Error("frames differ in vertex count", src);
+                                a.frames.push_back(std::move(f));
+                              }
+                              return a;
+                            });
 }
 
 Animation read_animation_file(const std::filesystem::path& path) {
@@ -96,23 +100,26 @@ Animation apply_stream(const FapStream& stream, const FaceModel& base, const Fit
   return a;
 }
 
-Animation clone_expression(const DynamicModel& source, const FaceModel& base, const FittedFace& target) {
+Animation clone_expression(const DynamicModel& source, const FaceModel& base,
+                           const FittedFace& target) {
   if (source.frames.empty()) throw Error("the source dynamic model has no frames");
   check_matches(target, base, target.image);
   if (source.node_count() != base.vertex_count())
-    throw Error("the source has " + std::to_string(source.node_count()) + " nodes, model '" + base.name + "' has " +
-                std::to_string(base.vertex_count()));
+    throw Error("the source has " + std::to_string(source.node_count()) + " nodes, model '" +
+                base.name + "' has " + std::to_string(base.vertex_count()));
   const Points2 src0 = flip_y(source.frames[0]);
   Points2 tgt0(target.positions.rows(), 2);
   tgt0.col(0) = target.positions.col(0);
   tgt0.col(1) = -target.positions.col(1);
-  const Normalization ns = neutral_normalization(src0, base), nt = neutral_normalization(tgt0, base);
+  const Normalization ns = neutral_normalization(src0, base),
+                      nt = neutral_normalization(tgt0, base);
   Animation a = empty_like(target, source.fps);
   for (const Points2& f : source.frames) {
     const Points2 up = flip_y(f);
     Vertices out = pixels_to_up(target.positions);
     for (Eigen::Index v = 0; v < up.rows(); ++v) {
-      const Eigen::Vector2d d = nt.invert_vector(ns.apply_vector((up.row(v) - src0.row(v)).transpose()));
+      const Eigen::Vector2d d =
+          nt.invert_vector(ns.apply_vector((up.row(v) - src0.row(v)).transpose()));
       out(v, 0) += d.x();
       out(v, 1) += d.y();
     }

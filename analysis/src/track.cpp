@@ -11,6 +11,7 @@
 
 #include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/landmarks.h"
+#include "fapkit/analysis/statistics.h"
 #include "fapkit/face/deform.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/limits.h"
@@ -124,17 +125,6 @@ std::string FrameSource::current_name() const {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-}  // namespace
-
-namespace {
-
 // Checks one frame against the first, notes black and duplicated frames.
 void check_frame(const FrameSource& frames, const cv::Mat& frame, const cv::Mat& grey,
                  const cv::Mat& prev_grey, TrackSummary& sum) {
@@ -213,10 +203,10 @@ void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& 
       for (int u : neighbours[v])
         if (!lost[u]) xs.push_back(d[u].x()), ys.push_back(d[u].y());
       if (xs.size() < 2) continue;
-      dev[v] = (d[v] - Eigen::Vector2d(median(xs), median(ys))).norm();
+      dev[v] = (d[v] - Eigen::Vector2d(median_of(xs), median_of(ys))).norm();
       all.push_back(dev[v]);
     }
-    const double mad = median(all);
+    const double mad = median_of(all);
     const double limit = std::max(o.robust_k * 1.4826 * mad, 1.5);
     for (int v = 0; v < n; ++v)
       if (!lost[v] && dev[v] > limit) lost[v] = 1;
@@ -304,12 +294,7 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
       check_frame(frames, frame, grey, prev_grey, sum);
       t0 = Clock::now();
       std::vector<std::pair<int, Eigen::Vector2d>> anchors;
-      double median_residual = 0;
-      if (!recent.empty()) {
-        std::vector<double> r = recent;
-        std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-        median_residual = r[r.size() / 2];
-      }
+      const double median_residual = median_of(recent);
       const bool degraded = !recent.empty() && recent.back() > o.anchor_residual * median_residual;
       if (detector && (index % std::max(1, o.anchor_every) == 0 || degraded)) {
         const auto ta = Clock::now();

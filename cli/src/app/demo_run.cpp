@@ -156,12 +156,7 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
                           "Tracking error, eq. (1), mean over " + std::to_string(err_model.size()) +
                               " sequences",
                           "pixels"));
-  auto median_of = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty()      ? 0.0
-           : v.size() % 2 ? v[v.size() / 2]
-                          : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
-  };
+
   for (const auto& [fdp, v] : followed_model) {
     const auto k = followed_klt.find(fdp);
     summary.motion.push_back({fdp, static_cast<int>(v.size()), median_of(v),

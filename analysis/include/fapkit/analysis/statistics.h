@@ -102,6 +102,9 @@ double median_objective(const NormalizedModel& candidate,
                         const std::vector<NormalizedModel>& models,
                         const std::vector<std::vector<bool>>& kept);
 
+// The median (the mean of the two middle values for an even count; 0 when empty).
+double median_of(std::vector<double> values);
+
 // Geometric median of 2-D points (Weiszfeld, with the Vardi–Zhang fix at data points).
 Eigen::Vector2d geometric_median(const std::vector<Eigen::Vector2d>& points, int iterations = 200,
                                  double tolerance = 1e-10);
