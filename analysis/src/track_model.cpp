@@ -464,7 +464,14 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
   }
   Level levels[kLevels];
   // Only the face and a margin for its motion since the last frame.
-  make_levels(grey, region_of(m.shape(m.theta), grey.size(), m.o.search_margin), levels);
+  const cv::Rect roi = region_of(m.shape(m.theta), grey.size(), m.o.search_margin);
+  if (roi.width < 16 || roi.height < 16) {  // the face has left the image: held where it was
+    m.theta = before;
+    if (lost) *lost = true;
+    if (residual) *residual = 0;
+    return m.shape(m.theta);
+  }
+  make_levels(grey, roi, levels);
   double rms = 0;
   for (int l = kLevels - 1; l >= 0; --l) {
     if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
