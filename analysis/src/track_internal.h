@@ -26,9 +26,6 @@ class ModelTracker {
   // Starts again from a similarity placing the neutral's `anchors` vertices on their
   // targets, FAPs at rest (after the face was lost).
   void reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anchors);
-  // The FAP values of the last frame (the deformation columns; head rotations excluded).
-  FapFrame faps() const;
-  int sample_count() const;
 
  private:
   struct Impl;

@@ -95,7 +95,6 @@ struct ModelTracker::Impl {
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
   std::vector<int> faps;     // FAP of each deformation column (0: yaw, −1: pitch)
-  std::vector<double> unit;  // FAP value per parameter unit of each column
   Eigen::MatrixXd fields;    // 2N × K pixel displacement per parameter unit
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
@@ -169,7 +168,7 @@ struct ModelTracker::Impl {
             const double w2 = ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x()) / det;
             const double w0 = 1 - w1 - w2;
             if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-            double v, dx, dy;
+            double v = 0, dx = 0, dy = 0;
             const Level& lv = levels[l];
             if (!sample_at(lv.image, lv.gx, lv.gy, x - lv.origin.x, y - lv.origin.y, v, dx, dy))
               continue;
@@ -217,7 +216,7 @@ struct ModelTracker::Impl {
     for (auto [u, l] : {std::pair{"2.2", "2.3"}, {"2.6", "2.8"}, {"2.7", "2.9"}}) {
       const int a = vertex(u), b = vertex(l);
       if (a < 0 || b < 0) continue;
-      double v, dx, dy;
+      double v = 0, dx = 0, dy = 0;
       const double x = (neutral(a, 0) + neutral(b, 0)) / 2, y = (neutral(a, 1) + neutral(b, 1)) / 2;
       // The lip's own shade: just above and below the line the two points share.
       double lip = 0;
@@ -291,7 +290,7 @@ struct ModelTracker::Impl {
         const double y =
             s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) -
             lv.origin.y;
-        double v, dx, dy;
+        double v = 0, dx = 0, dy = 0;
         valid[j] = sample_at(lv.image, lv.gx, lv.gy, x, y, v, dx, dy);
         res[j] = valid[j] ? v - (gain * q.t + bias) : 0;
         gxv[j] = static_cast<float>(dx * s);
@@ -418,7 +417,6 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     const double peak = c.cwiseAbs().maxCoeff();
     if (!(peak > 0)) continue;
     m.faps.push_back(fap);
-    m.unit.push_back(1 / peak);  // one parameter unit moves the FAP's furthest vertex by a pixel
     cols.push_back(c / peak);
   }
   // Small head rotations about the pivot: yaw moves x by the depth, pitch y.
@@ -434,7 +432,6 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     const double peak = col.cwiseAbs().maxCoeff();
     if (!(peak > 0)) continue;
     m.faps.push_back(tag);
-    m.unit.push_back(1 / peak);
     cols.push_back(col / peak);
   }
   m.K = static_cast<int>(cols.size());
@@ -508,14 +505,5 @@ void ModelTracker::reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anc
   m.previous.resize(0);  // no speed to carry over
 }
 
-FapFrame ModelTracker::faps() const {
-  const Impl& m = *impl_;
-  FapFrame f;
-  for (int c = 0; c < m.K; ++c)
-    if (m.faps[c] > 0) f.set(m.faps[c], static_cast<float>(m.theta(4 + c) * m.unit[c]));
-  return f;
-}
-
-int ModelTracker::sample_count() const { return static_cast<int>(impl_->samples[0].size()); }
 
 }  // namespace fapkit
