@@ -6,7 +6,6 @@
 
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/analysis/track.h"
-#include "fapkit/fap/stream.h"
 
 namespace fapkit {
 

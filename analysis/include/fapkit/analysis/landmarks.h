@@ -24,6 +24,9 @@
 
 namespace fapkit {
 
+class FrameSource;    // fapkit/analysis/track.h
+struct DynamicModel;  // fapkit/analysis/dynamic_model.h
+
 using Landmarks68 = std::array<Eigen::Vector2d, 68>;
 
 // Where libdlib-data installs the predictor.
@@ -69,8 +72,8 @@ struct LandmarkAgreement {
 
 // Every `every`-th frame of `frames` (the video `track` was made from), skipping the
 // track's anchored frames.
-LandmarkAgreement compare_with_landmarks(class FrameSource& frames,
-                                         const struct DynamicModel& track, const FaceModel& model,
+LandmarkAgreement compare_with_landmarks(FrameSource& frames,
+                                         const DynamicModel& track, const FaceModel& model,
                                          const LandmarkDetector& detector, int every = 1,
                                          int block = 600);
 
