@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 #include "fapkit/face/deform.h"
 #include "fapkit/fap/error.h"
@@ -202,6 +203,26 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
     lips.push_back(px(n));
   cv::fillPoly(tex, std::vector<std::vector<cv::Point>>{lips}, cv::Scalar(0.35, 0.35, 0.68),
                cv::LINE_AA);
+  // Real lips are not a flat fill: fine vertical furrows and a darker seam where they meet.
+  // Without them a lip that presses or pouts (FAPs 4, 5) moves nothing a camera sees.
+  cv::Mat lip_mask = cv::Mat::zeros(size, size, CV_8U);
+  cv::fillPoly(lip_mask, std::vector<std::vector<cv::Point>>{lips}, 255, cv::LINE_AA);
+  for (auto [cell_x, cell_y, amp] : {std::tuple{3, 3, 0.05f}, std::tuple{2, 10, 0.07f}}) {
+    cv::Mat noise(size / cell_y + 2, size / cell_x + 2, CV_32F);
+    noise_rng.fill(noise, cv::RNG::NORMAL, 0, 1);
+    cv::Mat up;
+    cv::resize(noise, up, {size, size}, 0, 0, cv::INTER_CUBIC);
+    cv::Mat shade;
+    cv::merge(std::vector<cv::Mat>{up * amp, up * amp, up * amp}, shade);
+    cv::add(tex, shade, tex, lip_mask);
+  }
+  for (auto seam : {std::vector<const char*>{"2.4", "2.6", "2.2", "2.7", "2.5"},
+                    std::vector<const char*>{"2.4", "2.8", "2.3", "2.9", "2.5"}}) {
+    std::vector<cv::Point> line;
+    for (const char* n : seam) line.push_back(px(n));
+    cv::polylines(tex, line, false, cv::Scalar(0.2, 0.18, 0.42),
+                  std::max(1, static_cast<int>(0.02 * scale)), cv::LINE_AA);
+  }
   // Eyes: white, iris, pupil.
   for (const char* pupil : {"3.5", "3.6"}) {
     const cv::Point2d c = px(pupil);
