@@ -260,8 +260,13 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     cmd->add_option("--outliers", o.synth.outlier_share, "share of deliberate outlier sequences")
         ->capture_default_str();
     cmd->add_option("--noise", o.noise_sigma, "camera noise (grey levels)")->capture_default_str();
+    static std::string model;
+    cmd->add_option("--model", model,
+                    "face model to make and render the persons with (.wfm or model JSON; "
+                    "default: the built-in face)");
     verbs.push_back({cmd, [] {
                        o.dir = dir;
+                       o.model = model;
                        if (!expressions.empty()) o.synth.expressions = split_commas(expressions);
                        if (o.synth.persons < 1 || o.synth.persons > 1000)
                          throw Error("--persons must be within 1..1000");

@@ -19,9 +19,14 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--persons", o.persons, "persons in the population")->capture_default_str();
   cmd->add_flag("--quick", o.quick, "a small, fast run (4 persons, 320x240)");
   cmd->add_option("--seed", o.seed, "random seed")->capture_default_str();
+  static std::string guard;
+  cmd->add_option("--guard-model", guard,
+                  "also make a population with this model (e.g. candide3.wfm), track it with the "
+                  "built-in one and report its round trip");
   verbs.push_back(
       {cmd, [] {
          o.out = out;
+         o.guard_model = guard;
          if (o.persons < 2 || o.persons > 200) throw Error("--persons must be within 2..200");
          std::unique_ptr<ProgressBar> bar;
          std::string current;
@@ -39,6 +44,14 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          for (const DemoRoundTrip& r : s.round_trip)
            std::printf("%-10s %17.0f%% %8d %17.0f%% %8d\n", r.expression.c_str(),
                        100 * r.error_model, r.flipped_model, 100 * r.error_klt, r.flipped_klt);
+         if (!s.guard_round_trip.empty())
+           std::printf("guard (%s, tracked with the built-in model; truth encoded with %s):\n",
+                       o.guard_model.filename().string().c_str(),
+                       o.guard_model.filename().string().c_str());
+         for (const GuardRoundTrip& r : s.guard_round_trip)
+           std::printf("%-10s %17.0f%% %8d %17.0f%% %8d\n", r.expression.c_str(),
+                       100 * r.error_tracked, r.flipped_tracked, 100 * r.error_truth,
+                       r.flipped_truth);
          if (!s.motion.empty())
            std::printf(
                "motion followed (median per FDP point): least %.2f (%s) model-based, KLT + "

@@ -42,6 +42,70 @@ std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& trut
   return out;
 }
 
+// Fit a sequence's neutral frame from noisy clicks on its true FDP points (`truth_model`
+// names them; the fit is of `base`) and write it as <seq>/fitted.json.
+FittedFace fit_sequence(const fs::path& seq, const DynamicModel& truth,
+                        const FaceModel& truth_model, const FaceModel& base, cv::Size size,
+                        std::mt19937& rng) {
+  FittedFace face = fit_face(base, noisy_clicks(truth_model, truth.frames[0], rng, 1.0), size);
+  face.image = (seq / "frames" / "frame_00000.png").string();
+  write_file_atomic(seq / "fitted.json", write_fitted_face(face));
+  return face;
+}
+
+// Track a sequence from its fit and write the track as <seq>/<name>.
+DynamicModel track_sequence(const fs::path& seq, const DatasetItem& item, const FaceModel& base,
+                            const FittedFace& face, const TrackOptions& options,
+                            const std::string& name, TrackSummary* summary) {
+  FrameSource frames((seq / "frames").string());
+  DynamicModel tracked = track(frames, base, face, options, summary);
+  tracked.sequence = item.id;
+  tracked.person = item.person;
+  tracked.expression = item.expression;
+  write_file_atomic(seq / name, write_dynamic_model(tracked, &base));
+  return tracked;
+}
+
+// The guard population: made and rendered with another model, fitted and tracked with
+// the built-in one (model-based), analysed into OUT/analysis_guard.
+std::vector<GuardRoundTrip> guard_round_trip(const DemoOptions& o, SynthRunOptions so,
+                                             const StageProgress& progress) {
+  std::mt19937 rng(o.seed + 17);
+  so.dir = o.out / "dataset_guard";
+  so.model = o.guard_model;
+  run_synth(so, [&](int d, int t) {
+    if (progress) progress("guard: synth", d, t);
+  });
+  const FaceModel truth_model = load_face_model(o.guard_model.string());
+  const FaceModel& base = builtin_face();
+  // What the analysis gives on the true node positions (encoded with the guard's model):
+  // the most the tracks can reach.
+  AnalyzeRunOptions ao;
+  ao.manifest = so.dir / "manifest.json";
+  ao.out = o.out / "analysis_guard_truth";
+  const AnalyzeRunSummary from_truth = run_analyze(ao);
+  Dataset d = read_dataset(so.dir / "manifest.json");
+  int done = 0;
+  for (DatasetItem& item : d.items) {
+    const fs::path seq = d.root / item.id;
+    const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+    const FittedFace face = fit_sequence(seq, truth, truth_model, base, so.size, rng);
+    track_sequence(seq, item, base, face, TrackOptions{}, "track.json", nullptr);
+    item.track = item.id + "/track.json";
+    if (progress) progress("guard: fit + track", ++done, static_cast<int>(d.items.size()));
+  }
+  write_dataset(so.dir / "manifest.json", d);
+  ao.out = o.out / "analysis_guard";
+  const AnalyzeRunSummary tracked = run_analyze(ao);
+  std::vector<GuardRoundTrip> out;
+  for (std::size_t i = 0; i < tracked.expressions.size(); ++i) {
+    const ExpressionResult &r = tracked.expressions[i], &t = from_truth.expressions[i];
+    out.push_back({r.analysis.expression, r.round_trip.mean_relative_error, r.round_trip.flipped,
+                   t.round_trip.mean_relative_error, t.round_trip.flipped});
+  }
+  return out;
+}
+
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -108,18 +172,12 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
     DatasetItem& item = d.items[i];
     const fs::path seq = d.root / item.id;
     const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
-    FittedFace face = fit_face(base, noisy_clicks(base, truth.frames[0], rng, 1.0), so.size);
-    face.image = (seq / "frames" / "frame_00000.png").string();
-    write_file_atomic(seq / "fitted.json", write_fitted_face(face));
+    const FittedFace face = fit_sequence(seq, truth, base, base, so.size, rng);
     for (const bool model_based : {true, false}) {
-      FrameSource frames((seq / "frames").string());
       TrackSummary ts;
-      DynamicModel tracked = track(frames, base, face, model_based ? TrackOptions{} : klt, &ts);
-      tracked.sequence = item.id;
-      tracked.person = item.person;
-      tracked.expression = item.expression;
       const std::string name = model_based ? "track.json" : "track_klt.json";
-      write_file_atomic(seq / name, write_dynamic_model(tracked, &base));
+      const DynamicModel tracked =
+          track_sequence(seq, item, base, face, model_based ? TrackOptions{} : klt, name, &ts);
       (model_based ? item.track : d_klt.items[i].track) = item.id + "/" + name;
       (model_based ? err_model : err_klt).push_back(tracking_error(tracked, truth));
       for (const PointMotion& p : followed_motion(tracked, truth, base))
@@ -188,6 +246,11 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   }
   finish_stage("analyze: " + std::to_string(analysis.models) + " models, " +
                std::to_string(analysis.expressions.size()) + " classes, for each tracker");
+  if (!o.guard_model.empty()) {
+    summary.guard_round_trip = guard_round_trip(o, so, progress);
+    finish_stage("guard: a population of " + o.guard_model.filename().string() +
+                 ", tracked with the built-in model");
+  }
 
   // 4. A target face outside the population: render its photo, fit it from clicks.
   Person stranger = make_persons({.persons = 1, .seed = o.seed + 1000})[0];
@@ -313,6 +376,28 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
                   r.expression.c_str(), 100 * r.error_model, r.flipped_model, 100 * r.error_klt,
                   r.flipped_klt);
     h << row;
+  }
+  if (!summary.guard_round_trip.empty()) {
+    h << "</table>\n<h3>Guard: a population of another model</h3>\n<p>The same expressions "
+         "made and rendered with <code>"
+      << html_escape(o.guard_model.filename().string())
+      << "</code>, fitted and tracked with the built-in model (model-based): the tracker "
+         "cannot pass this by knowing the face it tracks. Beside it, the same analysis of the "
+         "true node positions, encoded with the guard's own model: what its animation of the "
+         "FAPs lets any tracker reach. Per FAP: <a "
+         "href=\"analysis_guard/roundtrip.md\">tracked</a>, <a "
+         "href=\"analysis_guard_truth/roundtrip.md\">truth</a>.</p>\n"
+         "<table><tr><th>expression</th><th>error, tracked</th><th>flipped</th><th>error, "
+         "truth</th><th>flipped</th></tr>\n";
+    for (const GuardRoundTrip& r : summary.guard_round_trip) {
+      char row[256];
+      std::snprintf(row, sizeof row,
+                    "<tr><td style=\"text-align:left\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f "
+                    "%%</td><td>%d</td></tr>\n",
+                    r.expression.c_str(), 100 * r.error_tracked, r.flipped_tracked,
+                    100 * r.error_truth, r.flipped_truth);
+      h << row;
+    }
   }
   h << "</table>\n<h3>How much of each feature point's motion the tracks follow</h3>\n<p>Tracked "
        "displacement "

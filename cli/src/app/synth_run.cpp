@@ -18,13 +18,25 @@ namespace fs = std::filesystem;
 
 namespace fapkit {
 
-RenderOptions synth_camera(cv::Size size) {
+RenderOptions synth_camera(cv::Size size, const FaceModel& model) {
   RenderOptions o;
   o.width = size.width;
   o.height = size.height;
-  o.view_center = {0, -0.16};
-  o.view_half_height = 2.2;
   o.background = {0.32f, 0.34f, 0.38f};
+  // Framed for the built-in face; another model is framed alike, by its own extent.
+  const FaceModel& builtin = builtin_face();
+  auto extent = [](const FaceModel& m) {
+    const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(),
+                             hi = m.vertices.colwise().maxCoeff();
+    return std::pair{Eigen::Vector2d((lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2),
+                     hi.y() - lo.y()};
+  };
+  const auto [c0, h0] = extent(builtin);
+  const auto [c1, h1] = extent(model);
+  const double k = &model == &builtin ? 1 : h1 / h0;
+  const Eigen::Vector2d center = c1 + k * (Eigen::Vector2d(0, -0.16) - c0);
+  o.view_center = {center.x(), center.y()};
+  o.view_half_height = 2.2 * k;
   return o;
 }
 
@@ -43,12 +55,15 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
   dataset.fps = o.fps;
   dataset.size = o.size;
   std::mt19937 rng(o.synth.seed + 99u);
-  const FaceModel& base = builtin_face();
+  const FaceModel base = o.model.empty() ? builtin_face() : load_face_model(o.model.string());
+  const RenderOptions camera = synth_camera(o.size, base);
+  // How the truth files name the model: absolute, so that they load from anywhere.
+  const std::string model_spec = o.model.empty() ? "builtin" : fs::absolute(o.model).string();
   int done = 0;
   for (const Person& p : persons) {
     const FaceModel model = person_model(base, p);
     const FaceAnimator animator(model);
-    Renderer renderer(model, synth_camera(o.size));
+    Renderer renderer(model, camera);
     renderer.set_texture(skin_texture(model, p, o.texture_size), model.uvs_top_down());
     for (const Sequence& s : sequences) {
       if (s.person != p.id) continue;
@@ -57,6 +72,7 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
       const FapStream stream = sequence_stream(s, o.fps);
       auto sink = make_png_sink(dir / "frames");
       DynamicModel truth;
+      truth.model = model_spec;
       truth.person = "p" + std::to_string(p.id);
       truth.expression = s.expression;
       truth.sequence = s.id();
@@ -79,10 +95,11 @@ SynthRunSummary run_synth(const SynthRunOptions& o, const Progress& progress) {
       write_file_atomic(dir / "truth.json", write_dynamic_model(truth, &base));
       // The true neutral placement: frame 0's positions, depth scaled like x.
       FittedFace fitted;
+      fitted.model = model_spec;
       fitted.image = (dir / "frames" / "frame_00000.png").string();
       fitted.image_width = o.size.width;
       fitted.image_height = o.size.height;
-      fitted.scale = o.size.height / (2 * synth_camera(o.size).view_half_height);
+      fitted.scale = o.size.height / (2 * camera.view_half_height);
       fitted.positions.resize(truth.frames[0].rows(), 3);
       fitted.positions.leftCols(2) = truth.frames[0];
       fitted.positions.col(2) = model.vertices.col(2) * fitted.scale;

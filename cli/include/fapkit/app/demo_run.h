@@ -10,6 +10,10 @@
 //     frames, a video and a contact sheet;
 //  5. export each as .glb with the target's photo;
 //  6. OUT/index.html with the table, plots, pictures, videos and links.
+//
+// With `guard_model` (Candide-3's .wfm, say), a second population is made and rendered
+// with that model, fitted and tracked with the built-in one, and analysed into
+// OUT/analysis_guard: a round trip the tracker cannot pass by knowing the face it tracks.
 #pragma once
 
 #include <filesystem>
@@ -24,6 +28,7 @@ struct DemoOptions {
   int persons = 10;
   bool quick = false;  // 4 persons, 320×240, short sequences: about 10 s
   unsigned seed = 1;
+  std::filesystem::path guard_model;  // empty: no guard population
 };
 
 struct DemoStage {
@@ -39,6 +44,14 @@ struct DemoRoundTrip {
   int flipped_klt = 0;
 };
 
+struct GuardRoundTrip {
+  std::string expression;
+  double error_tracked = 0;  // model-based tracks of the built-in model
+  int flipped_tracked = 0;
+  double error_truth = 0;  // the true nodes, encoded with the guard's own model
+  int flipped_truth = 0;
+};
+
 struct DemoMotion {
   std::string fdp;
   int sequences = 0;          // where the point truly moves > 2 px
@@ -52,6 +65,7 @@ struct DemoSummary {
   double mean_error_model = 0, mean_error_klt = 0;  // eq. (1) at the last frame, pixels
   double track_fps_model = 0, track_fps_klt = 0;    // frames/s, decoding excluded
   std::vector<DemoRoundTrip> round_trip;            // per expression
+  std::vector<GuardRoundTrip> guard_round_trip;     // the guard population
   std::vector<DemoMotion> motion;                   // per moving FDP point, least followed first
   std::vector<std::filesystem::path> faps, glbs, videos;
   std::filesystem::path report;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fapkit/analysis/synth.h"
+#include "fapkit/face/model_io.h"
 #include "fapkit/player/renderer.h"
 
 namespace fapkit {
@@ -23,6 +24,10 @@ struct SynthRunOptions {
   double fps = 25;
   double noise_sigma = 2.0;  // camera noise, grey levels
   int texture_size = 512;
+  // The face model the persons are made from and rendered with (a .wfm or model JSON);
+  // empty: the built-in face. A population of another model guards against grading the
+  // tracker on its own model.
+  std::filesystem::path model;
 };
 
 struct SynthRunSummary {
@@ -57,6 +62,6 @@ Dataset parse_dataset(std::string_view text, const std::filesystem::path& root,
 void write_dataset(const std::filesystem::path& manifest, const Dataset& dataset);
 
 // The camera the synthetic sequences are rendered with (ES0 ≈ 110 px at 640×480).
-RenderOptions synth_camera(cv::Size size);
+RenderOptions synth_camera(cv::Size size, const FaceModel& model = builtin_face());
 
 }  // namespace fapkit
