@@ -86,5 +86,42 @@ TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
   fs::remove_all(dir);
 }
 
+// The guard population's ground: persons made and rendered with Candide-3, their true
+// nodes analysed and encoded with Candide-3, give back the prototypes.
+TEST(AnalyzeRun, ACandidePopulationFromTruthGivesBackThePrototypes) {
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (!fs::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
+  const fs::path dir = fs::temp_directory_path() / ("fapkit_guard_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  SynthRunOptions so;
+  so.dir = dir / "data";
+  so.model = candide;
+  so.synth.persons = 4;
+  so.synth.expressions = {"surprise", "sadness"};
+  so.synth.outlier_share = 0;
+  so.size = {320, 240};
+  so.texture_size = 128;
+  ASSERT_EQ(run_synth(so).sequences, 8);
+  const DynamicModel truth = read_dynamic_model_file(so.dir / "p00_surprise" / "truth.json");
+  EXPECT_EQ(truth.model, fs::absolute(candide).string());
+  ASSERT_EQ(truth.frames[0].rows(), 113);  // Candide-3's vertices, not the built-in face's
+  // Framed like the built-in face: the face spans about half the frame's height.
+  const double height = truth.frames[0].col(1).maxCoeff() - truth.frames[0].col(1).minCoeff();
+  EXPECT_GT(height, 0.35 * 240);
+  EXPECT_LT(height, 0.8 * 240);
+  AnalyzeRunOptions ao;
+  ao.manifest = so.dir / "manifest.json";
+  ao.out = dir / "out";
+  const AnalyzeRunSummary s = run_analyze(ao);
+  ASSERT_EQ(s.expressions.size(), 2u);
+  for (const ExpressionResult& r : s.expressions) {
+    SCOPED_TRACE(r.analysis.expression);
+    ASSERT_TRUE(r.has_prototype);
+    EXPECT_LT(r.round_trip.mean_relative_error, 0.15);
+    EXPECT_EQ(r.round_trip.flipped, 0);
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fapkit

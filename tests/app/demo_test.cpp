@@ -12,6 +12,7 @@
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/validate.h"
 #include "run_cli.h"
+#include "shared_data.h"
 #include "strict_fap_reader.h"
 
 namespace fapkit {
@@ -22,9 +23,30 @@ namespace fs = std::filesystem;
 TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   const fs::path out = fs::temp_directory_path() / ("fapkit_demo_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const auto r = test::run_fapkit("demo --quick -o " + out.string());
+  // With Candide-3 at hand, the guard population too (its table and links are checked below).
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  const bool guard = fs::exists(candide);
+  if (!guard)
+    std::printf("note: no guard population: needs %s (../shared/models)\n", candide.c_str());
+  const auto r = test::run_fapkit("demo --quick -o " + out.string() +
+                                  (guard ? " --guard-model " + candide.string() : ""));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("demo: 24 sequences"), std::string::npos) << r.output;
+  if (guard) {
+    // Six rows: expression, tracked error %, flipped, truth error %, flipped. The truth,
+    // encoded with Candide-3 itself, gives the prototypes back.
+    const std::regex row(R"re(\n(\w+) +(\d+)% +(\d+) +(\d+)% +(\d+))re");
+    const std::string tail = r.output.substr(r.output.find("guard (candide3.wfm"));
+    int rows = 0;
+    for (auto it = std::sregex_iterator(tail.begin(), tail.end(), row);
+         it != std::sregex_iterator(); ++it, ++rows) {
+      SCOPED_TRACE((*it)[1].str());
+      EXPECT_LE(std::stoi((*it)[4].str()), 15);
+      EXPECT_EQ(std::stoi((*it)[5].str()), 0);
+    }
+    EXPECT_EQ(rows, 6) << tail;
+    EXPECT_TRUE(fs::exists(out / "analysis_guard" / "roundtrip.md"));
+  }
 
   // Six .fap streams that parse and carry motion.
   int faps = 0;
@@ -75,6 +97,7 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   }
   EXPECT_GT(links, 30);
   EXPECT_NE(text.find("Table 1"), std::string::npos);
+  EXPECT_EQ(text.find("Guard: a population of another model") != std::string::npos, guard);
   fs::remove_all(out);
 }
 
