@@ -95,6 +95,7 @@ struct ModelTracker::Impl {
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
   std::vector<int> faps;     // FAP of each deformation column (0: yaw, −1: pitch)
+  std::vector<double> peak;  // its largest vertex displacement per FAP unit (pixels)
   Eigen::MatrixXd fields;    // 2N × K pixel displacement per parameter unit
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
@@ -377,18 +378,28 @@ struct ModelTracker::Impl {
       HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
       HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
       Eigen::MatrixXd H = B.transpose() * HB;
-      const Eigen::VectorXd grad = B.transpose() * gP;
-      // A weak prior keeps directions the image cannot see (a FAP under a flat patch)
-      // still; relative to each FAP's own curvature, so it biases none of them.
-      const double scale = H.diagonal().mean();
-      for (int d = 4; d < 4 + K; ++d) H(d, d) += o.prior * H(d, d) + 1e-9 * scale;
+      Eigen::VectorXd grad = B.transpose() * gP;
+      // A weak prior pulls the FAP values towards 0: a direction the image cannot see (a
+      // FAP under a flat patch, two FAPs that cancel where there are samples) goes back to
+      // rest instead of running on at the last frame's speed; the rest it biases by about
+      // `prior` of their value.
+      const double fap_curvature = H.diagonal().segment(4, K).mean();
+      for (int d = 4; d < 4 + K; ++d) {
+        const double c = o.prior * H(d, d) + 1e-6 * fap_curvature;
+        H(d, d) += c;
+        grad(d) += c * theta(d);
+      }
       const Eigen::VectorXd step = -H.ldlt().solve(grad);
       if (!step.allFinite()) break;
       theta += step;
-      // Unidirectional FAPs do not go negative.
-      for (int c = 0; c < K; ++c)
-        if (faps[c] > 0 && !fap_info(faps[c]).bidirectional)
-          theta(4 + c) = std::max(0.0, theta(4 + c));
+      // Within the range the standard codes a FAP in (its I-frame range, FAPU), and
+      // unidirectional FAPs do not go negative.
+      for (int c = 0; c < K; ++c) {
+        if (faps[c] <= 0) continue;
+        const FapInfo& f = fap_info(faps[c]);
+        const double lo = f.bidirectional ? f.i_min * peak[c] : 0.0, hi = f.i_max * peak[c];
+        theta(4 + c) = std::clamp(theta(4 + c), lo, hi);
+      }
       // Converged when no vertex moves by more than a hundredth of a pixel (at this level).
       const Eigen::VectorXd moved = B.topRows(2 * n) * step;
       if (moved.cwiseAbs().maxCoeff() * s < o.converged_px) break;
@@ -417,6 +428,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     const double peak = c.cwiseAbs().maxCoeff();
     if (!(peak > 0)) continue;
     m.faps.push_back(fap);
+    m.peak.push_back(peak);
     cols.push_back(c / peak);
   }
   // Small head rotations about the pivot: yaw moves x by the depth, pitch y.
@@ -432,6 +444,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     const double peak = col.cwiseAbs().maxCoeff();
     if (!(peak > 0)) continue;
     m.faps.push_back(tag);
+    m.peak.push_back(peak);
     cols.push_back(col / peak);
   }
   m.K = static_cast<int>(cols.size());
@@ -504,6 +517,5 @@ void ModelTracker::reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anc
   m.theta.segment(4, m.K).setZero();
   m.previous.resize(0);  // no speed to carry over
 }
-
 
 }  // namespace fapkit

@@ -1,6 +1,7 @@
 // fapkit fit | track | synth — the paper's §2–§3 and the synthetic population.
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "cli.h"
 #include "fapkit/analysis/fit.h"
@@ -217,6 +218,27 @@ void add_analysis_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                  a.error.size(), a.no_face, a.median, 100 * a.above_010);
              for (double b : a.block_medians) std::printf(" %.3f", b);
              std::printf("\n");
+             // Per frame, to look at: a CSV and a plot beside the output.
+             std::ostringstream csv;
+             csv << "frame,error_per_interocular\n";
+             std::vector<double> series(tracked.frames.size(), 0);
+             for (std::size_t i = 0; i < a.frames.size(); ++i) {
+               csv << a.frames[i] << ',' << a.error[i] << '\n';
+               const std::size_t end =
+                   i + 1 < a.frames.size() ? a.frames[i + 1] : tracked.frames.size();
+               for (std::size_t f = a.frames[i]; f < end && f < series.size(); ++f)
+                 series[f] = a.error[i];
+             }
+             const std::filesystem::path stem = std::filesystem::path(output).replace_extension();
+             write_file_atomic(stem.string() + ".landmarks.csv", csv.str());
+             write_image(
+                 stem.string() + ".landmarks.png",
+                 plot_series({series}, {"tracked FDP points vs dlib"},
+                             "Against dlib's detections (every " + std::to_string(compare_every) +
+                                 "th frame not anchored on)",
+                             "error / inter-ocular distance"));
+             std::printf("per frame -> %s.landmarks.csv, %s.landmarks.png\n", stem.c_str(),
+                         stem.c_str());
            }
            if (!truth.empty()) {
              const DynamicModel gt = read_dynamic_model_file(truth);
