@@ -5,11 +5,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/landmarks.h"
 #include "fapkit/app/synth_run.h"
 #include "fapkit/face/model_io.h"
@@ -255,6 +257,40 @@ TEST_F(LandmarkTest, DlibFindsTheSyntheticFaceAndAnchoringRecoversABadStart) {
   EXPECT_GE(summary.reinitialised, 1);
   EXPECT_FALSE(anchored.anchored.empty());
   EXPECT_EQ(read_dynamic_model(write_dynamic_model(anchored, nullptr)).anchored, anchored.anchored);
+}
+
+// Real video (scripts/fetch-real-media.sh DIR; FAPKIT_MEDIA=DIR): on franck.mp4's smooth
+// lower face some combinations of FAPs are unseen; none may run away (before the prior
+// pulled towards rest, the chin and inner lips were 10⁵ px off within 100 frames).
+TEST(TrackRealVideo, NoNodeLeavesFrancksFace) {
+  const char* media = std::getenv("FAPKIT_MEDIA");
+  const fs::path video = media ? fs::path(media) / "franck.mp4" : fs::path();
+  if (!media || !fs::exists(video) || !fs::exists(kDefaultLandmarkModel))
+    GTEST_SKIP() << "needs FAPKIT_MEDIA=DIR with franck.mp4 (scripts/fetch-real-media.sh DIR) "
+                    "and libdlib-data";
+  const fs::path dir = fs::temp_directory_path() / ("fapkit_franck_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  FrameSource all(video.string());
+  cv::Mat frame;
+  for (int k = 0; k < 120 && all.next(frame); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    cv::imwrite((dir / name).string(), frame);
+  }
+  const cv::Mat first = cv::imread((dir / "frame_00000.png").string());
+  const auto lm = LandmarkDetector().detect(first);
+  ASSERT_TRUE(lm.has_value());
+  const FittedFace face =
+      fit_face(builtin_face(), landmarks_to_correspondences(*lm, builtin_face()), first.size());
+  FrameSource frames(dir.string());
+  const DynamicModel m = track(frames, builtin_face(), face);
+  ASSERT_EQ(m.frames.size(), 120u);
+  const double iod = interocular(*lm);
+  double worst = 0;
+  for (const Points2& f : m.frames)
+    worst = std::max(worst, (f - m.frames[0]).rowwise().norm().maxCoeff());
+  EXPECT_LT(worst, iod) << "a node moved further than the inter-ocular distance";
+  fs::remove_all(dir);
 }
 
 }  // namespace
