@@ -2,8 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <numeric>
+#include <thread>
 
 #include "fapkit/fap/error.h"
 
@@ -144,11 +147,96 @@ double median_objective(const NormalizedModel& c, const std::vector<NormalizedMo
   return total;
 }
 
+namespace {
+
+int worker_count() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+// body(begin, end, worker) over [0, n) on every core, in `grain`-sized chunks handed
+// out in turn (so triangular loops balance); `worker` is in [0, worker_count()).
+void parallel_for(int n, const std::function<void(int, int, int)>& body, int grain = 8) {
+  const int threads = std::clamp(worker_count(), 1, std::max(1, n / grain));
+  std::atomic<int> next{0};
+  auto work = [&](int worker) {
+    for (int b; (b = next.fetch_add(grain)) < n;) body(b, std::min(n, b + grain), worker);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+}
+
+// Every model's displacement sets τ_m (eq. 2), contiguous: [model][set][node][x, y].
+struct DisplacementTable {
+  int n = 0, sets = 0, nodes = 0;
+  std::vector<double> data;
+  explicit DisplacementTable(const std::vector<NormalizedModel>& models)
+      : n(static_cast<int>(models.size())),
+        sets(kNormalizedFrames - 1),
+        nodes(static_cast<int>(models[0].frames[0].rows())),
+        data(static_cast<std::size_t>(n) * sets * nodes * 2) {
+    for (int i = 0; i < n; ++i) {
+      if (models[i].frames.size() != models[0].frames.size() || models[i].frames[0].rows() != nodes)
+        throw Error("models '" + models[0].id + "' and '" + models[i].id +
+                    "' differ in frames or nodes");
+      for (int m = 0; m < sets; ++m) {
+        double* t = at(i, m);
+        for (int k = 0; k < nodes; ++k) {
+          t[2 * k] = models[i].frames[m + 1](k, 0) - models[i].frames[m](k, 0);
+          t[2 * k + 1] = models[i].frames[m + 1](k, 1) - models[i].frames[m](k, 1);
+        }
+      }
+    }
+  }
+  double* at(int i, int m) {
+    return data.data() + (static_cast<std::size_t>(i) * sets + m) * nodes * 2;
+  }
+  const double* at(int i, int m) const {
+    return data.data() + (static_cast<std::size_t>(i) * sets + m) * nodes * 2;
+  }
+  Eigen::Vector2d vec(int i, int m, int k) const {
+    const double* t = at(i, m) + 2 * k;
+    return {t[0], t[1]};
+  }
+  // Eq. (4) between models i and j in set m.
+  double distance(int i, int j, int m) const {
+    const double *a = at(i, m), *b = at(j, m);
+    double s = 0;
+    for (int k = 0; k < nodes; ++k) {
+      const double dx = a[2 * k] - b[2 * k], dy = a[2 * k + 1] - b[2 * k + 1];
+      s += std::sqrt(dx * dx + dy * dy);
+    }
+    return s / nodes;
+  }
+  // out[m][i] = Σ_{j ≠ i} d_f(i, j, m): each unordered pair computed once, on every core.
+  std::vector<std::vector<double>> row_sums() const {
+    const int threads = worker_count();
+    std::vector<std::vector<double>> partial(static_cast<std::size_t>(threads) * sets,
+                                             std::vector<double>(n, 0.0));
+    parallel_for(n, [&](int b, int e, int worker) {
+      for (int i = b; i < e; ++i)
+        for (int j = i + 1; j < n; ++j)
+          for (int m = 0; m < sets; ++m) {
+            const double d = distance(i, j, m);
+            partial[static_cast<std::size_t>(worker) * sets + m][i] += d;
+            partial[static_cast<std::size_t>(worker) * sets + m][j] += d;
+          }
+    });
+    std::vector<std::vector<double>> out(sets, std::vector<double>(n, 0.0));
+    for (int t = 0; t < threads; ++t)
+      for (int m = 0; m < sets; ++m)
+        for (int i = 0; i < n; ++i) out[m][i] += partial[static_cast<std::size_t>(t) * sets + m][i];
+    return out;
+  }
+};
+
+}  // namespace
+
 ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const AnalysisOptions& o) {
   if (models.empty()) throw Error("no models to analyse");
   const int n = static_cast<int>(models.size());
   const int sets = kNormalizedFrames - 1;
   const Eigen::Index nodes = models[0].frames[0].rows();
+  const DisplacementTable table(models);
   ClassAnalysis out;
   out.expression = models[0].expression;
   out.models = n;
@@ -157,18 +245,19 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   const int trim = std::min(n - 1, static_cast<int>(std::lround(o.alpha * n)));
   std::vector<bool> ever_trimmed(n, false);
   out.kept.assign(sets, std::vector<bool>(n, true));
-  for (int m = 0; m < sets && n > 1; ++m) {
-    std::vector<std::pair<double, int>> dt;
-    for (int i = 0; i < n; ++i) {
-      double s = 0;
-      for (int j = 0; j < n; ++j)
-        if (j != i) s += frame_distance(models[i], models[j], m);
-      dt.emplace_back(s / (n - 1), i);
-    }
-    std::sort(dt.begin(), dt.end(), std::greater<>());
-    for (int k = 0; k < trim; ++k) {
-      out.kept[m][dt[k].second] = false;
-      ever_trimmed[dt[k].second] = true;
+  // Σ_j d_f(i, j, m), the one pass over all pairs (the set median below reuses it).
+  const auto sums = table.row_sums();
+  std::vector<std::vector<int>> trimmed_in(sets);
+  if (n > 1) {
+    for (int m = 0; m < sets; ++m) {
+      std::vector<std::pair<double, int>> dt;
+      for (int i = 0; i < n; ++i) dt.emplace_back(sums[m][i] / (n - 1), i);
+      std::sort(dt.begin(), dt.end(), std::greater<>());
+      for (int k = 0; k < trim; ++k) {
+        out.kept[m][dt[k].second] = false;
+        ever_trimmed[dt[k].second] = true;
+        trimmed_in[m].push_back(dt[k].second);
+      }
     }
   }
   for (int i = 0; i < n; ++i)
@@ -176,12 +265,17 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
 
   // The neutral of a representative: the geometric median of the normalised neutrals.
   Points2 neutral(nodes, 2);
-  for (Eigen::Index k = 0; k < nodes; ++k) {
-    std::vector<Eigen::Vector2d> pts;
-    for (const auto& mdl : models) pts.push_back(mdl.frames[0].row(k).transpose());
-    neutral.row(k) =
-        geometric_median(pts, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
-  }
+  parallel_for(
+      static_cast<int>(nodes),
+      [&](int b, int e, int) {
+        for (int k = b; k < e; ++k) {
+          std::vector<Eigen::Vector2d> pts;
+          for (const auto& mdl : models) pts.push_back(mdl.frames[0].row(k).transpose());
+          neutral.row(k) =
+              geometric_median(pts, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
+        }
+      },
+      1);
   std::vector<double> aspects;
   for (const auto& mdl : models) aspects.push_back(mdl.aspect);
   const double aspect = median_of(aspects);
@@ -197,52 +291,86 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   // Exact median per (set, node): Weiszfeld on the kept models' displacement vectors.
   auto exact = [&](const std::vector<std::vector<bool>>& kept) {
     std::vector<Points2> tau(sets, Points2(nodes, 2));
-    for (int m = 0; m < sets; ++m)
-      for (Eigen::Index k = 0; k < nodes; ++k) {
-        std::vector<Eigen::Vector2d> v;
-        for (int i = 0; i < n; ++i)
-          if (kept[m][i])
-            v.push_back((models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose());
-        tau[m].row(k) =
-            geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
-      }
+    parallel_for(
+        static_cast<int>(sets * nodes),
+        [&](int b, int e, int) {
+          std::vector<Eigen::Vector2d> v;
+          for (int c = b; c < e; ++c) {
+            const int m = c / static_cast<int>(nodes), k = c % static_cast<int>(nodes);
+            v.clear();
+            for (int i = 0; i < n; ++i)
+              if (kept[m][i]) v.push_back(table.vec(i, m, k));
+            tau[m].row(k) =
+                geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
+          }
+        },
+        1);
     return tau;
   };
-  out.median = build(exact(out.kept), "_median");
+  const std::vector<Points2> tau_exact = exact(out.kept);
+  out.median = build(tau_exact, "_median");
   const std::vector<std::vector<bool>> all(sets, std::vector<bool>(n, true));
   out.median_untrimmed = build(exact(all), "_median_untrimmed");
 
   // Greedy search (the paper's [11]): start from the set median, then per (set, node)
   // take the data vector that lowers the objective most — the search never leaves the data.
+  // The set median: the model with the least objective, Σ_m Σ_kept d_f / sets.
+  // Its objective: the row sums less the distances to the models trimmed in each set.
+  std::vector<double> objective(n, 0.0);
+  parallel_for(n, [&](int b, int e, int) {
+    for (int c = b; c < e; ++c)
+      for (int m = 0; m < sets; ++m) {
+        double kept_sum = sums[m][c];
+        for (int i : trimmed_in[m]) kept_sum -= table.distance(c, i, m);
+        objective[c] += kept_sum / sets;
+      }
+  });
   int best = 0;
   double best_obj = std::numeric_limits<double>::infinity();
   for (int c = 0; c < n; ++c) {
-    const double obj = median_objective(models[c], models, out.kept);
-    if (obj < best_obj) best_obj = obj, best = c;
+    if (objective[c] < best_obj) best_obj = objective[c], best = c;
   }
   out.objective_set_median = best_obj;
+  // Per (set, node) the kept vector with the least Σ‖t − t_i‖ (a medoid), if it beats
+  // the set median's. Exact, and fast: candidates in order of distance to the exact
+  // median g, stopped by the triangle inequality (cost(t) ≥ n‖t − g‖ − cost(g)), each
+  // sum abandoned once it exceeds the best.
   std::vector<Points2> greedy = displacements(models[best]);
-  for (int m = 0; m < sets; ++m)
-    for (Eigen::Index k = 0; k < nodes; ++k) {
-      auto cost = [&](const Eigen::Vector2d& t) {
-        double s = 0;
-        for (int i = 0; i < n; ++i)
-          if (out.kept[m][i])
-            s += (t - (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose())
-                     .norm();
-        return s;
-      };
-      Eigen::Vector2d pick = greedy[m].row(k).transpose();
-      double pick_cost = cost(pick);
-      for (int i = 0; i < n; ++i) {
-        if (!out.kept[m][i]) continue;
-        const Eigen::Vector2d t =
-            (models[i].frames[m + 1].row(k) - models[i].frames[m].row(k)).transpose();
-        const double c = cost(t);
-        if (c < pick_cost) pick = t, pick_cost = c;
-      }
-      greedy[m].row(k) = pick.transpose();
-    }
+  parallel_for(
+      static_cast<int>(sets * nodes),
+      [&](int b, int e, int) {
+        std::vector<Eigen::Vector2d> kept_t;
+        std::vector<std::pair<double, int>> order;
+        for (int c = b; c < e; ++c) {
+          const int m = c / static_cast<int>(nodes), k = c % static_cast<int>(nodes);
+          kept_t.clear();
+          for (int i = 0; i < n; ++i)
+            if (out.kept[m][i]) kept_t.push_back(table.vec(i, m, k));
+          const Eigen::Vector2d g = tau_exact[m].row(k).transpose();
+          auto cost = [&](const Eigen::Vector2d& t, double stop) {
+            double s = 0;
+            for (const Eigen::Vector2d& ti : kept_t) {
+              s += (t - ti).norm();
+              if (s >= stop) break;
+            }
+            return s;
+          };
+          Eigen::Vector2d pick = greedy[m].row(k).transpose();
+          double pick_cost = cost(pick, std::numeric_limits<double>::infinity());
+          const double cost_g = cost(g, std::numeric_limits<double>::infinity());
+          order.clear();
+          for (std::size_t i = 0; i < kept_t.size(); ++i)
+            order.emplace_back((kept_t[i] - g).norm(), static_cast<int>(i));
+          std::sort(order.begin(), order.end());
+          for (const auto& [r, i] : order) {
+            if (static_cast<double>(kept_t.size()) * r - cost_g >= pick_cost) break;
+            const double ci = cost(kept_t[i], pick_cost);
+            if (ci < pick_cost) pick = kept_t[i], pick_cost = ci;
+          }
+          greedy[m].row(k) = pick.transpose();
+        }
+      },
+      1);
   out.objective_greedy = median_objective(build(greedy, "_greedy"), models, out.kept);
   out.objective_exact = median_objective(out.median, models, out.kept);
 
