@@ -106,6 +106,17 @@ std::vector<GuardRoundTrip> guard_round_trip(const DemoOptions& o, SynthRunOptio
   return out;
 }
 
+// A round-trip table row: expression, then two (error, flipped) pairs.
+std::string round_trip_row(const std::string& expression, double error_a, int flipped_a,
+                           double error_b, int flipped_b) {
+  char row[512];
+  std::snprintf(row, sizeof row,
+                "<tr><td style=\"text-align:left\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f "
+                "%%</td><td>%d</td></tr>\n",
+                expression.c_str(), 100 * error_a, flipped_a, 100 * error_b, flipped_b);
+  return row;
+}
+
 std::string html_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
@@ -368,15 +379,8 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
        "href=\"analysis_klt/roundtrip.md\">KLT</a>.</p>\n<table><tr><th>expression</th><th>error, "
        "model-based</th>"
        "<th>flipped</th><th>error, KLT + deformation</th><th>flipped</th></tr>\n";
-  for (const DemoRoundTrip& r : summary.round_trip) {
-    char row[512];
-    std::snprintf(row, sizeof row,
-                  "<tr><td style=\"text-align:left\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f "
-                  "%%</td><td>%d</td></tr>\n",
-                  r.expression.c_str(), 100 * r.error_model, r.flipped_model, 100 * r.error_klt,
-                  r.flipped_klt);
-    h << row;
-  }
+  for (const DemoRoundTrip& r : summary.round_trip)
+    h << round_trip_row(r.expression, r.error_model, r.flipped_model, r.error_klt, r.flipped_klt);
   if (!summary.guard_round_trip.empty()) {
     h << "</table>\n<h3>Guard: a population of another model</h3>\n<p>The same expressions "
          "made and rendered with <code>"
@@ -389,15 +393,9 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
          "href=\"analysis_guard_truth/roundtrip.md\">truth</a>.</p>\n"
          "<table><tr><th>expression</th><th>error, tracked</th><th>flipped</th><th>error, "
          "truth</th><th>flipped</th></tr>\n";
-    for (const GuardRoundTrip& r : summary.guard_round_trip) {
-      char row[256];
-      std::snprintf(row, sizeof row,
-                    "<tr><td style=\"text-align:left\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f "
-                    "%%</td><td>%d</td></tr>\n",
-                    r.expression.c_str(), 100 * r.error_tracked, r.flipped_tracked,
-                    100 * r.error_truth, r.flipped_truth);
-      h << row;
-    }
+    for (const GuardRoundTrip& r : summary.guard_round_trip)
+      h << round_trip_row(r.expression, r.error_tracked, r.flipped_tracked, r.error_truth,
+                          r.flipped_truth);
   }
   h << "</table>\n<h3>How much of each feature point's motion the tracks follow</h3>\n<p>Tracked "
        "displacement "
