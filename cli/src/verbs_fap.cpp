@@ -1,7 +1,11 @@
 // fapkit info | validate | convert — FAP files.
+#include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "cli.h"
 #include "fapkit/converters/arkit.h"
@@ -68,6 +72,96 @@ void print_summary(const std::string& file, const FapSummary& s, const FapReadRe
   for (const std::string& w : r.warnings) std::printf("  note: %s\n", w.c_str());
 }
 
+// The files named, a folder standing for its files with one of `extensions` (sorted).
+std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
+                                       const std::vector<std::string>& extensions) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (!fs::is_directory(a, ec)) {
+      out.push_back(a);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& e : fs::directory_iterator(a, ec))
+      if (e.is_regular_file() && std::find(extensions.begin(), extensions.end(),
+                                           e.path().extension().string()) != extensions.end())
+        inside.push_back(e.path().string());
+    if (inside.empty()) throw Error("the folder holds no " + extensions[0] + " file", a);
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
+}
+
+// One conversion; returns the line that reports it.
+std::string convert_one(const std::string& in, const std::string& out, const ReadFlags& flags,
+                        bool arkit) {
+  FapStream s = read_fap_any(in, flags.options());
+  if (s.name.empty()) s.name = std::filesystem::path(in).stem().string();  // headerless input
+  char line[64];
+  std::snprintf(line, sizeof line, " (%zu frames", s.frames.size());
+  std::string report = in + " -> " + out + line;
+  if (arkit) {
+    if (std::filesystem::path(out).extension() != ".csv")
+      throw Error("--arkit writes CSV: give an output ending in .csv", out);
+    write_file_atomic(out, write_arkit_csv(s));
+    return report + ")";
+  }
+  write_fap_output(out, s);
+  const std::int64_t rounded =
+      std::filesystem::path(out).extension() == ".fap" ? fap_values_rounded(s) : 0;
+  if (rounded)
+    report += ", " + std::to_string(rounded) + " FAP value" + (rounded == 1 ? "" : "s") +
+              " rounded to " + (rounded == 1 ? "an integer" : "integers");
+  return report + ")";
+}
+
+// Many inputs into one folder, `jobs` at a time: every input converted that can be (a bad
+// one is reported, and leaves nothing), in the input order; 2 when any failed.
+int convert_many(const std::vector<std::string>& inputs, const std::string& dir,
+                 const std::string& to, const ReadFlags& flags, bool arkit, int jobs) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw Error("cannot create the output folder", dir);
+  std::vector<std::string> outputs;
+  std::map<std::string, std::string> taken;  // output → the input that writes it
+  for (const std::string& in : inputs) {
+    outputs.push_back((fs::path(dir) / (fs::path(in).stem().string() + "." + to)).string());
+    if (const auto [it, fresh] = taken.emplace(outputs.back(), in); !fresh)
+      throw Error("'" + it->second + "' and '" + in + "' would both write " + outputs.back() +
+                  ": give inputs with different names");
+  }
+  std::vector<std::string> reports(inputs.size());
+  std::vector<char> failed(inputs.size(), 0);
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < inputs.size();) {
+      try {
+        reports[i] = convert_one(inputs[i], outputs[i], flags, arkit);
+      } catch (const std::exception& e) {
+        reports[i] = "fapkit convert: error: " + std::string(e.what());
+        failed[i] = 1;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(jobs, static_cast<int>(inputs.size())); ++t)
+    pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  int bad = 0;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    std::fprintf(failed[i] ? stderr : stdout, "%s\n", reports[i].c_str());
+    bad += failed[i];
+  }
+  std::printf("converted %zu of %zu files -> %s\n", inputs.size() - bad, inputs.size(),
+              dir.c_str());
+  return bad ? 2 : 0;
+}
+
 }  // namespace
 
 void write_fap_output(const std::string& path, const FapStream& stream) {
@@ -84,12 +178,13 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     static std::vector<std::string> files;
     static bool json = false;
     static ReadFlags flags;
-    cmd->add_option("files", files, ".fap files")->required();
+    cmd->add_option("files", files, ".fap files, or folders of them")->required();
     cmd->add_flag("--json", json, "print a machine-readable JSON summary");
     flags.add(cmd);
     verbs.push_back({cmd, [] {
                        nlohmann::ordered_json all = nlohmann::ordered_json::array();
-                       for (const std::string& file : files) {
+                       const auto inputs = expand_inputs(files, {".fap"});
+                       for (const std::string& file : inputs) {
                          FapReadReport report;
                          const FapStream s = read_fap_file(file, flags.options(), &report);
                          const FapSummary summary = summarize(s, report);
@@ -99,7 +194,7 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                            print_summary(file, summary, report);
                          }
                        }
-                       if (json) std::cout << (files.size() == 1 ? all[0] : all).dump(2) << "\n";
+                       if (json) std::cout << (inputs.size() == 1 ? all[0] : all).dump(2) << "\n";
                        return 0;
                      }});
   }
@@ -109,11 +204,11 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
         "Check .fap files strictly: value ranges, frame numbering, header (exit 1 on problems)");
     static std::vector<std::string> files;
     static ReadFlags flags;
-    cmd->add_option("files", files, ".fap files")->required();
+    cmd->add_option("files", files, ".fap files, or folders of them")->required();
     flags.add(cmd);
     verbs.push_back({cmd, [] {
                        int problems = 0;
-                       for (const std::string& file : files) {
+                       for (const std::string& file : expand_inputs(files, {".fap"})) {
                          FapReadReport report;
                          const FapStream s = read_fap_file(file, flags.options(), &report);
                          const auto issues = validate(s, &report);
@@ -134,35 +229,36 @@ void add_fap_verbs(CLI::App& app, std::vector<Verb>& verbs) {
     auto* cmd = app.add_subcommand(
         "convert",
         "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1)");
-    static std::string in, out;
+    static std::vector<std::string> args;
+    static std::string dir, to = "fap";
+    static int jobs = 1;
     static ReadFlags flags;
     static bool arkit = false;
     cmd->add_flag("--arkit", arkit, "write ARKit-52 blendshape weights (CSV) instead of FAPs");
-    cmd->add_option("input", in, "input .fap, .csv or .json")->required();
-    cmd->add_option("output", out, "output .fap, .csv or .json")->required();
+    cmd->add_option("files", args,
+                    "INPUT OUTPUT (.fap, .csv or .json); with -o, every argument is an input "
+                    "(files, or folders of them)")
+        ->required();
+    cmd->add_option("-o,--output-dir", dir, "write one output per input into this folder");
+    cmd->add_option("--to", to, "with -o: the outputs' format")
+        ->check(CLI::IsMember({"fap", "csv", "json"}))
+        ->capture_default_str();
+    cmd->add_option("-j,--jobs", jobs, "with -o: inputs converted at once")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
     flags.add(cmd);
-    verbs.push_back(
-        {cmd, [] {
-           FapStream s = read_fap_any(in, flags.options());
-           if (s.name.empty())
-             s.name = std::filesystem::path(in).stem().string();  // headerless input
-           if (arkit) {
-             if (std::filesystem::path(out).extension() != ".csv")
-               throw Error("--arkit writes CSV: give an output ending in .csv", out);
-             write_file_atomic(out, write_arkit_csv(s));
-             std::printf("%s -> %s (%zu frames)\n", in.c_str(), out.c_str(), s.frames.size());
-             return 0;
-           }
-           write_fap_output(out, s);
-           const std::int64_t rounded =
-               std::filesystem::path(out).extension() == ".fap" ? fap_values_rounded(s) : 0;
-           std::printf("%s -> %s (%zu frames", in.c_str(), out.c_str(), s.frames.size());
-           if (rounded)
-             std::printf(", %lld FAP value%s rounded to %s", static_cast<long long>(rounded),
-                         rounded == 1 ? "" : "s", rounded == 1 ? "an integer" : "integers");
-           std::printf(")\n");
-           return 0;
-         }});
+    verbs.push_back({cmd, [] {
+                       if (!dir.empty()) {
+                         if (arkit && to != "csv") throw Error("--arkit writes CSV: add --to csv");
+                         return convert_many(expand_inputs(args, {".fap", ".csv", ".json"}), dir,
+                                             to, flags, arkit, jobs);
+                       }
+                       if (args.size() != 2)
+                         throw Error("give an input and an output, or inputs and -o DIR (" +
+                                     std::to_string(args.size()) + " arguments given)");
+                       std::printf("%s\n", convert_one(args[0], args[1], flags, arkit).c_str());
+                       return 0;
+                     }});
   }
 }
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fapkit/converters/fap_table_io.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/validate.h"
@@ -78,6 +79,50 @@ TEST_F(CliTest, ConvertRoundTripsThroughCsvAndJson) {
                 .exit_code,
             0);
   EXPECT_EQ(read_fap_file(dir_ / "c.fap"), read_fap_file(f));
+}
+
+// Many inputs in one call: a folder and a file, one output per input in -o DIR, a bad
+// input reported by name with nothing written for it while the others are converted,
+// exit 2; two inputs that would write the same output are refused before anything is.
+TEST_F(CliTest, ConvertManyInputsIntoAFolder) {
+  fs::create_directories(dir_ / "in");
+  std::ofstream(dir_ / "in" / "a.fap") << one_frame_fap();
+  std::ofstream(dir_ / "in" / "b.fap") << one_frame_fap();
+  std::ofstream(dir_ / "in" / "notes.txt") << "not an input";
+  std::string bad = one_frame_fap();
+  bad.replace(bad.find("512"), 3, "nan");
+  const auto c = write("c.fap", bad);  // a value that is not a number
+  for (const char* jobs : {"1", "2"}) {
+    SCOPED_TRACE(jobs);
+    const fs::path out = dir_ / ("out" + std::string(jobs));
+    const auto r = run_fapkit("convert " + (dir_ / "in").string() + " " + c.string() + " -o " +
+                              out.string() + " --to csv -j " + jobs);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("fapkit convert: error: " + c.string() + ":"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("converted 2 of 3 files"), std::string::npos) << r.output;
+    EXPECT_EQ(read_fap_any((out / "a.csv").string()), read_fap_file(dir_ / "in" / "a.fap"));
+    EXPECT_TRUE(fs::exists(out / "b.csv"));
+    EXPECT_FALSE(fs::exists(out / "c.csv"));
+    EXPECT_FALSE(fs::exists(out / "notes.csv"));
+  }
+  const auto same =
+      run_fapkit("convert " + (dir_ / "in" / "a.fap").string() + " " +
+                 write("a.fap", one_frame_fap()).string() + " -o " + (dir_ / "clash").string());
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_NE(same.output.find("would both write"), std::string::npos) << same.output;
+  EXPECT_FALSE(fs::exists(dir_ / "clash" / "a.fap"));
+  // Without -o: exactly an input and an output.
+  const auto three = run_fapkit("convert " + c.string() + " " + c.string() + " x.fap");
+  EXPECT_EQ(three.exit_code, 2);
+  EXPECT_NE(three.output.find("give an input and an output, or inputs and -o DIR"),
+            std::string::npos)
+      << three.output;
+  // info and validate take folders too.
+  const auto info = run_fapkit("validate " + (dir_ / "in").string());
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("a.fap: ok"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("b.fap: ok"), std::string::npos) << info.output;
 }
 
 struct BadInput {
