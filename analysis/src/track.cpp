@@ -376,7 +376,7 @@ cv::Mat plot_series(const std::vector<std::vector<double>>& series,
                     const std::vector<std::string>& labels, const std::string& title,
                     const std::string& y_label, cv::Size size) {
   cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 64, right = 16, top = 36, bottom = 44;
+  const int left = 64, right = 16, top = 52, bottom = 44;  // title, then the y label, above
   const cv::Rect area(left, top, size.width - left - right, size.height - top - bottom);
   std::size_t n = 1;
   double ymax = 0;
@@ -396,12 +396,15 @@ cv::Mat plot_series(const std::vector<std::vector<double>>& series,
   const auto last = static_cast<double>(std::max<std::size_t>(1, n - 1));
   for (int k = 0; k <= 5; ++k) {
     const int x = area.x + k * area.width / 5;
-    cv::putText(img, std::to_string(static_cast<int>(std::lround(last * k / 5))),
-                {x - 6, area.y + area.height + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1,
-                cv::LINE_AA);
+    // Centred on its tick, kept inside the image.
+    const std::string tick = std::to_string(static_cast<int>(std::lround(last * k / 5)));
+    const int w = cv::getTextSize(tick, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, nullptr).width;
+    cv::putText(img, tick,
+                {std::clamp(x - w / 2, 2, size.width - w - 2), area.y + area.height + 16},
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
   }
   cv::rectangle(img, area, ink);
-  cv::putText(img, title, {left, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, ink, 1, cv::LINE_AA);
+  cv::putText(img, title, {left, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, ink, 1, cv::LINE_AA);
   cv::putText(img, "frame", {area.x + area.width / 2 - 20, size.height - 8},
               cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   cv::putText(img, y_label, {4, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
