@@ -2,13 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <functional>
 #include <numeric>
-#include <thread>
 
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/parallel.h"
 
 namespace fapkit {
 namespace {
@@ -149,22 +147,6 @@ double median_objective(const NormalizedModel& c, const std::vector<NormalizedMo
 
 namespace {
 
-int worker_count() { return std::max(1u, std::thread::hardware_concurrency()); }
-
-// body(begin, end, worker) over [0, n) on every core, in `grain`-sized chunks handed
-// out in turn (so triangular loops balance); `worker` is in [0, worker_count()).
-void parallel_for(int n, const std::function<void(int, int, int)>& body, int grain = 8) {
-  const int threads = std::clamp(worker_count(), 1, std::max(1, n / grain));
-  std::atomic<int> next{0};
-  auto work = [&](int worker) {
-    for (int b; (b = next.fetch_add(grain)) < n;) body(b, std::min(n, b + grain), worker);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& t : pool) t.join();
-}
-
 // Every model's displacement sets τ_m (eq. 2), contiguous: [model][set][node][x, y].
 struct DisplacementTable {
   int n = 0, sets = 0, nodes = 0;
@@ -212,15 +194,18 @@ struct DisplacementTable {
     const int threads = worker_count();
     std::vector<std::vector<double>> partial(static_cast<std::size_t>(threads) * sets,
                                              std::vector<double>(n, 0.0));
-    parallel_for(n, [&](int b, int e, int worker) {
-      for (int i = b; i < e; ++i)
-        for (int j = i + 1; j < n; ++j)
-          for (int m = 0; m < sets; ++m) {
-            const double d = distance(i, j, m);
-            partial[static_cast<std::size_t>(worker) * sets + m][i] += d;
-            partial[static_cast<std::size_t>(worker) * sets + m][j] += d;
-          }
-    });
+    parallel_for(
+        n,
+        [&](int b, int e, int worker) {
+          for (int i = b; i < e; ++i)
+            for (int j = i + 1; j < n; ++j)
+              for (int m = 0; m < sets; ++m) {
+                const double d = distance(i, j, m);
+                partial[static_cast<std::size_t>(worker) * sets + m][i] += d;
+                partial[static_cast<std::size_t>(worker) * sets + m][j] += d;
+              }
+        },
+        8);
     std::vector<std::vector<double>> out(sets, std::vector<double>(n, 0.0));
     for (int t = 0; t < threads; ++t)
       for (int m = 0; m < sets; ++m)
@@ -317,14 +302,17 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   // The set median: the model with the least objective, Σ_m Σ_kept d_f / sets.
   // Its objective: the row sums less the distances to the models trimmed in each set.
   std::vector<double> objective(n, 0.0);
-  parallel_for(n, [&](int b, int e, int) {
-    for (int c = b; c < e; ++c)
-      for (int m = 0; m < sets; ++m) {
-        double kept_sum = sums[m][c];
-        for (int i : trimmed_in[m]) kept_sum -= table.distance(c, i, m);
-        objective[c] += kept_sum / sets;
-      }
-  });
+  parallel_for(
+      n,
+      [&](int b, int e, int) {
+        for (int c = b; c < e; ++c)
+          for (int m = 0; m < sets; ++m) {
+            double kept_sum = sums[m][c];
+            for (int i : trimmed_in[m]) kept_sum -= table.distance(c, i, m);
+            objective[c] += kept_sum / sets;
+          }
+      },
+      8);
   int best = 0;
   double best_obj = std::numeric_limits<double>::infinity();
   for (int c = 0; c < n; ++c) {

@@ -1,11 +1,9 @@
 // fapkit info | validate | convert — FAP files.
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "cli.h"
 #include "fapkit/converters/arkit.h"
@@ -13,6 +11,7 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/parallel.h"
 #include "fapkit/fap/summary.h"
 #include "fapkit/fap/validate.h"
 
@@ -136,22 +135,19 @@ int convert_many(const std::vector<std::string>& inputs, const std::string& dir,
   }
   std::vector<std::string> reports(inputs.size());
   std::vector<char> failed(inputs.size(), 0);
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < inputs.size();) {
-      try {
-        reports[i] = convert_one(inputs[i], outputs[i], flags, arkit);
-      } catch (const std::exception& e) {
-        reports[i] = "fapkit convert: error: " + std::string(e.what());
-        failed[i] = 1;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min<int>(jobs, static_cast<int>(inputs.size())); ++t)
-    pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  parallel_for(
+      static_cast<int>(inputs.size()),
+      [&](int b, int e, int) {
+        for (int i = b; i < e; ++i) {
+          try {
+            reports[i] = convert_one(inputs[i], outputs[i], flags, arkit);
+          } catch (const std::exception& x) {
+            reports[i] = "fapkit convert: error: " + std::string(x.what());
+            failed[i] = 1;
+          }
+        }
+      },
+      1, jobs);
   int bad = 0;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     std::fprintf(failed[i] ? stderr : stdout, "%s\n", reports[i].c_str());
