@@ -28,6 +28,7 @@ add_subdirectory(face)
 add_subdirectory(analysis)
 add_subdirectory(player)
 add_subdirectory(converters)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 if(FAPKIT_BUILD_TESTS)

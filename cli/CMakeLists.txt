@@ -1,16 +1,16 @@
-# fapkit::app — the pipelines behind the verbs that span modules (synth, demo), as a
-# library so that tests call them directly. Not installed.
-add_library(fapkit_app STATIC src/app/synth_run.cpp src/app/analyze_run.cpp src/app/demo_run.cpp)
-add_library(fapkit::app ALIAS fapkit_app)
-target_include_directories(fapkit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fapkit_app PUBLIC fapkit::analysis fapkit::player fapkit::converters
-  PRIVATE nlohmann_json::nlohmann_json)
-fapkit_warnings(fapkit_app)
-
-# The one fapkit binary: parsing and printing only; the work is in the libraries.
-add_executable(fapkit src/main.cpp src/verbs_fap.cpp src/verbs_model.cpp src/verbs_play.cpp
-  src/verbs_analysis.cpp src/verbs_synthesis.cpp src/verbs_export.cpp src/verbs_demo.cpp)
-target_link_libraries(fapkit PRIVATE fapkit::app fapkit::fap fapkit::face fapkit::player fapkit::analysis
-  fapkit::converters CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The one fapkit binary: flags onto pipeline options, summaries printed; the work is in
+# fapkit::pipeline. The image and video verbs' library (fapkit::pipeline_media) is not
+# linked but opened when one of them runs (src/media.cpp), so that the other verbs start
+# without loading OpenCV, OSMesa and dlib.
+add_executable(fapkit src/main.cpp src/media.cpp src/verbs_fap.cpp src/verbs_model.cpp
+  src/verbs_play.cpp src/verbs_analysis.cpp src/verbs_synthesis.cpp src/verbs_export.cpp
+  src/verbs_demo.cpp)
+target_link_libraries(fapkit PRIVATE fapkit::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json
+  ${CMAKE_DL_LIBS})
+target_compile_definitions(fapkit PRIVATE
+  FAPKIT_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
+  FAPKIT_BUILD_MEDIA_LIBRARY="$<TARGET_FILE:fapkit_pipeline_media>")
+add_dependencies(fapkit fapkit_pipeline_media)
+set_target_properties(fapkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 fapkit_warnings(fapkit)
 install(TARGETS fapkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

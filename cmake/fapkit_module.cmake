@@ -1,12 +1,17 @@
 # fapkit_module(<name> SOURCES … [DEPS …] [PRIVATE_DEPS …])
-# One static library per module folder: target fapkit_<name>, alias fapkit::<name>,
-# public headers in <folder>/include/fapkit/<name>/, installed and exported.
+# One shared library per module (two in analysis/): target fapkit_<name>, alias
+# fapkit::<name>, public headers in <folder>/include/fapkit/<folder>/, installed and exported.
+# Shared, so that the fapkit binary loads only the modules a verb uses: the image and video
+# verbs' libraries (OpenCV, OSMesa, dlib, through vision/player/pipeline_media) are opened on
+# demand (cli/src/media.cpp), and every module exists once in a process.
 function(fapkit_module name)
   cmake_parse_arguments(M "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
-  add_library(fapkit_${name} STATIC ${M_SOURCES})
+  add_library(fapkit_${name} SHARED ${M_SOURCES})
   add_library(fapkit::${name} ALIAS fapkit_${name})
   set_target_properties(fapkit_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME fapkit_${name}
-    POSITION_INDEPENDENT_CODE ON)
+    POSITION_INDEPENDENT_CODE ON INSTALL_RPATH "$ORIGIN")
+  # Calls inside a library are not interposed: they inline as in a static build.
+  target_compile_options(fapkit_${name} PRIVATE -fno-semantic-interposition)
   target_compile_features(fapkit_${name} PUBLIC cxx_std_20)
   target_include_directories(fapkit_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -14,7 +19,7 @@ function(fapkit_module name)
   target_link_libraries(fapkit_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   fapkit_warnings(fapkit_${name})
   install(TARGETS fapkit_${name} EXPORT fapkitTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 

@@ -9,7 +9,7 @@
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/synthesis.h"
-#include "fapkit/app/synth_run.h"
+#include "fapkit/analysis/dataset.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"

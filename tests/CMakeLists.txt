@@ -43,8 +43,9 @@ fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
 fapkit_test(analysis_tests analysis/image_io_test.cpp analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
   analysis/statistics_test.cpp
-  LIBS fapkit::analysis fapkit::app)
-target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs)
-fapkit_test(app_tests app/demo_test.cpp app/analyze_test.cpp LIBS fapkit::app fapkit::fap nlohmann_json::nlohmann_json)
-target_link_libraries(app_tests PRIVATE opencv_imgcodecs)
-add_dependencies(app_tests fapkit)
+  LIBS fapkit::vision fapkit::pipeline_media)
+target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs opencv_imgproc)
+fapkit_test(pipeline_tests pipeline/demo_test.cpp pipeline/analyze_test.cpp
+  LIBS fapkit::pipeline_media nlohmann_json::nlohmann_json)
+target_link_libraries(pipeline_tests PRIVATE opencv_imgcodecs)
+add_dependencies(pipeline_tests fapkit)

@@ -1,6 +1,7 @@
-// Shared plumbing of the fapkit command line: each verb registers a subcommand and a
-// run function; main() parses, runs the chosen verb and turns errors into exit codes
-// (0 ok, 1 failure or problems found, 2 bad input or usage).
+// Shared plumbing of the fapkit command line: each verb registers a subcommand whose flags
+// fill an options object the verb owns (fapkit/pipeline/), and a run function that makes
+// the one pipeline call and prints its summary; main() parses, runs the chosen verb and
+// turns errors into exit codes (0 ok, 1 failure or problems found, 2 bad input or usage).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "fapkit/fap/stream.h"
+#include "fapkit/pipeline/options.h"
 
 namespace fapkit::cli {
 
@@ -26,8 +27,10 @@ void add_synthesis_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs);
 void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs);
 
-// Writes a FAP stream as .fap, .csv or .json by the path's extension; for .fap, prints
-// on stderr what a strict player would misread (a fractional fps).
-void write_fap_output(const std::string& path, const FapStream& stream);
+// --model and --fdp-map.
+void add_model_flags(CLI::App* app, pipeline::ModelSpec& spec);
+
+// Prints "warning: <path>: <w>" on stderr for each of `warnings`.
+void print_warnings(const std::string& path, const std::vector<std::string>& warnings);
 
 }  // namespace fapkit::cli

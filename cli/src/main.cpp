@@ -7,21 +7,10 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/limits.h"
 
-int main(int argc, char** argv) {
-  // llvmpipe page-faults megabytes per frame with glibc's default thresholds; these cut
-  // a large mesh's render time about three-fold (DESIGN.md measurements).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  // FFmpeg's own complaints about a broken video ("moov atom not found") would add lines
-  // to fapkit's one-line error, which names the file itself. A value set by the user wins.
-  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
-  CLI::App app{
-      "fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
-      "headless playback and glTF export"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", "fapkit 0.1.0");
-  // Limits on what any verb reads (fapkit/fap/limits.h); accepted before or after the verb.
-  fapkit::Limits limits;
+namespace {
+
+// Limits on what any verb reads (fapkit/fap/limits.h); accepted before or after the verb.
+void add_limit_options(CLI::App& app, fapkit::Limits& limits) {
   const char* const group = "Limits (any verb)";
   app.add_option("--max-frames", limits.frames,
                  "refuse streams, tracks, animations and videos longer than this")
@@ -42,6 +31,25 @@ int main(int argc, char** argv) {
       ->transform(CLI::AsSizeValue(false))
       ->capture_default_str()
       ->group(group);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // llvmpipe page-faults megabytes per frame with glibc's default thresholds; these cut
+  // a large mesh's render time about three-fold (DESIGN.md measurements).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // FFmpeg's own complaints about a broken video ("moov atom not found") would add lines
+  // to fapkit's one-line error, which names the file itself. A value set by the user wins.
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  CLI::App app{
+      "fapkit: MPEG-4 facial animation — FAP files, fitting, tracking, analysis, "
+      "headless playback and glTF export"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "fapkit 0.1.0");
+  fapkit::Limits limits;
+  add_limit_options(app, limits);
   app.fallthrough();
   app.footer(
       "Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size and\n"

@@ -10,12 +10,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
 #include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/landmarks.h"
-#include "fapkit/app/synth_run.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
+#include "fapkit/pipeline/synth.h"
 
 namespace fapkit {
 namespace {
@@ -28,13 +29,13 @@ class TrackTest : public ::testing::Test {
     // One folder per process: ctest runs each test in its own process, in parallel.
     dir_ = fs::temp_directory_path() / ("fapkit_track_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
-    SynthRunOptions o;
-    o.dir = dir_;
-    o.synth.persons = 1;
-    o.synth.expressions = {"surprise"};
-    o.synth.outlier_share = 0;
-    o.synth.min_frames = o.synth.max_frames = 24;
-    run_synth(o);
+    pipeline::SynthOptions o;
+    o.dir = dir_.string();
+    o.persons = 1;
+    o.expressions = {"surprise"};
+    o.outlier_share = 0;
+    o.min_frames = o.max_frames = 24;
+    pipeline::run_synth(o);
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;

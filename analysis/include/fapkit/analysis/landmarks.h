@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/track_options.h"
 
 namespace fapkit {
 
@@ -28,10 +29,6 @@ class FrameSource;    // fapkit/analysis/track.h
 struct DynamicModel;  // fapkit/analysis/dynamic_model.h
 
 using Landmarks68 = std::array<Eigen::Vector2d, 68>;
-
-// Where libdlib-data installs the predictor.
-inline constexpr const char* kDefaultLandmarkModel =
-    "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
 
 class LandmarkDetector {
  public:
@@ -61,21 +58,12 @@ std::vector<Correspondence> landmarks_to_correspondences(const Landmarks68& poin
 // How far a track lies from the landmarks an independent detector finds, per frame: the
 // mean distance of the FDP points compared (eye corners 3.7, 3.11, 3.8, 3.12, mouth
 // corners 8.3, 8.4, nose 9.15) to their landmarks, over the inter-ocular distance.
-struct LandmarkAgreement {
-  std::vector<int> frames;    // frames compared (the detector found a face; not anchored)
-  std::vector<double> error;  // per compared frame
-  double median = 0;
-  double above_010 = 0;               // share of compared frames with error > 0.10
-  std::vector<double> block_medians;  // median per block of `block` frames along the video
-  int no_face = 0;                    // frames looked at where the detector found none
-};
 
 // Every `every`-th frame of `frames` (the video `track` was made from), skipping the
 // track's anchored frames.
-LandmarkAgreement compare_with_landmarks(FrameSource& frames,
-                                         const DynamicModel& track, const FaceModel& model,
-                                         const LandmarkDetector& detector, int every = 1,
-                                         int block = 600);
+LandmarkAgreement compare_with_landmarks(FrameSource& frames, const DynamicModel& track,
+                                         const FaceModel& model, const LandmarkDetector& detector,
+                                         int every = 1, int block = 600);
 
 // The inter-ocular distance (outer eye corners 36–45), the unit landmark errors are given in.
 double interocular(const Landmarks68& points);

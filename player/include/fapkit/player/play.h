@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fapkit/face/animate.h"
+#include "fapkit/fap/progress.h"
 #include "fapkit/fap/stream.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"
@@ -13,18 +14,16 @@
 namespace fapkit {
 
 // Called after each frame with (frames done, frames in all).
-using Progress = std::function<void(int, int)>;
-
 struct PlayOptions {
-  double fps = 0;               // output rate; 0 = the stream's own
-  int contact_every = 0;        // keep every k-th frame for a contact sheet (0: none)
+  double fps = 0;         // output rate; 0 = the stream's own
+  int contact_every = 0;  // keep every k-th frame for a contact sheet (0: none)
 };
 
 struct PlaySummary {
   int frames = 0;
-  double seconds = 0;           // wall time of the whole run
-  double fps_achieved = 0;      // frames / seconds
-  std::vector<cv::Mat> kept;    // frames kept for the contact sheet
+  double seconds = 0;         // wall time of the whole run
+  double fps_achieved = 0;    // frames / seconds
+  std::vector<cv::Mat> kept;  // frames kept for the contact sheet
   std::vector<int> kept_numbers;
 };
 

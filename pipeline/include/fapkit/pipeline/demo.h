@@ -17,11 +17,12 @@
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <string>
 #include <vector>
 
-namespace fapkit {
+#include "fapkit/fap/progress.h"
+
+namespace fapkit::pipeline {
 
 struct DemoOptions {
   std::filesystem::path out;
@@ -61,20 +62,17 @@ struct DemoMotion {
 
 struct DemoSummary {
   std::vector<DemoStage> stages;
-  int sequences = 0, frames = 0;
-  double mean_error_model = 0, mean_error_klt = 0;  // eq. (1) at the last frame, pixels
-  double track_fps_model = 0, track_fps_klt = 0;    // frames/s, decoding excluded
-  std::vector<DemoRoundTrip> round_trip;            // per expression
-  std::vector<GuardRoundTrip> guard_round_trip;     // the guard population
-  std::vector<DemoMotion> motion;                   // per moving FDP point, least followed first
+  int sequences = 0, frames = 0, outliers = 0;
+  double mean_error_model_px = 0, mean_error_klt_px = 0;  // eq. (1) at the last frame
+  double track_fps_model = 0, track_fps_klt = 0;          // frames/s, decoding excluded
+  std::vector<DemoRoundTrip> round_trip;                  // per expression
+  std::vector<GuardRoundTrip> guard_round_trip;           // the guard population
+  std::vector<DemoMotion> motion;  // per moving FDP point, least followed first
   std::vector<std::filesystem::path> faps, glbs, videos;
   std::filesystem::path report;
   double seconds = 0;
 };
 
-// (stage name, done, total)
-using StageProgress = std::function<void(const std::string&, int, int)>;
-
 DemoSummary run_demo(const DemoOptions& options, const StageProgress& progress = {});
 
-}  // namespace fapkit
+}  // namespace fapkit::pipeline

@@ -8,7 +8,6 @@
 #include <regex>
 #include <sstream>
 
-#include "fapkit/app/demo_run.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/validate.h"
 #include "run_cli.h"

@@ -1,9 +1,9 @@
-// `fapkit analyze`: a dataset's dynamic models → per expression the representative
-// (generalized median) model, its .fap stream, a Fig. 5-like picture, and the
-// dispersion table (paper Table 1) with and without trimming.
+// `fapkit analyze`: the paper's §4 — a dataset's dynamic models → per expression the
+// representative (generalized median) model, its .fap stream, a Fig. 5-like picture, and
+// the dispersion table (paper Table 1) with and without trimming.
 //
-// OUT/<expression>/representative.json  the representative as a fapkit.track file, in a
-//                                       nominal 640×480 frame (ES0 = 100 px)
+// OUT/<expression>/representative.json  the representative as a fapkit.track file, in the
+//                                       nominal frame (kNominal* below)
 // OUT/<expression>.fap                  its FAP stream (PCHIP over `duration_s` at `fps`)
 // OUT/<expression>_frames.png           its 5 frames as wireframes
 // OUT/dispersion.csv, dispersion.md     the table; OUT/analysis.json everything else
@@ -17,11 +17,11 @@
 
 #include "fapkit/analysis/roundtrip.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/app/synth_run.h"
+#include "fapkit/fap/progress.h"
 
-namespace fapkit {
+namespace fapkit::pipeline {
 
-struct AnalyzeRunOptions {
+struct AnalyzeOptions {
   std::filesystem::path manifest, out;
   AnalysisOptions analysis;
   double fps = 25, duration_s = 2;
@@ -37,15 +37,21 @@ struct ExpressionResult {
   std::filesystem::path fap, picture, representative;
 };
 
-struct AnalyzeRunSummary {
+struct AnalyzeSummary {
   std::vector<ExpressionResult> expressions;
   int models = 0, from_truth = 0;  // items analysed from ground truth (no track)
   double seconds = 0;
 };
 
-AnalyzeRunSummary run_analyze(const AnalyzeRunOptions& options, const Progress& progress = {});
+AnalyzeSummary run_analyze(const AnalyzeOptions& options, const Progress& progress = {});
+
+// The nominal frame of the representatives: normalised x × ES0 px about the centre.
+inline constexpr int kNominalWidthPx = 640, kNominalHeightPx = 480;
+inline constexpr double kNominalEs0Px = 100;       // pixels per normalised x unit
+inline constexpr double kNominalCentreXPx = 320;   // where x = 0 lands
+inline constexpr double kNominalEyeLineYPx = 170;  // where the neutral eye line lands
 
 // The representative in the nominal frame, as a track file's dynamic model.
 DynamicModel to_nominal(const NormalizedModel& m);
 
-}  // namespace fapkit
+}  // namespace fapkit::pipeline

@@ -1,14 +1,16 @@
 // The analysis on a synthetic population with planted outliers: trimming must find them.
+#include "fapkit/pipeline/analyze.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "error_message.h"
-#include "fapkit/app/analyze_run.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/pipeline/synth.h"
 #include "shared_data.h"
 #include "strict_fap_reader.h"
 
@@ -20,28 +22,29 @@ namespace fs = std::filesystem;
 TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
   const fs::path dir = fs::temp_directory_path() / ("fapkit_analyze_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  SynthRunOptions so;
-  so.dir = dir / "data";
-  so.synth.persons = 10;
-  so.synth.expressions = {"joy", "anger"};
-  so.size = {320, 240};
-  so.texture_size = 128;
-  const SynthRunSummary synth = run_synth(so);
+  pipeline::SynthOptions so;
+  so.dir = (dir / "data").string();
+  so.persons = 10;
+  so.expressions = {"joy", "anger"};
+  so.width_px = 320;
+  so.height_px = 240;
+  so.texture_size_px = 128;
+  const pipeline::SynthSummary synth = pipeline::run_synth(so);
   ASSERT_EQ(synth.sequences, 20);
   ASSERT_EQ(synth.outliers, 2);  // 10 % of each class
-  AnalyzeRunOptions ao;
-  ao.manifest = so.dir / "manifest.json";
+  pipeline::AnalyzeOptions ao;
+  ao.manifest = fs::path(so.dir) / "manifest.json";
   ao.out = dir / "out";
   std::vector<std::pair<int, int>> ticks;
-  const AnalyzeRunSummary s =
-      run_analyze(ao, [&](int done, int total) { ticks.emplace_back(done, total); });
+  const pipeline::AnalyzeSummary s =
+      pipeline::run_analyze(ao, [&](int done, int total) { ticks.emplace_back(done, total); });
   ASSERT_EQ(s.expressions.size(), 2u);
   // Progress: 20 items then 2 classes, against a total known from the start.
   ASSERT_EQ(ticks.size(), 22u);
   for (std::size_t i = 0; i < ticks.size(); ++i)
     EXPECT_EQ(ticks[i], std::make_pair(static_cast<int>(i) + 1, 22));
   EXPECT_EQ(s.from_truth, 20);
-  for (const ExpressionResult& r : s.expressions) {
+  for (const pipeline::ExpressionResult& r : s.expressions) {
     SCOPED_TRACE(r.analysis.expression);
     ASSERT_EQ(r.planted_outliers.size(), 1u);
     EXPECT_NE(std::find(r.trimmed_ids.begin(), r.trimmed_ids.end(), r.planted_outliers[0]),
@@ -62,14 +65,14 @@ TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
   j["items"] = nlohmann::json::array();
   write_file_atomic(dir / "data" / "empty.json", j.dump());
   ao.manifest = dir / "data" / "empty.json";
-  EXPECT_EQ(test::message_of([&] { run_analyze(ao); }),
+  EXPECT_EQ(test::message_of([&] { pipeline::run_analyze(ao); }),
             ao.manifest.string() + ": the manifest lists no items: nothing to analyse");
   const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
   if (fs::exists(candide)) {
     j = nlohmann::json::parse(manifest);
     std::size_t second = 1;  // the second item of the first item's class
     while (j["items"][second]["expression"] != j["items"][0]["expression"]) ++second;
-    const fs::path truth = so.dir / j["items"][second]["truth"].get<std::string>();
+    const fs::path truth = fs::path(so.dir) / j["items"][second]["truth"].get<std::string>();
     // A track of Candide-3 (its neutral, in pixels), in a class of the built-in face.
     DynamicModel other;
     other.model = candide.string();
@@ -78,8 +81,8 @@ TEST(AnalyzeRun, TrimmingRemovesThePlantedOutliersAndWritesTheTable) {
     const FaceModel c = load_face_model(other.model);
     for (int f = 0; f < 3; ++f) other.frames.push_back(300 * c.vertices.leftCols(2).array() + 320);
     write_file_atomic(truth, write_dynamic_model(other, &c));
-    ao.manifest = so.dir / "manifest.json";
-    const std::string message = test::message_of([&] { run_analyze(ao); });
+    ao.manifest = fs::path(so.dir) / "manifest.json";
+    const std::string message = test::message_of([&] { pipeline::run_analyze(ao); });
     EXPECT_NE(message.find("mixes face models of different topologies"), std::string::npos)
         << message;
   }
@@ -93,28 +96,30 @@ TEST(AnalyzeRun, ACandidePopulationFromTruthGivesBackThePrototypes) {
   if (!fs::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
   const fs::path dir = fs::temp_directory_path() / ("fapkit_guard_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  SynthRunOptions so;
-  so.dir = dir / "data";
-  so.model = candide;
-  so.synth.persons = 4;
-  so.synth.expressions = {"surprise", "sadness"};
-  so.synth.outlier_share = 0;
-  so.size = {320, 240};
-  so.texture_size = 128;
-  ASSERT_EQ(run_synth(so).sequences, 8);
-  const DynamicModel truth = read_dynamic_model_file(so.dir / "p00_surprise" / "truth.json");
+  pipeline::SynthOptions so;
+  so.dir = (dir / "data").string();
+  so.model = candide.string();
+  so.persons = 4;
+  so.expressions = {"surprise", "sadness"};
+  so.outlier_share = 0;
+  so.width_px = 320;
+  so.height_px = 240;
+  so.texture_size_px = 128;
+  ASSERT_EQ(pipeline::run_synth(so).sequences, 8);
+  const DynamicModel truth =
+      read_dynamic_model_file(fs::path(so.dir) / "p00_surprise" / "truth.json");
   EXPECT_EQ(truth.model, fs::absolute(candide).string());
   ASSERT_EQ(truth.frames[0].rows(), 113);  // Candide-3's vertices, not the built-in face's
   // Framed like the built-in face: the face spans about half the frame's height.
   const double height = truth.frames[0].col(1).maxCoeff() - truth.frames[0].col(1).minCoeff();
   EXPECT_GT(height, 0.35 * 240);
   EXPECT_LT(height, 0.8 * 240);
-  AnalyzeRunOptions ao;
-  ao.manifest = so.dir / "manifest.json";
+  pipeline::AnalyzeOptions ao;
+  ao.manifest = fs::path(so.dir) / "manifest.json";
   ao.out = dir / "out";
-  const AnalyzeRunSummary s = run_analyze(ao);
+  const pipeline::AnalyzeSummary s = pipeline::run_analyze(ao);
   ASSERT_EQ(s.expressions.size(), 2u);
-  for (const ExpressionResult& r : s.expressions) {
+  for (const pipeline::ExpressionResult& r : s.expressions) {
     SCOPED_TRACE(r.analysis.expression);
     ASSERT_TRUE(r.has_prototype);
     EXPECT_LT(r.round_trip.mean_relative_error, 0.15);

@@ -1,0 +1,72 @@
+// The tracker's options and what it reports (fapkit/analysis/track.h tracks), in a header
+// without the image library, so that code that only sets options or reads results (the
+// pipeline's headers, the CLI) needs none.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fapkit {
+
+// Where libdlib-data installs the predictor.
+inline constexpr const char* kDefaultLandmarkModel =
+    "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+
+enum class TrackMethod { Model, Klt };
+
+struct TrackOptions {
+  TrackMethod method = TrackMethod::Model;
+  // Model-based tracker.
+  int iterations = 5;  // Gauss–Newton iterations per pyramid level (at most)
+  double converged_px =
+      0.01;               // stop when no vertex moves further in an iteration (pixels of the level)
+  double velocity = 1.0;  // share of the last frame's motion each frame starts from
+  int search_margin = 32;     // pixels around the last frame's face searched in the next
+  int sample_step = 2;        // template pixels sampled every this many pixels
+  double min_gradient = 1.0;  // template samples flatter than this (grey levels/px) are skipped
+  double tukey_c = 4.685;     // Tukey biweight cut-off in robust standard deviations
+  double lip_weight =
+      1.0;                // pull of the inner lips to the mouth opening's edges (× mean curvature)
+  double lip_dark = 0.6;  // the opening is darker than this share of the lips' shade
+  // Anchoring (model-based): dlib's 68 landmarks detected every `anchor_every` frames, and
+  // whenever the residual exceeds `anchor_residual` × its running median, pull the face
+  // (eye corners, nose, mouth corners) to them. Empty model path: no anchoring.
+  std::string landmark_model;
+  int anchor_every = 30;
+  double anchor_residual = 1.5;
+  double anchor_weight = 0.5;    // × mean curvature per vertex coordinate
+  double reinit_distance = 0.2;  // anchor points further off than this × inter-ocular: start again
+  double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
+  double prior = 1e-3;           // weak pull of the FAP values towards 0 (× their own curvature)
+  // KLT (+ deformation).
+  bool deform = true;       // false: plain KLT, the paper's comparison baseline
+  int window = 21;          // KLT window (pixels)
+  int levels = 3;           // pyramid levels above the base
+  double fb_max_px = 1.0;   // forward–backward error above this: lost
+  double robust_k = 3.0;    // displacement further than k·MAD from the median: lost
+  double pull_weight = 20;  // soft pull of well-tracked nodes (× the mean spring)
+};
+
+struct TrackSummary {
+  int frames = 0;
+  double lost_fraction = 0;           // KLT: mean share of nodes lost per frame
+  double mean_residual = 0;           // model: mean robust RMS intensity residual (grey levels)
+  double track_seconds = 0;           // time spent tracking, decoding excluded (anchoring included)
+  double anchor_seconds = 0;          // of which landmark detection
+  int anchor_attempts = 0;            // frames where landmarks were looked for
+  int reinitialised = 0;              // anchorings that found the face lost and started again
+  std::vector<std::string> warnings;  // black, duplicated, … frames
+};
+
+// A track against dlib's per-frame detections (compare_with_landmarks in landmarks.h): the
+// mean distance of the eye corners, nose and lip corners / the inter-ocular distance.
+struct LandmarkAgreement {
+  std::vector<int> frames;    // frames compared (the detector found a face; not anchored)
+  std::vector<double> error;  // per compared frame
+  double median = 0;
+  double above_010 = 0;               // share of compared frames with error > 0.10
+  std::vector<double> block_medians;  // median per block of `block` frames along the video
+  int no_face = 0;                    // frames looked at where the detector found none
+};
+
+}  // namespace fapkit

@@ -1,0 +1,69 @@
+#include "fapkit/analysis/dataset.h"
+
+#include <nlohmann/json.hpp>
+
+#include "fapkit/face/json_document.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/fap/limits.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit {
+
+Dataset read_dataset(const fs::path& manifest) {
+  return parse_dataset(read_file(manifest), manifest.parent_path(), manifest.string());
+}
+
+Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_view source) {
+  const std::string src(source);
+  return read_json_document(text, source, "fapkit.dataset", "a manifest from fapkit synth",
+                            [&](const nlohmann::json& j) {
+                              Dataset d;
+                              d.root = root;
+                              d.fps = j.value("fps", 25.0);
+                              d.prototypes = j.value("prototypes", "");
+                              if (j.contains("image_size")) {
+                                d.image_width = j["image_size"].at(0).get<int>();
+                                d.image_height = j["image_size"].at(1).get<int>();
+                                check_image_size(d.image_width, d.image_height, src);
+                              }
+                              for (const auto& it : j.at("items")) {
+                                DatasetItem i;
+                                i.id = it.value("id", "");
+                                i.person = it.value("person", "");
+                                i.expression = it.value("expression", "");
+                                if (i.expression.empty())
+                                  throw Error("item '" + i.id + "' has no expression label", src);
+                                i.outlier = it.value("outlier", false);
+                                i.frames = it.value("frames", "");
+                                i.truth = it.value("truth", "");
+                                i.fitted_truth = it.value("fitted_truth", "");
+                                i.track = it.value("track", "");
+                                d.items.push_back(i);
+                              }
+                              return d;
+                            });
+}
+
+void write_dataset(const fs::path& manifest, const Dataset& d) {
+  nlohmann::ordered_json j = json_document("fapkit.dataset");
+  j["fps"] = d.fps;
+  j["image_size"] = {d.image_width, d.image_height};
+  if (!d.prototypes.empty()) j["prototypes"] = d.prototypes;
+  auto& items = j["items"] = nlohmann::ordered_json::array();
+  for (const DatasetItem& i : d.items) {
+    nlohmann::ordered_json ji = {{"id", i.id},
+                                 {"person", i.person},
+                                 {"expression", i.expression},
+                                 {"outlier", i.outlier},
+                                 {"frames", i.frames},
+                                 {"truth", i.truth},
+                                 {"fitted_truth", i.fitted_truth}};
+    if (!i.track.empty()) ji["track"] = i.track;
+    items.push_back(ji);
+  }
+  write_file_atomic(manifest, j.dump(1) + "\n");
+}
+
+}  // namespace fapkit

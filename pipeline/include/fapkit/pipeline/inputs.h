@@ -1,0 +1,19 @@
+// Many inputs in one call: the files named, a folder standing for its files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fapkit::pipeline {
+
+// The files named, a folder standing for its files with one of `extensions` (sorted by
+// name). Throws fapkit::Error naming a folder that holds none.
+std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
+                                       const std::vector<std::string>& extensions);
+
+// One output per input in `dir`: <dir>/<input stem>.<extension>. Throws fapkit::Error,
+// before anything is written, when two inputs would write the same output.
+std::vector<std::string> outputs_in(const std::string& dir, const std::vector<std::string>& inputs,
+                                    const std::string& extension);
+
+}  // namespace fapkit::pipeline

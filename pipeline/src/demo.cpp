@@ -1,0 +1,373 @@
+#include "fapkit/pipeline/demo.h"
+
+#include <chrono>
+#include <map>
+#include <random>
+
+#include "demo_report.h"
+#include "fapkit/analysis/dataset.h"
+#include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/roundtrip.h"
+#include "fapkit/analysis/synth.h"
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/analysis/track.h"
+#include "fapkit/converters/gltf.h"
+#include "fapkit/face/animate.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/pipeline/analyze.h"
+#include "fapkit/pipeline/synth.h"
+#include "fapkit/player/play.h"
+#include "synth_camera.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The points a person would click (paper §2: 5–8 correspondences), with noise.
+constexpr double kClickNoisePx = 1.0;
+std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& truth,
+                                         std::mt19937& rng) {
+  std::normal_distribution<double> g(0, kClickNoisePx);
+  std::vector<Correspondence> out;
+  for (const char* n : {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4", "4.1", "4.2"}) {
+    Eigen::Vector2d p = Eigen::Vector2d::Zero();
+    for (int v : m.fdp.at(n)) p += truth.row(v).transpose();
+    p /= static_cast<double>(m.fdp.at(n).size());
+    out.push_back({n, -1, p + Eigen::Vector2d(g(rng), g(rng))});
+  }
+  return out;
+}
+
+// What the stages hand on to each other.
+struct DemoRun {
+  const DemoOptions& o;
+  const StageProgress& progress;
+  DemoSummary summary;
+  SynthOptions population;
+  AnalyzeSummary analysis;
+  double alpha = 0;
+  std::mt19937 click_rng;  // the noise of every click, fit after fit
+  Clock::time_point stage_start = Clock::now();
+
+  DemoRun(const DemoOptions& options, const StageProgress& report)
+      : o(options), progress(report), click_rng(options.seed + 5) {}
+
+  void finish_stage(const std::string& name) {
+    summary.stages.push_back(
+        {name, std::chrono::duration<double>(Clock::now() - stage_start).count()});
+    stage_start = Clock::now();
+  }
+  Progress progress_of(const std::string& stage) const {
+    return [this, stage](int d, int t) {
+      if (progress) progress(stage, d, t);
+    };
+  }
+};
+
+// Fit a sequence's neutral frame from noisy clicks on its true FDP points (`truth_model`
+// names them; the fit is of `base`) and write it as <seq>/fitted.json.
+FittedFace fit_sequence(const fs::path& seq, const DynamicModel& truth,
+                        const FaceModel& truth_model, const FaceModel& base,
+                        const SynthOptions& population, std::mt19937& rng) {
+  FittedFace face = fit_face(base, noisy_clicks(truth_model, truth.frames[0], rng),
+                             {population.width_px, population.height_px});
+  face.image = (seq / "frames" / "frame_00000.png").string();
+  write_file_atomic(seq / "fitted.json", write_fitted_face(face));
+  return face;
+}
+
+// Track a sequence from its fit and write the track as <seq>/<name>.
+DynamicModel track_sequence(const fs::path& seq, const DatasetItem& item, const FaceModel& base,
+                            const FittedFace& face, const fapkit::TrackOptions& options,
+                            const std::string& name, fapkit::TrackSummary* summary) {
+  FrameSource frames((seq / "frames").string());
+  DynamicModel tracked = track(frames, base, face, options, summary);
+  tracked.sequence = item.id;
+  tracked.person = item.person;
+  tracked.expression = item.expression;
+  write_file_atomic(seq / name, write_dynamic_model(tracked, &base));
+  return tracked;
+}
+
+// 1. The population.
+void synth_stage(DemoRun& run) {
+  SynthOptions& so = run.population;
+  so.dir = (run.o.out / "dataset").string();
+  so.persons = run.o.quick ? 4 : run.o.persons;
+  so.seed = run.o.seed;
+  if (run.o.quick) {
+    so.width_px = 320;
+    so.height_px = 240;
+    so.min_frames = 10;
+    so.max_frames = 14;
+    so.texture_size_px = 256;
+  }
+  const SynthSummary synth = run_synth(so, run.progress_of("synth"));
+  run.summary.sequences = synth.sequences;
+  run.summary.frames = synth.frames;
+  run.summary.outliers = synth.outliers;
+  run.finish_stage("synth: " + std::to_string(synth.sequences) + " sequences, " +
+                   std::to_string(synth.frames) + " frames");
+}
+
+// The errors and followed motion of both trackers, gathered over the sequences.
+struct TrackerScores {
+  std::vector<std::vector<double>> error;               // eq. (1) per sequence, per frame
+  std::map<std::string, std::vector<double>> followed;  // per FDP point
+  double seconds = 0;
+};
+
+// Mean error per frame index over the sequences that reach it (Fig. 3).
+std::vector<double> mean_per_frame(const std::vector<std::vector<double>>& e) {
+  std::size_t longest = 0;
+  for (const auto& s : e) longest = std::max(longest, s.size());
+  std::vector<double> m(longest, 0);
+  for (std::size_t f = 0; f < longest; ++f) {
+    int n = 0;
+    for (const auto& s : e)
+      if (f < s.size()) m[f] += s[f], ++n;
+    m[f] /= std::max(1, n);
+  }
+  return m;
+}
+
+void summarise_tracking(DemoRun& run, const TrackerScores& model, const TrackerScores& klt,
+                        int tracked_frames) {
+  DemoSummary& s = run.summary;
+  s.track_fps_model = tracked_frames / std::max(model.seconds, 1e-9);
+  s.track_fps_klt = tracked_frames / std::max(klt.seconds, 1e-9);
+  const double n = static_cast<double>(model.error.size());
+  for (std::size_t i = 0; i < model.error.size(); ++i) {
+    s.mean_error_model_px += model.error[i].back() / n;
+    s.mean_error_klt_px += klt.error[i].back() / n;
+  }
+  write_image(run.o.out / "tracking_error.png",
+              plot_series({mean_per_frame(model.error), mean_per_frame(klt.error)},
+                          {"model-based", "KLT + deformation"},
+                          "Tracking error, eq. (1), mean over " +
+                              std::to_string(model.error.size()) + " sequences",
+                          "pixels"));
+  for (const auto& [fdp, v] : model.followed) {
+    const auto k = klt.followed.find(fdp);
+    s.motion.push_back({fdp, static_cast<int>(v.size()), median_of(v),
+                        k == klt.followed.end() ? 0.0 : median_of(k->second)});
+  }
+  std::sort(s.motion.begin(), s.motion.end(), [](const DemoMotion& a, const DemoMotion& b) {
+    return a.followed_model < b.followed_model;
+  });
+}
+
+// 2. Fit and track every sequence, with the model-based tracker and with the paper's
+// KLT + deformation beside it; the manifests of both sets of tracks.
+void fit_and_track_stage(DemoRun& run) {
+  const fs::path dir(run.population.dir);
+  Dataset d = read_dataset(dir / "manifest.json");
+  Dataset d_klt = d;
+  const FaceModel& base = builtin_face();
+  TrackerScores model, klt;
+  fapkit::TrackOptions klt_options;
+  klt_options.method = TrackMethod::Klt;
+  int tracked_frames = 0;
+  for (std::size_t i = 0; i < d.items.size(); ++i) {
+    const fs::path seq = d.root / d.items[i].id;
+    const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+    const FittedFace face = fit_sequence(seq, truth, base, base, run.population, run.click_rng);
+    for (const bool model_based : {true, false}) {
+      fapkit::TrackSummary ts;
+      const std::string name = model_based ? "track.json" : "track_klt.json";
+      const DynamicModel tracked =
+          track_sequence(seq, d.items[i], base, face,
+                         model_based ? fapkit::TrackOptions{} : klt_options, name, &ts);
+      (model_based ? d : d_klt).items[i].track = d.items[i].id + "/" + name;
+      TrackerScores& scores = model_based ? model : klt;
+      scores.error.push_back(tracking_error(tracked, truth));
+      for (const PointMotion& p : followed_motion(tracked, truth, base))
+        scores.followed[p.fdp].push_back(p.followed);
+      scores.seconds += ts.track_seconds;
+      if (model_based) tracked_frames += ts.frames - 1;
+    }
+    if (run.progress)
+      run.progress("fit + track", static_cast<int>(i) + 1, static_cast<int>(d.items.size()));
+  }
+  write_dataset(dir / "manifest.json", d);
+  write_dataset(dir / "manifest_klt.json", d_klt);
+  summarise_tracking(run, model, klt, tracked_frames);
+  run.finish_stage("fit + track: " + std::to_string(d.items.size()) +
+                   " sequences, twice (model-based and KLT + deformation)");
+}
+
+// 3. Analysis, of both sets of tracks.
+void analyze_stage(DemoRun& run) {
+  AnalyzeOptions ao;
+  ao.manifest = fs::path(run.population.dir) / "manifest.json";
+  ao.out = run.o.out / "analysis";
+  run.alpha = ao.analysis.alpha;
+  run.analysis = run_analyze(ao, run.progress_of("analyze"));
+  ao.manifest = fs::path(run.population.dir) / "manifest_klt.json";
+  ao.out = run.o.out / "analysis_klt";
+  const AnalyzeSummary klt = run_analyze(ao);
+  for (std::size_t i = 0; i < run.analysis.expressions.size(); ++i) {
+    const ExpressionResult& r = run.analysis.expressions[i];
+    const ExpressionResult& k = klt.expressions[i];
+    run.summary.round_trip.push_back({r.analysis.expression, r.round_trip.mean_relative_error,
+                                      r.round_trip.flipped, k.round_trip.mean_relative_error,
+                                      k.round_trip.flipped});
+  }
+  run.finish_stage("analyze: " + std::to_string(run.analysis.models) + " models, " +
+                   std::to_string(run.analysis.expressions.size()) + " classes, for each tracker");
+}
+
+// The guard population: made and rendered with another model, fitted and tracked with
+// the built-in one (model-based), analysed into OUT/analysis_guard.
+void guard_stage(DemoRun& run) {
+  std::mt19937 rng(run.o.seed + 17);
+  SynthOptions so = run.population;
+  so.dir = (run.o.out / "dataset_guard").string();
+  so.model = run.o.guard_model.string();
+  run_synth(so, run.progress_of("guard: synth"));
+  const FaceModel truth_model = load_face_model(so.model);
+  const FaceModel& base = builtin_face();
+  // What the analysis gives on the true node positions (encoded with the guard's model):
+  // the most the tracks can reach.
+  AnalyzeOptions ao;
+  ao.manifest = fs::path(so.dir) / "manifest.json";
+  ao.out = run.o.out / "analysis_guard_truth";
+  const AnalyzeSummary from_truth = run_analyze(ao);
+  Dataset d = read_dataset(ao.manifest);
+  int done = 0;
+  for (DatasetItem& item : d.items) {
+    const fs::path seq = d.root / item.id;
+    const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+    const FittedFace face = fit_sequence(seq, truth, truth_model, base, so, rng);
+    track_sequence(seq, item, base, face, fapkit::TrackOptions{}, "track.json", nullptr);
+    item.track = item.id + "/track.json";
+    if (run.progress) run.progress("guard: fit + track", ++done, static_cast<int>(d.items.size()));
+  }
+  write_dataset(ao.manifest, d);
+  ao.out = run.o.out / "analysis_guard";
+  const AnalyzeSummary tracked = run_analyze(ao);
+  for (std::size_t i = 0; i < tracked.expressions.size(); ++i) {
+    const ExpressionResult &r = tracked.expressions[i], &t = from_truth.expressions[i];
+    run.summary.guard_round_trip.push_back({r.analysis.expression, r.round_trip.mean_relative_error,
+                                            r.round_trip.flipped, t.round_trip.mean_relative_error,
+                                            t.round_trip.flipped});
+  }
+  run.finish_stage("guard: a population of " + run.o.guard_model.filename().string() +
+                   ", tracked with the built-in model");
+}
+
+// A target face outside the population: its photo rendered, then fitted from clicks.
+struct Target {
+  cv::Mat photo;
+  FittedFace face;
+  FaceModel model;
+};
+
+Target target_stage(DemoRun& run, const fs::path& dir) {
+  const FaceModel& base = builtin_face();
+  Person stranger = make_persons({.persons = 1, .seed = run.o.seed + 1000})[0];
+  stranger.id = 99;
+  const FaceModel stranger_model = person_model(base, stranger);
+  Renderer photographer(stranger_model,
+                        synth_camera(run.population.width_px, run.population.height_px));
+  photographer.set_texture(skin_texture(stranger_model, stranger, run.population.texture_size_px),
+                           stranger_model.uvs_top_down());
+  Target t;
+  t.photo = photographer.render(stranger_model.vertices);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  write_image(dir / "photo.png", t.photo);
+  Points2 truth_px(stranger_model.vertex_count(), 2);
+  for (int v = 0; v < stranger_model.vertex_count(); ++v)
+    truth_px.row(v) = photographer.project(stranger_model.vertices.row(v).transpose()).transpose();
+  t.face = fit_face(base, noisy_clicks(base, truth_px, run.click_rng), t.photo.size());
+  t.face.image = (dir / "photo.png").string();
+  write_file_atomic(dir / "fitted.json", write_fitted_face(t.face));
+  write_image(dir / "fitted_overlay.png",
+              draw_wireframe(t.photo, base, t.face.positions.leftCols(2)));
+  t.model = t.face.as_model(base);
+  run.finish_stage("target: photo and fit");
+  return t;
+}
+
+// The target's renderer: its photo as texture and background, the face framed with a margin.
+RenderOptions target_camera(const DemoRun& run, const Target& t) {
+  RenderOptions ro;
+  ro.width = run.o.quick ? 320 : 512;
+  ro.height = run.o.quick ? 240 : 384;
+  ro.image_width = t.face.image_width;
+  ro.image_height = t.face.image_height;
+  constexpr double kMargin = 1.2;  // the view's height over the face's (y-up pixels)
+  const Eigen::RowVector3d lo = t.model.vertices.colwise().minCoeff(),
+                           hi = t.model.vertices.colwise().maxCoeff();
+  ro.view_center = {(lo.x() + hi.x()) / 2, (lo.y() + hi.y()) / 2};
+  ro.view_half_height =
+      kMargin / 2 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) * ro.height / ro.width);
+  return ro;
+}
+
+// 4–5. Apply and play each representative expression on the target; export it.
+void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
+  const RenderOptions ro = target_camera(run, t);
+  Renderer renderer(t.model, ro);
+  renderer.set_texture(t.photo, t.face.photo_uvs());
+  renderer.set_background(t.photo);
+  const FaceAnimator animator(t.model);
+  constexpr int kSheetThumbnails = 12, kSheetColumns = 6, kThumbnailWidthPx = 160;
+  int done = 0;
+  const int total = static_cast<int>(run.analysis.expressions.size());
+  for (const ExpressionResult& r : run.analysis.expressions) {
+    const std::string e = r.analysis.expression;
+    const FapStream stream = read_fap_file(r.fap);
+    const Animation anim = apply_stream(stream, builtin_face(), t.face);
+    write_file_atomic(dir / (e + "_anim.json"), write_animation(anim));
+    std::vector<Vertices> shapes_y_up;
+    for (const Vertices& f : anim.frames) shapes_y_up.push_back(pixels_to_up(f));
+    fapkit::PlayOptions po;
+    po.contact_every = std::max(1, static_cast<int>(shapes_y_up.size()) / kSheetThumbnails);
+    auto frames_sink = make_png_sink(dir / (e + "_frames"));
+    const fapkit::PlaySummary ps = play_shapes(shapes_y_up, renderer, *frames_sink, po);
+    write_image(dir / (e + "_sheet.png"),
+                contact_sheet(ps.kept, ps.kept_numbers, kSheetColumns, kThumbnailWidthPx));
+    auto video = make_video_sink(dir / (e + ".mp4"), stream.fps, {ro.width, ro.height});
+    play_shapes(shapes_y_up, renderer, *video, {});
+    GltfOptions go;
+    go.texture = t.face.image;
+    write_gltf(dir / (e + ".glb"), fap_morph_animation(animator, &stream), go);
+    run.summary.videos.push_back(dir / (e + ".mp4"));
+    run.summary.glbs.push_back(dir / (e + ".glb"));
+    run.summary.faps.push_back(r.fap);
+    if (run.progress) run.progress("apply + play + export", ++done, total);
+  }
+  run.finish_stage("apply, play (PNG, video, contact sheet) and export (.glb) for " +
+                   std::to_string(total) + " expressions");
+}
+
+}  // namespace
+
+DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
+  const auto start = Clock::now();
+  if (o.persons < 2 || o.persons > 200) throw Error("--persons must be within 2..200");
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) throw Error("cannot create the output folder", o.out.string());
+  DemoRun run(o, progress);
+  synth_stage(run);
+  fit_and_track_stage(run);
+  analyze_stage(run);
+  if (!o.guard_model.empty()) guard_stage(run);
+  const Target target = target_stage(run, o.out / "target");
+  synthesis_stage(run, target, o.out / "target");
+  run.summary.report = o.out / "index.html";
+  write_file_atomic(run.summary.report, demo_report_html(o, run.summary, run.analysis, run.alpha));
+  run.summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return run.summary;
+}
+
+}  // namespace fapkit::pipeline

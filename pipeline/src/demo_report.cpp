@@ -1,0 +1,141 @@
+#include "demo_report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace fapkit::pipeline {
+
+extern const char* const kDemoReportTemplate;  // demo_report.html, demo_report_html.cpp.in
+
+namespace {
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+// printf into a std::string.
+template <typename... Args>
+std::string format(const char* f, Args... args) {
+  char buffer[1024];
+  std::snprintf(buffer, sizeof buffer, f, args...);
+  return buffer;
+}
+
+// A round-trip table row: expression, then two (error, flipped) pairs.
+std::string round_trip_row(const std::string& expression, double error_a, int flipped_a,
+                           double error_b, int flipped_b) {
+  return format(
+      "<tr><td class=\"name\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f %%</td><td>%d</td></tr>\n",
+      expression.c_str(), 100 * error_a, flipped_a, 100 * error_b, flipped_b);
+}
+
+std::string dispersion_rows(const AnalyzeSummary& analysis) {
+  std::string rows;
+  for (const ExpressionResult& r : analysis.expressions) {
+    int caught = 0;
+    for (const auto& p : r.planted_outliers)
+      caught += std::find(r.trimmed_ids.begin(), r.trimmed_ids.end(), p) != r.trimmed_ids.end();
+    rows += format(
+        "<tr><td class=\"name\">%s</td><td>%d</td><td>%zu</td><td>%d of %zu</td><td>%.4f</td>"
+        "<td>%.4f</td><td>%.5f</td><td>%.5f</td></tr>\n",
+        r.analysis.expression.c_str(), r.analysis.models, r.trimmed_ids.size(), caught,
+        r.planted_outliers.size(), r.analysis.mad_untrimmed, r.analysis.mad,
+        r.analysis.objective_exact, r.analysis.objective_greedy);
+  }
+  return rows;
+}
+
+std::string media_cards(const AnalyzeSummary& analysis, std::string& representatives) {
+  std::string cards;
+  for (const ExpressionResult& r : analysis.expressions) {
+    const std::string e = r.analysis.expression;
+    representatives +=
+        "<p><img src=\"analysis/" + r.picture.filename().string() + "\" alt=\"" + e + "\"></p>\n";
+    cards += "<div class=\"card\"><h3>" + e + "</h3><video src=\"target/" + e +
+             ".mp4\" controls loop muted playsinline></video><img src=\"target/" + e +
+             "_sheet.png\" alt=\"" + e + " contact sheet\"><p><a href=\"analysis/" + e + ".fap\">" +
+             e + ".fap</a> · <a href=\"target/" + e + ".glb\">" + e +
+             ".glb</a> · <a href=\"target/" + e +
+             "_frames/frame_00000.png\">frames</a></p></div>\n";
+  }
+  return cards;
+}
+
+}  // namespace
+
+std::string fill_template(std::string text, const std::map<std::string, std::string>& values,
+                          const std::map<std::string, bool>& sections) {
+  for (const auto& [name, keep] : sections) {
+    const std::string open = "{{#" + name + "}}", close = "{{/" + name + "}}";
+    const std::size_t a = text.find(open), b = text.find(close);
+    if (a == std::string::npos || b == std::string::npos || b < a)
+      throw std::out_of_range("the template has no section " + name);
+    if (keep)
+      text.erase(b, close.size()).erase(a, open.size());
+    else
+      text.erase(a, b + close.size() - a);
+  }
+  std::string out;
+  for (std::size_t at = 0;;) {
+    const std::size_t a = text.find("{{", at);
+    if (a == std::string::npos) return out + text.substr(at);
+    const std::size_t b = text.find("}}", a);
+    if (b == std::string::npos) throw std::out_of_range("an unclosed {{ in the template");
+    out += text.substr(at, a - at) + values.at(text.substr(a + 2, b - a - 2));
+    at = b + 2;
+  }
+}
+
+std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
+                             const AnalyzeSummary& analysis, double alpha) {
+  std::string round_trip, guard, motion, timings, representatives;
+  for (const DemoRoundTrip& r : s.round_trip)
+    round_trip +=
+        round_trip_row(r.expression, r.error_model, r.flipped_model, r.error_klt, r.flipped_klt);
+  for (const GuardRoundTrip& r : s.guard_round_trip)
+    guard += round_trip_row(r.expression, r.error_tracked, r.flipped_tracked, r.error_truth,
+                            r.flipped_truth);
+  for (const DemoMotion& m : s.motion)
+    motion += format("<tr><td class=\"name\">%s</td><td>%d</td><td>%.2f</td><td>%.2f</td></tr>\n",
+                     m.fdp.c_str(), m.sequences, m.followed_model, m.followed_klt);
+  double total = 0;
+  for (const DemoStage& st : s.stages) {
+    timings += format("<tr><td class=\"name\">%s</td><td>%.2f</td></tr>\n",
+                      html_escape(st.name).c_str(), st.seconds);
+    total += st.seconds;
+  }
+  const std::string cards = media_cards(analysis, representatives);
+  return fill_template(
+      kDemoReportTemplate,
+      {{"sequences", std::to_string(s.sequences)},
+       {"outliers", std::to_string(s.outliers)},
+       {"frames", std::to_string(s.frames)},
+       {"dispersion_rows", dispersion_rows(analysis)},
+       {"alpha", format("%g", alpha)},
+       {"round_trip_rows", round_trip},
+       {"guard_model", html_escape(o.guard_model.filename().string())},
+       {"guard_rows", guard},
+       {"motion_rows", motion},
+       {"tracking_error",
+        format("%.2f px model-based (%.0f frames/s), %.2f px KLT + deformation (%.0f frames/s)",
+               s.mean_error_model_px, s.track_fps_model, s.mean_error_klt_px, s.track_fps_klt)},
+       {"representatives", representatives},
+       {"synthesis_cards", cards},
+       {"timing_rows", timings},
+       {"total_seconds", format("%.2f", total)}},
+      {{"guard", !s.guard_round_trip.empty()}});
+}
+
+}  // namespace fapkit::pipeline

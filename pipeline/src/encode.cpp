@@ -1,0 +1,42 @@
+#include "fapkit/pipeline/encode.h"
+
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/converters/fap_table_io.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/pipeline/fap_files.h"
+
+namespace fapkit::pipeline {
+
+EncodeSummary run_encode(const EncodeOptions& o, const Progress&) {
+  const DynamicModel m = read_dynamic_model_file(o.track);
+  const FaceModel topology = load_face_model(o.model.empty() ? m.model : o.model);
+  const FapStream s = encode_dynamic_model(m, topology, o.encoding);
+  EncodeSummary summary;
+  summary.warnings = write_fap_output(o.output, s);
+  summary.frames = s.frames.size();
+  summary.faps = s.used().count();
+  return summary;
+}
+
+AnimationSummary run_apply(const ApplyOptions& o, const Progress&) {
+  const FittedFace target = read_fitted_face_file(o.face);
+  FapReadOptions read;
+  read.values_x20 = o.values_x20;
+  Animation a = apply_stream(read_fap_any(o.fap, read), load_face_model(target.model), target);
+  a.face = o.face;
+  write_file_atomic(o.output, write_animation(a));
+  return {a.frames.size()};
+}
+
+AnimationSummary run_clone(const CloneOptions& o, const Progress&) {
+  const FittedFace target = read_fitted_face_file(o.face);
+  Animation a =
+      clone_expression(read_dynamic_model_file(o.source), load_face_model(target.model), target);
+  a.face = o.face;
+  write_file_atomic(o.output, write_animation(a));
+  return {a.frames.size()};
+}
+
+}  // namespace fapkit::pipeline

@@ -1,0 +1,79 @@
+#include "fapkit/pipeline/fit.h"
+
+#include <filesystem>
+
+#include "fapkit/analysis/fit.h"
+#include "fapkit/analysis/image_io.h"
+#include "fapkit/analysis/landmarks.h"
+#include "fapkit/analysis/track.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/file_io.h"
+#include "fapkit/player/sinks.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit::pipeline {
+namespace {
+
+bool is_video(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".mp4" || ext == ".avi" || ext == ".mkv" || ext == ".webm" || ext == ".mov";
+}
+
+// The photo to fit, and where the fitted face will find it again: a video's first frame
+// is saved beside the output.
+cv::Mat read_photo(const FitOptions& o, std::string& photo_path) {
+  photo_path = o.image;
+  if (!is_video(o.image)) return read_image(o.image);
+  FrameSource frames(o.image);
+  cv::Mat photo;
+  if (!frames.next(photo)) throw Error("the video has no frames", o.image);
+  photo_path = fs::path(o.output).replace_extension(".frame0.png").string();
+  write_image(photo_path, photo);
+  return photo;
+}
+
+std::vector<Correspondence> find_correspondences(const FitOptions& o, const cv::Mat& photo,
+                                                 const FaceModel& m, FitSummary& s) {
+  if (!o.automatic) {
+    s.found_by = "clicks";
+    return read_correspondences(read_file(o.points), o.points);
+  }
+  const LandmarkDetector detector(o.landmark_model);
+  if (const auto lm = detector.detect(photo)) {
+    s.found_by = "dlib landmarks";
+    return landmarks_to_correspondences(*lm, m);
+  }
+  s.warnings.push_back("dlib finds no face in " + o.image +
+                       "; Haar cascades and mean proportions instead");
+  s.found_by = "Haar cascades";
+  return detect_correspondences(photo, o.cascades, &s.confidence);
+}
+
+}  // namespace
+
+FitSummary run_fit(const FitOptions& o, const Progress& progress) {
+  if (o.points.empty() == !o.automatic) throw Error("give either --points CLICKS.json or --auto");
+  const FaceModel m = o.model.load();
+  std::string photo_path;
+  const cv::Mat photo = read_photo(o, photo_path);
+  FitSummary s;
+  s.model_name = m.name;
+  const std::vector<Correspondence> clicks = find_correspondences(o, photo, m, s);
+  fapkit::FitSummary fit;
+  FittedFace face = fit_face(m, clicks, photo.size(), {}, &fit);
+  face.model = o.model.model;
+  face.image = fs::absolute(photo_path).string();  // found again from any folder
+  face.confidence = s.confidence;
+  write_file_atomic(o.output, write_fitted_face(face));
+  if (!o.overlay.empty())
+    write_image(o.overlay, draw_wireframe(photo, m, face.positions.leftCols(2)));
+  s.correspondences = fit.correspondences;
+  s.similarity_rms_px = fit.similarity_rms_px;
+  s.final_rms_px = fit.final_rms_px;
+  s.scale_px_per_unit = face.scale;
+  if (progress) progress(1, 1);
+  return s;
+}
+
+}  // namespace fapkit::pipeline

@@ -1,0 +1,47 @@
+#include "fapkit/pipeline/inputs.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "fapkit/fap/error.h"
+
+namespace fs = std::filesystem;
+
+namespace fapkit::pipeline {
+
+std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
+                                       const std::vector<std::string>& extensions) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (!fs::is_directory(a, ec)) {
+      out.push_back(a);
+      continue;
+    }
+    std::vector<std::string> inside;
+    for (const auto& e : fs::directory_iterator(a, ec))
+      if (e.is_regular_file() && std::find(extensions.begin(), extensions.end(),
+                                           e.path().extension().string()) != extensions.end())
+        inside.push_back(e.path().string());
+    if (inside.empty()) throw Error("the folder holds no " + extensions[0] + " file", a);
+    std::sort(inside.begin(), inside.end());
+    out.insert(out.end(), inside.begin(), inside.end());
+  }
+  return out;
+}
+
+std::vector<std::string> outputs_in(const std::string& dir, const std::vector<std::string>& inputs,
+                                    const std::string& extension) {
+  std::vector<std::string> outputs;
+  std::map<std::string, std::string> taken;  // output → the input that writes it
+  for (const std::string& in : inputs) {
+    outputs.push_back((fs::path(dir) / (fs::path(in).stem().string() + "." + extension)).string());
+    if (const auto [it, fresh] = taken.emplace(outputs.back(), in); !fresh)
+      throw Error("'" + it->second + "' and '" + in + "' would both write " + outputs.back() +
+                  ": give inputs with different names");
+  }
+  return outputs;
+}
+
+}  // namespace fapkit::pipeline

@@ -1,0 +1,141 @@
+#include "fapkit/pipeline/play.h"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "fapkit/analysis/image_io.h"
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/converters/fap_table_io.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/error.h"
+#include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/ops.h"
+#include "fapkit/player/play.h"
+
+namespace fapkit::pipeline {
+namespace {
+
+std::array<float, 3> parse_colour(const std::string& s) {
+  unsigned rgb = 0;
+  if (s.size() == 7 && s[0] == '#' && std::sscanf(s.c_str() + 1, "%x", &rgb) == 1) {
+    auto channel = [&](int shift) { return static_cast<float>((rgb >> shift) & 255u) / 255.f; };
+    return {channel(16), channel(8), channel(0)};
+  }
+  throw Error("--background must be a colour #RRGGBB or an image file (got '" + s + "')");
+}
+
+// What is played: the shapes, on which model, through which UVs, at which rate.
+struct Scene {
+  std::vector<Vertices> shapes;
+  FaceModel model;
+  std::vector<Eigen::Vector2d> uv;
+  double fps = 0;
+  int image_width = 0, image_height = 0;  // a fitted face's photo; 0: the model's own space
+  std::string photo;                      // a fitted face's photo file
+  std::vector<std::string> notes;
+};
+
+FapStream read_stream(const PlayOptions& o) {
+  FapReadOptions read;
+  read.values_x20 = o.values_x20;
+  return read_fap_any(o.fap, read);
+}
+
+// A stream on the model, in its own space.
+Scene model_scene(const PlayOptions& o) {
+  Scene sc;
+  FapStream stream = read_stream(o);
+  if (stream.frames.empty()) throw Error("the stream has no frames", o.fap);
+  if (o.fps > 0 && o.fps != stream.fps) stream = resample(stream, o.fps);
+  sc.fps = stream.fps;
+  sc.model = o.model.load();
+  const FaceAnimator animator(
+      sc.model, o.animation_units ? AnimationMode::AnimationUnits : AnimationMode::Deformation);
+  for (const FapFrame& f : stream.frames) sc.shapes.push_back(animator.shape(f));
+  sc.uv = sc.model.uvs_top_down();
+  return sc;
+}
+
+// An animation, or a stream applied to a fitted face: in its photo's pixels.
+Scene face_scene(const PlayOptions& o) {
+  Scene sc;
+  Animation anim;
+  FittedFace face;
+  if (!o.anim.empty()) {
+    anim = read_animation_file(o.anim);
+    if (anim.frames.empty()) throw Error("the animation has no frames", o.anim);
+    face = animation_face(anim);
+  } else {
+    face = read_fitted_face_file(o.face);
+    anim = apply_stream(read_stream(o), load_face_model(face.model, o.model.fdp_map), face);
+  }
+  if (anim.frames.empty()) throw Error("the stream has no frames", o.fap);
+  sc.model = face.as_model(load_face_model(anim.model, o.model.fdp_map));
+  sc.image_width = face.image_width;
+  sc.image_height = face.image_height;
+  sc.uv = face.photo_uvs();
+  sc.photo = face.image;
+  for (const Vertices& f : anim.frames) sc.shapes.push_back(pixels_to_up(f));
+  if (o.fps > 0 && o.fps != anim.fps) {
+    char note[96];
+    std::snprintf(note, sizeof note, "--fps is ignored for animations (they play at %g)", anim.fps);
+    sc.notes.push_back(note);
+  }
+  sc.fps = anim.fps;
+  return sc;
+}
+
+RenderOptions render_options(const PlayOptions& o, const Scene& sc) {
+  RenderOptions ro;
+  ro.width = o.width_px;
+  ro.height = o.height_px;
+  ro.perspective = o.perspective;
+  ro.wireframe = o.wireframe;
+  ro.fdp_points = o.fdp_points;
+  ro.image_width = sc.image_width;
+  ro.image_height = sc.image_height;
+  if (!o.background.empty() && o.background[0] == '#') ro.background = parse_colour(o.background);
+  return ro;
+}
+
+// The scene's texture and background on its renderer.
+void dress(Renderer& renderer, const PlayOptions& o, const Scene& sc) {
+  cv::Mat background, texture;
+  if (!o.background.empty() && o.background[0] != '#') background = read_image(o.background);
+  if (!o.texture.empty()) texture = read_image(o.texture);
+  if (texture.empty() && !sc.photo.empty() && std::filesystem::exists(sc.photo))
+    texture = read_image(sc.photo);
+  if (background.empty() && o.background.empty() && !sc.photo.empty() && !texture.empty())
+    background = texture;  // a fitted face plays over its photo
+  if (!background.empty()) renderer.set_background(background);
+  if (!texture.empty()) {
+    if (sc.uv.empty()) throw Error("the model has no UVs to map a texture with", o.model.model);
+    renderer.set_texture(texture, sc.uv);
+  }
+}
+
+}  // namespace
+
+PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
+  constexpr int kMinSidePx = 16, kMaxSidePx = 8192;
+  if (o.width_px < kMinSidePx || o.height_px < kMinSidePx || o.width_px > kMaxSidePx ||
+      o.height_px > kMaxSidePx)
+    throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" + std::to_string(o.width_px) +
+                "x" + std::to_string(o.height_px) + "')");
+  if (o.fap.empty() == o.anim.empty()) throw Error("give either --fap X.fap or --anim anim.json");
+  const Scene sc = o.anim.empty() && o.face.empty() ? model_scene(o) : face_scene(o);
+  Renderer renderer(sc.model, render_options(o, sc));
+  dress(renderer, o, sc);
+  const int n = static_cast<int>(sc.shapes.size());
+  fapkit::PlayOptions po;
+  constexpr int kSheetThumbnails = 24;
+  if (!o.contact_sheet.empty())
+    po.contact_every =
+        o.every > 0 ? o.every : std::max(1, (n + kSheetThumbnails - 1) / kSheetThumbnails);
+  auto sink = make_sink(o.output, sc.fps, {o.width_px, o.height_px});
+  const fapkit::PlaySummary s = play_shapes(sc.shapes, renderer, *sink, po, progress);
+  if (!o.contact_sheet.empty()) write_image(o.contact_sheet, contact_sheet(s.kept, s.kept_numbers));
+  return {s.frames, sc.fps, sink->description(), s.seconds, s.fps_achieved, sc.notes};
+}
+
+}  // namespace fapkit::pipeline
