@@ -160,57 +160,38 @@ void bounds(const std::vector<float>& xyz, std::vector<double>& lo, std::vector<
   if (xyz.empty()) lo.assign(3, 0), hi.assign(3, 0);
 }
 
-}  // namespace
+// A float array as a buffer view and its accessor.
+int add_floats(tinygltf::Model& g, const std::vector<float>& v, int type, std::size_t count,
+               std::vector<double> min = {}, std::vector<double> max = {}, int target = 0) {
+  return add_accessor(g, add_view(g, v.data(), v.size() * 4, target), TINYGLTF_COMPONENT_TYPE_FLOAT,
+                      type, count, std::move(min), std::move(max));
+}
 
-GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const GltfOptions& o) {
-  const std::string ext = path.extension().string();
-  if (ext != ".glb" && ext != ".gltf")
-    throw Error("unknown glTF file type '" + ext + "' (expected .glb or .gltf)", path.string());
-  if (a.neutral.rows() == 0) throw Error("nothing to export: the mesh has no vertices");
+// The base mesh: positions relative to the pivot (the pivot node carries it back) in
+// metres, smooth normals, UVs, triangles.
+tinygltf::Primitive base_mesh(tinygltf::Model& g, const MorphAnimation& a, double k) {
   const int n = static_cast<int>(a.neutral.rows());
-  const double k = o.metres_per_es0 / (a.units_per_es0 > 0 ? a.units_per_es0 : 1);
-  tinygltf::Model g;
-  g.asset.version = "2.0";
-  g.asset.generator = "fapkit 0.1.0";
-  g.buffers.resize(1);
-
-  // Base mesh: positions relative to the pivot (the pivot node carries it back).
-  std::vector<float> pos(3 * n), nrm(3 * n, 0.f), uv;
+  std::vector<float> pos(3 * n), nrm(3 * n);
+  const Vertices normals = vertex_normals(a.neutral, a.triangles);
   for (int v = 0; v < n; ++v)
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) {
       pos[3 * v + c] = static_cast<float>(k * (a.neutral(v, c) - a.pivot[c]));
-  for (const Triangle& t : a.triangles) {
-    const Eigen::Vector3d p0 = a.neutral.row(t[0]), p1 = a.neutral.row(t[1]),
-                          p2 = a.neutral.row(t[2]);
-    const Eigen::Vector3d fn = (p1 - p0).cross(p2 - p0);
-    for (int v : t)
-      for (int c = 0; c < 3; ++c) nrm[3 * v + c] += static_cast<float>(fn[c]);
-  }
-  for (int v = 0; v < n; ++v) {
-    const float len = std::sqrt(nrm[3 * v] * nrm[3 * v] + nrm[3 * v + 1] * nrm[3 * v + 1] +
-                                nrm[3 * v + 2] * nrm[3 * v + 2]);
-    if (len > 0) {
-      for (int c = 0; c < 3; ++c) nrm[3 * v + c] /= len;
-    } else {
-      nrm[3 * v + 2] = 1;
+      nrm[3 * v + c] = static_cast<float>(normals(v, c));
     }
-  }
   std::vector<double> lo, hi;
   bounds(pos, lo, hi);
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes["POSITION"] =
-      add_accessor(g, add_view(g, pos.data(), pos.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, lo, hi);
+      add_floats(g, pos, TINYGLTF_TYPE_VEC3, n, lo, hi, TINYGLTF_TARGET_ARRAY_BUFFER);
   prim.attributes["NORMAL"] =
-      add_accessor(g, add_view(g, nrm.data(), nrm.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                   TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+      add_floats(g, nrm, TINYGLTF_TYPE_VEC3, n, {}, {}, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (static_cast<int>(a.uv_top_down.size()) == n) {
+    std::vector<float> uv;
     for (const auto& t : a.uv_top_down)
       uv.push_back(static_cast<float>(t.x())), uv.push_back(static_cast<float>(t.y()));
     prim.attributes["TEXCOORD_0"] =
-        add_accessor(g, add_view(g, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, n);
+        add_floats(g, uv, TINYGLTF_TYPE_VEC2, n, {}, {}, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
   std::vector<std::uint32_t> idx;
   for (const Triangle& t : a.triangles)
@@ -220,87 +201,182 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
       add_accessor(g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
                    TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(), {0},
                    {static_cast<double>(n - 1)});
+  return prim;
+}
 
-  GltfSummary summary;
-  // Morph targets: dense or sparse, whichever is smaller.
-  for (const Vertices& t : a.targets) {
-    std::vector<std::uint32_t> which;
-    std::vector<float> values, dense(3 * n);
-    for (int v = 0; v < n; ++v) {
-      const Eigen::Vector3d d = k * t.row(v).transpose();
-      for (int c = 0; c < 3; ++c) dense[3 * v + c] = static_cast<float>(d[c]);
-      if (d.norm() > 1e-9) {
-        which.push_back(static_cast<std::uint32_t>(v));
-        for (int c = 0; c < 3; ++c) values.push_back(static_cast<float>(d[c]));
-      }
+// One morph target's POSITION accessor: dense or sparse, whichever is smaller.
+int morph_target(tinygltf::Model& g, const Vertices& t, double k, int& sparse_targets) {
+  const int n = static_cast<int>(t.rows());
+  std::vector<std::uint32_t> which;
+  std::vector<float> values, dense(3 * n);
+  for (int v = 0; v < n; ++v) {
+    const Eigen::Vector3d d = k * t.row(v).transpose();
+    for (int c = 0; c < 3; ++c) dense[3 * v + c] = static_cast<float>(d[c]);
+    if (d.norm() > 1e-9) {
+      which.push_back(static_cast<std::uint32_t>(v));
+      for (int c = 0; c < 3; ++c) values.push_back(static_cast<float>(d[c]));
     }
-    std::vector<double> tlo, thi;
-    bounds(dense, tlo, thi);
-    std::map<std::string, int> target;
-    if (!which.empty() && which.size() * 16 < static_cast<std::size_t>(n) * 12) {
-      tinygltf::Accessor acc;
-      acc.bufferView = -1;
-      acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-      acc.type = TINYGLTF_TYPE_VEC3;
-      acc.count = static_cast<std::size_t>(n);
-      acc.minValues = tlo;
-      acc.maxValues = thi;
-      acc.sparse.isSparse = true;
-      acc.sparse.count = static_cast<int>(which.size());
-      acc.sparse.indices.bufferView = add_view(g, which.data(), which.size() * 4);
-      acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-      acc.sparse.indices.byteOffset = 0;  // tinygltf 2.7 leaves these uninitialised
-      acc.sparse.values.byteOffset = 0;
-      acc.sparse.values.bufferView = add_view(g, values.data(), values.size() * 4);
-      g.accessors.push_back(acc);
-      target["POSITION"] = static_cast<int>(g.accessors.size() - 1);
-      ++summary.sparse_targets;
-    } else {
-      target["POSITION"] =
-          add_accessor(g, add_view(g, dense.data(), dense.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER),
-                       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n, tlo, thi);
-    }
-    prim.targets.push_back(target);
   }
+  std::vector<double> lo, hi;
+  bounds(dense, lo, hi);
+  constexpr std::size_t kSparseBytesPerVertex = 16, kDenseBytesPerVertex = 12;
+  if (which.empty() || which.size() * kSparseBytesPerVertex >= n * kDenseBytesPerVertex)
+    return add_floats(g, dense, TINYGLTF_TYPE_VEC3, n, lo, hi, TINYGLTF_TARGET_ARRAY_BUFFER);
+  tinygltf::Accessor acc;
+  acc.bufferView = -1;
+  acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  acc.type = TINYGLTF_TYPE_VEC3;
+  acc.count = static_cast<std::size_t>(n);
+  acc.minValues = lo;
+  acc.maxValues = hi;
+  acc.sparse.isSparse = true;
+  acc.sparse.count = static_cast<int>(which.size());
+  acc.sparse.indices.bufferView = add_view(g, which.data(), which.size() * 4);
+  acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+  acc.sparse.indices.byteOffset = 0;  // tinygltf 2.7 leaves these uninitialised
+  acc.sparse.values.byteOffset = 0;
+  acc.sparse.values.bufferView = add_view(g, values.data(), values.size() * 4);
+  g.accessors.push_back(acc);
+  ++sparse_targets;
+  return static_cast<int>(g.accessors.size() - 1);
+}
 
-  // Material: the photo, or skin.
+// The material: the photo (PNG or JPEG bytes, embedded as they are), or skin.
+tinygltf::Material material(tinygltf::Model& g, const std::string& texture, bool has_uvs) {
   tinygltf::Material mat;
   mat.name = "skin";
   mat.doubleSided = true;
   mat.pbrMetallicRoughness.metallicFactor = 0;
   mat.pbrMetallicRoughness.roughnessFactor = 0.8;
-  if (!o.texture.empty()) {
-    if (uv.empty()) throw Error("a texture needs UVs, and the mesh has none");
-    const std::string bytes = read_file(o.texture);
-    std::string mime;
-    if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0)
-      mime = "image/png";
-    else if (bytes.size() > 3 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
-             static_cast<unsigned char>(bytes[1]) == 0xD8)
-      mime = "image/jpeg";
-    else
-      throw Error("texture must be a PNG or JPEG file", o.texture);
-    tinygltf::Image img;
-    img.name = fs::path(o.texture).filename().string();
-    img.mimeType = mime;
-    img.bufferView = add_view(g, bytes.data(), bytes.size());
-    g.images.push_back(img);
-    tinygltf::Sampler s;
-    s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
-    s.wrapS = s.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
-    g.samplers.push_back(s);
-    tinygltf::Texture tex;
-    tex.source = 0;
-    tex.sampler = 0;
-    g.textures.push_back(tex);
-    mat.pbrMetallicRoughness.baseColorTexture.index = 0;
-  } else {
+  if (texture.empty()) {
     mat.pbrMetallicRoughness.baseColorFactor = {0.88, 0.70, 0.58, 1.0};
+    return mat;
   }
-  g.materials.push_back(mat);
-  prim.material = 0;
+  if (!has_uvs) throw Error("a texture needs UVs, and the mesh has none");
+  const std::string bytes = read_file(texture);
+  tinygltf::Image img;
+  if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0)
+    img.mimeType = "image/png";
+  else if (bytes.size() > 3 && static_cast<unsigned char>(bytes[0]) == 0xFF &&
+           static_cast<unsigned char>(bytes[1]) == 0xD8)
+    img.mimeType = "image/jpeg";
+  else
+    throw Error("texture must be a PNG or JPEG file", texture);
+  img.name = fs::path(texture).filename().string();
+  img.bufferView = add_view(g, bytes.data(), bytes.size());
+  g.images.push_back(img);
+  tinygltf::Sampler s;
+  s.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+  s.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+  s.wrapS = s.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+  g.samplers.push_back(s);
+  tinygltf::Texture tex;
+  tex.source = 0;
+  tex.sampler = 0;
+  g.textures.push_back(tex);
+  mat.pbrMetallicRoughness.baseColorTexture.index = 0;
+  return mat;
+}
 
+constexpr int kHeadNode = 0, kFaceNode = 1;
+
+// Nodes: the pivot (at FDP 7.1, carries the head's rotation) → the face mesh → FDP points.
+void add_nodes(tinygltf::Model& g, const MorphAnimation& a, double k) {
+  tinygltf::Node pivot, face;
+  pivot.name = "head";
+  pivot.translation = {k * a.pivot.x(), k * a.pivot.y(), k * a.pivot.z()};
+  face.name = a.name;
+  face.mesh = 0;
+  g.nodes.push_back(pivot);
+  g.nodes.push_back(face);
+  g.nodes[kHeadNode].children.push_back(kFaceNode);
+  for (const auto& [name, p] : a.points) {
+    tinygltf::Node pt;
+    pt.name = "FDP " + name;
+    pt.translation = {k * (p.x() - a.pivot.x()), k * (p.y() - a.pivot.y()),
+                      k * (p.z() - a.pivot.z())};
+    g.nodes.push_back(pt);
+    g.nodes[kFaceNode].children.push_back(static_cast<int>(g.nodes.size() - 1));
+  }
+  tinygltf::Scene scene;
+  scene.name = "fapkit";
+  scene.nodes.push_back(kHeadNode);
+  g.scenes.push_back(scene);
+  g.defaultScene = 0;
+}
+
+// A linear sampler over `times` (seconds) driving `path` of `node`.
+void add_channel(tinygltf::Model& g, tinygltf::Animation& anim, const std::vector<float>& times,
+                 const std::vector<float>& values, int type, std::size_t count, int node,
+                 const std::string& path) {
+  tinygltf::AnimationSampler s;
+  s.input =
+      add_floats(g, times, TINYGLTF_TYPE_SCALAR, times.size(), {times.front()}, {times.back()});
+  s.output = add_floats(g, values, type, count);
+  s.interpolation = "LINEAR";
+  anim.samplers.push_back(s);
+  tinygltf::AnimationChannel c;
+  c.sampler = static_cast<int>(anim.samplers.size() - 1);
+  c.target_node = node;
+  c.target_path = path;
+  anim.channels.push_back(c);
+}
+
+// The animation: weights on the face when there are morph targets, the head's rotation
+// when the stream turns it (a stream of FAPs 48–50 alone has only that).
+void add_animation(tinygltf::Model& g, const MorphAnimation& a, const GltfOptions& o,
+                   GltfSummary& summary) {
+  const bool morphs = !a.weights.empty() && !a.targets.empty();
+  if (!morphs && a.rotations.empty()) return;
+  tinygltf::Animation anim;
+  anim.name = a.name + " expression";
+  if (morphs) {
+    std::vector<int> keys;
+    if (o.bake) {
+      for (int f = 0; f < static_cast<int>(a.weights.size()); ++f) keys.push_back(f);
+    } else {
+      keys = reduce_keyframes(a.weights, o.tolerance);
+    }
+    summary.keyframes = static_cast<int>(keys.size());
+    std::vector<float> times, w;
+    for (int f : keys) {
+      times.push_back(static_cast<float>(f / a.fps));
+      w.insert(w.end(), a.weights[f].begin(), a.weights[f].end());
+    }
+    add_channel(g, anim, times, w, TINYGLTF_TYPE_SCALAR, w.size(), kFaceNode, "weights");
+  }
+  if (!a.rotations.empty()) {
+    std::vector<float> times, q;
+    for (std::size_t f = 0; f < a.rotations.size(); ++f) {
+      times.push_back(static_cast<float>(static_cast<double>(f) / a.fps));
+      const Eigen::Quaterniond& r = a.rotations[f];
+      q.insert(q.end(), {static_cast<float>(r.x()), static_cast<float>(r.y()),
+                         static_cast<float>(r.z()), static_cast<float>(r.w())});
+    }
+    add_channel(g, anim, times, q, TINYGLTF_TYPE_VEC4, a.rotations.size(), kHeadNode, "rotation");
+  }
+  g.animations.push_back(anim);
+}
+
+}  // namespace
+
+GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const GltfOptions& o) {
+  const std::string ext = path.extension().string();
+  if (ext != ".glb" && ext != ".gltf")
+    throw Error("unknown glTF file type '" + ext + "' (expected .glb or .gltf)", path.string());
+  if (a.neutral.rows() == 0) throw Error("nothing to export: the mesh has no vertices");
+  const double k = o.metres_per_es0 / (a.units_per_es0 > 0 ? a.units_per_es0 : 1);
+  tinygltf::Model g;
+  g.asset.version = "2.0";
+  g.asset.generator = "fapkit 0.1.0";
+  g.buffers.resize(1);
+  g.buffers[0].name = "fapkit";
+  GltfSummary summary;
+  tinygltf::Primitive prim = base_mesh(g, a, k);
+  for (const Vertices& t : a.targets)
+    prim.targets.push_back({{"POSITION", morph_target(g, t, k, summary.sparse_targets)}});
+  g.materials.push_back(material(g, o.texture, prim.attributes.count("TEXCOORD_0") > 0));
+  prim.material = 0;
   tinygltf::Mesh mesh;
   mesh.name = a.name;
   mesh.primitives.push_back(prim);
@@ -313,100 +389,15 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
     mesh.extras = tinygltf::Value(extras);
   }
   g.meshes.push_back(mesh);
-
-  // Nodes: pivot (at FDP 7.1, carries head rotation) → face mesh, FDP point nodes.
-  tinygltf::Node pivot, face;
-  pivot.name = "head";
-  pivot.translation = {k * a.pivot.x(), k * a.pivot.y(), k * a.pivot.z()};
-  face.name = a.name;
-  face.mesh = 0;
-  g.nodes.push_back(pivot);
-  g.nodes.push_back(face);
-  g.nodes[0].children.push_back(1);
-  for (const auto& [name, p] : a.points) {
-    tinygltf::Node pt;
-    pt.name = "FDP " + name;
-    pt.translation = {k * (p.x() - a.pivot.x()), k * (p.y() - a.pivot.y()),
-                      k * (p.z() - a.pivot.z())};
-    g.nodes.push_back(pt);
-    g.nodes[1].children.push_back(static_cast<int>(g.nodes.size() - 1));
-  }
-  tinygltf::Scene scene;
-  scene.name = "fapkit";
-  scene.nodes.push_back(0);
-  g.scenes.push_back(scene);
-  g.defaultScene = 0;
-
-  // Animation.
+  add_nodes(g, a, k);
   summary.frames = static_cast<int>(a.weights.size());
-  // Weights on the face when there are morph targets; the head's rotation when the
-  // stream turns it (a stream of FAPs 48–50 alone has only that).
-  const bool morphs = !a.weights.empty() && !a.targets.empty();
-  if (morphs || !a.rotations.empty()) {
-    tinygltf::Animation anim;
-    anim.name = a.name + " expression";
-    if (morphs) {
-      std::vector<int> keys;
-      if (o.bake) {
-        for (int f = 0; f < static_cast<int>(a.weights.size()); ++f) keys.push_back(f);
-      } else {
-        keys = reduce_keyframes(a.weights, o.tolerance);
-      }
-      summary.keyframes = static_cast<int>(keys.size());
-      std::vector<float> times, w;
-      for (int f : keys) {
-        times.push_back(static_cast<float>(f / a.fps));
-        w.insert(w.end(), a.weights[f].begin(), a.weights[f].end());
-      }
-      const int input = add_accessor(g, add_view(g, times.data(), times.size() * 4),
-                                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR,
-                                     times.size(), {times.front()}, {times.back()});
-      const int output =
-          add_accessor(g, add_view(g, w.data(), w.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                       TINYGLTF_TYPE_SCALAR, w.size());
-      tinygltf::AnimationSampler s;
-      s.input = input;
-      s.output = output;
-      s.interpolation = "LINEAR";
-      anim.samplers.push_back(s);
-      tinygltf::AnimationChannel c;
-      c.sampler = static_cast<int>(anim.samplers.size() - 1);
-      c.target_node = 1;
-      c.target_path = "weights";
-      anim.channels.push_back(c);
-    }
-    if (!a.rotations.empty()) {
-      std::vector<float> rt, rq;
-      for (std::size_t f = 0; f < a.rotations.size(); ++f) {
-        rt.push_back(static_cast<float>(static_cast<double>(f) / a.fps));
-        const Eigen::Quaterniond& q = a.rotations[f];
-        rq.insert(rq.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()),
-                             static_cast<float>(q.z()), static_cast<float>(q.w())});
-      }
-      tinygltf::AnimationSampler rs;
-      rs.input =
-          add_accessor(g, add_view(g, rt.data(), rt.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                       TINYGLTF_TYPE_SCALAR, rt.size(), {rt.front()}, {rt.back()});
-      rs.output =
-          add_accessor(g, add_view(g, rq.data(), rq.size() * 4), TINYGLTF_COMPONENT_TYPE_FLOAT,
-                       TINYGLTF_TYPE_VEC4, a.rotations.size());
-      rs.interpolation = "LINEAR";
-      anim.samplers.push_back(rs);
-      tinygltf::AnimationChannel rc;
-      rc.sampler = static_cast<int>(anim.samplers.size() - 1);
-      rc.target_node = 0;
-      rc.target_path = "rotation";
-      anim.channels.push_back(rc);
-    }
-    g.animations.push_back(anim);
-  }
-  g.buffers[0].name = "fapkit";
+  add_animation(g, a, o, summary);
 
   std::ostringstream bytes;
   if (!tinygltf::TinyGLTF().WriteGltfSceneToStream(&g, bytes, ext == ".gltf", ext == ".glb"))
     throw Failure("cannot serialise the glTF", path.string());
   write_file_atomic(path, bytes.view());
-  summary.vertices = n;
+  summary.vertices = static_cast<int>(a.neutral.rows());
   summary.triangles = static_cast<int>(a.triangles.size());
   summary.targets = static_cast<int>(a.targets.size());
   summary.bytes = fs::file_size(path);

@@ -1,5 +1,6 @@
 #include "fapkit/face/model.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -22,7 +23,7 @@ std::optional<Eigen::Vector3d> FaceModel::fdp_position(std::string_view point) c
 }
 
 std::optional<Eigen::Vector3d> FaceModel::fdp_position(std::string_view point,
-                                                        const Vertices& shape) const {
+                                                       const Vertices& shape) const {
   if (auto it = fdp.find(point); it != fdp.end() && !it->second.empty()) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int v : it->second) sum += shape.row(v).transpose();
@@ -79,8 +80,8 @@ std::vector<FapDrive> FaceModel::drives_for(int fap) const {
   } else if (info.kind == FapKind::Rotation && fap >= 23 && fap <= 26 && eyeball_radius > 0) {
     // Eyeball yaw (to the left: +x) and pitch (down: −y), linearised: the pupil moves
     // by r·θ on the eyeball's front.
-    per_unit = fap <= 24 ? Eigen::Vector3d(eyeball_radius, 0, 0)
-                         : Eigen::Vector3d(0, -eyeball_radius, 0);
+    per_unit =
+        fap <= 24 ? Eigen::Vector3d(eyeball_radius, 0, 0) : Eigen::Vector3d(0, -eyeball_radius, 0);
   } else {
     return out;
   }
@@ -95,7 +96,8 @@ void FaceModel::validate(const std::string& source) const {
   if (!vertices.allFinite()) bad("model has non-finite vertex coordinates");
   auto check = [&](int v, const std::string& where) {
     if (v < 0 || v >= n)
-      bad(where + " refers to vertex " + std::to_string(v) + ", outside 0.." + std::to_string(n - 1));
+      bad(where + " refers to vertex " + std::to_string(v) + ", outside 0.." +
+          std::to_string(n - 1));
   };
   for (std::size_t t = 0; t < triangles.size(); ++t)
     for (int v : triangles[t]) check(v, "triangle " + std::to_string(t));
@@ -113,7 +115,8 @@ void FaceModel::validate(const std::string& source) const {
     for (int v : loop) check(v, "eye loop");
   for (int v : anchors) check(v, "anchor");
   for (const auto& [fap, ds] : drives) {
-    if (fap < 3 || fap > kNumFaps) bad("drives name FAP " + std::to_string(fap) + ", outside 3..68");
+    if (fap < 3 || fap > kNumFaps)
+      bad("drives name FAP " + std::to_string(fap) + ", outside 3..68");
     for (const FapDrive& d : ds) check(d.vertex, "FAP " + std::to_string(fap) + " drive");
   }
 }
@@ -129,6 +132,23 @@ std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangle
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   return edges;
+}
+
+Vertices vertex_normals(const Vertices& shape, const std::vector<Triangle>& triangles) {
+  Vertices normals = Vertices::Zero(shape.rows(), 3);
+  for (const Triangle& t : triangles) {
+    const Eigen::Vector3d a = shape.row(t[0]), b = shape.row(t[1]), c = shape.row(t[2]);
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // length: twice the area
+    for (int v : t) normals.row(v) += n.transpose();
+  }
+  for (Eigen::Index v = 0; v < normals.rows(); ++v) {
+    const double len = normals.row(v).norm();
+    if (len > 0)
+      normals.row(v) /= len;
+    else
+      normals.row(v) = Eigen::RowVector3d(0, 0, 1);
+  }
+  return normals;
 }
 
 }  // namespace fapkit

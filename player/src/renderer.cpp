@@ -388,14 +388,7 @@ cv::Mat Renderer::render(const Vertices& shape) {
                 std::to_string(m.vertex_count()));
   s.make_current(options_.width, options_.height);
 
-  // Smooth vertex normals (area-weighted).
-  Vertices normals = Vertices::Zero(shape.rows(), 3);
-  for (const Triangle& t : m.triangles) {
-    const Eigen::Vector3d a = shape.row(t[0]), b = shape.row(t[1]), c = shape.row(t[2]);
-    const Eigen::Vector3d n = (b - a).cross(c - a);
-    for (int v : t) normals.row(v) += n.transpose();
-  }
-  normals.rowwise().normalize();
+  const Vertices normals = vertex_normals(shape, m.triangles);
 
   s.records.clear();
   auto push = [&](int v, float material, const Eigen::Vector3d* override_pos = nullptr) {

@@ -76,4 +76,8 @@ struct FaceModel {
 // Unique undirected edges of the triangles, (i < j), sorted.
 std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangles);
 
+// Smooth vertex normals of a shape: the area-weighted sum of its triangles' normals, unit
+// length; +z for a vertex on no triangle (or only degenerate ones).
+Vertices vertex_normals(const Vertices& shape, const std::vector<Triangle>& triangles);
+
 }  // namespace fapkit
