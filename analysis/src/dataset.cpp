@@ -17,33 +17,29 @@ Dataset read_dataset(const fs::path& manifest) {
 
 Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_view source) {
   const std::string src(source);
-  return read_json_document(text, source, "fapkit.dataset", "a manifest from fapkit synth",
-                            [&](const nlohmann::json& j) {
-                              Dataset d;
-                              d.root = root;
-                              d.fps = j.value("fps", 25.0);
-                              d.prototypes = j.value("prototypes", "");
-                              if (j.contains("image_size")) {
-                                d.image_width = j["image_size"].at(0).get<int>();
-                                d.image_height = j["image_size"].at(1).get<int>();
-                                check_image_size(d.image_width, d.image_height, src);
-                              }
-                              for (const auto& it : j.at("items")) {
-                                DatasetItem i;
-                                i.id = it.value("id", "");
-                                i.person = it.value("person", "");
-                                i.expression = it.value("expression", "");
-                                if (i.expression.empty())
-                                  throw Error("item '" + i.id + "' has no expression label", src);
-                                i.outlier = it.value("outlier", false);
-                                i.frames = it.value("frames", "");
-                                i.truth = it.value("truth", "");
-                                i.fitted_truth = it.value("fitted_truth", "");
-                                i.track = it.value("track", "");
-                                d.items.push_back(i);
-                              }
-                              return d;
-                            });
+  return read_json_document(
+      text, source, "fapkit.dataset", "a manifest from fapkit synth", [&](const nlohmann::json& j) {
+        Dataset d;
+        d.root = root;
+        d.fps = j.value("fps", 25.0);
+        d.prototypes = j.value("prototypes", "");
+        if (j.contains("image_size"))
+          read_image_size(j["image_size"], d.image_width, d.image_height, src);
+        for (const auto& it : j.at("items")) {
+          DatasetItem i;
+          i.id = it.value("id", "");
+          i.person = it.value("person", "");
+          i.expression = it.value("expression", "");
+          if (i.expression.empty()) throw Error("item '" + i.id + "' has no expression label", src);
+          i.outlier = it.value("outlier", false);
+          i.frames = it.value("frames", "");
+          i.truth = it.value("truth", "");
+          i.fitted_truth = it.value("fitted_truth", "");
+          i.track = it.value("track", "");
+          d.items.push_back(i);
+        }
+        return d;
+      });
 }
 
 void write_dataset(const fs::path& manifest, const Dataset& d) {

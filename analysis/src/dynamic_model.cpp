@@ -18,20 +18,20 @@ std::string write_dynamic_model(const DynamicModel& m, const FaceModel* model) {
   j["fps"] = m.fps;
   j["image_size"] = {m.image_width, m.image_height};
   auto& frames = j["frames"] = nlohmann::ordered_json::array();
-  auto r3 = [](double v) { return std::round(v * 1000) / 1000; };
   for (std::size_t f = 0; f < m.frames.size(); ++f) {
     nlohmann::ordered_json jf;
     const Points2& p = m.frames[f];
     auto& ps = jf["positions"] = nlohmann::ordered_json::array();
-    for (Eigen::Index i = 0; i < p.rows(); ++i) ps.push_back({r3(p(i, 0)), r3(p(i, 1))});
+    for (Eigen::Index i = 0; i < p.rows(); ++i)
+      ps.push_back({json_rounded(p(i, 0)), json_rounded(p(i, 1))});
     if (f < m.lost.size()) jf["lost"] = m.lost[f];
     if (model) {
       auto& fdp = jf["fdp"] = nlohmann::ordered_json::object();
       for (const auto& [name, vs] : model->fdp) {
         double x = 0, y = 0;
         for (int v : vs) x += p(v, 0), y += p(v, 1);
-        fdp[name] = {r3(x / static_cast<double>(vs.size())),
-                     r3(y / static_cast<double>(vs.size()))};
+        fdp[name] = {json_rounded(x / static_cast<double>(vs.size())),
+                     json_rounded(y / static_cast<double>(vs.size()))};
       }
     }
     frames.push_back(std::move(jf));
@@ -40,55 +40,58 @@ std::string write_dynamic_model(const DynamicModel& m, const FaceModel* model) {
   return j.dump() + "\n";
 }
 
+namespace {
+
+// The fields of a fapkit.track file, from its JSON.
+DynamicModel track_from_json(const nlohmann::json& j, const std::string& src) {
+  DynamicModel m;
+  m.model = j.value("model", "builtin");
+  m.person = j.value("person", "");
+  m.expression = j.value("expression", "");
+  m.sequence = j.value("sequence", "");
+  m.fps = j.value("fps", 25.0);
+  if (!(m.fps > 0) || m.fps > 1e4) throw Error("fps must be within 0..10000", src);
+  if (j.contains("image_size"))
+    read_image_size(j["image_size"], m.image_width, m.image_height, src);
+  const auto& frames = j.at("frames");
+  check_frames(static_cast<std::int64_t>(frames.size()), src);
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const auto& ps = frames[f].at("positions");
+    Points2 p(static_cast<Eigen::Index>(ps.size()), 2);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps[i].size() != 2)
+        throw Error("frame " + std::to_string(f) + ": a position is [x, y]", src);
+      for (int c = 0; c < 2; ++c) {
+        const double v = ps[i][c].get<double>();
+        if (!std::isfinite(v))
+          throw Error("frame " + std::to_string(f) + ": position is not finite", src);
+        p(static_cast<Eigen::Index>(i), c) = v;
+      }
+    }
+    if (!m.frames.empty() && p.rows() != m.frames[0].rows())
+      throw Error("frame " + std::to_string(f) + " has " + std::to_string(p.rows()) +
+                      " nodes, frame 0 has " + std::to_string(m.frames[0].rows()),
+                  src);
+    m.frames.push_back(std::move(p));
+    std::vector<unsigned char> lost(static_cast<std::size_t>(m.frames.back().rows()), 0);
+    if (frames[f].contains("lost")) {
+      const auto l = frames[f]["lost"].get<std::vector<int>>();
+      if (l.size() != lost.size())
+        throw Error("frame " + std::to_string(f) + ": lost flags do not match the nodes", src);
+      for (std::size_t i = 0; i < l.size(); ++i) lost[i] = l[i] != 0;
+    }
+    m.lost.push_back(std::move(lost));
+  }
+  if (j.contains("anchored")) m.anchored = j["anchored"].get<std::vector<int>>();
+  return m;
+}
+
+}  // namespace
+
 DynamicModel read_dynamic_model(std::string_view text, std::string_view source) {
   const std::string src(source);
-  return read_json_document(
-      text, source, "fapkit.track", "a file from fapkit track", [&](const nlohmann::json& j) {
-        DynamicModel m;
-        m.model = j.value("model", "builtin");
-        m.person = j.value("person", "");
-        m.expression = j.value("expression", "");
-        m.sequence = j.value("sequence", "");
-        m.fps = j.value("fps", 25.0);
-        if (!(m.fps > 0) || m.fps > 1e4) throw Error("fps must be within 0..10000", src);
-        if (j.contains("image_size")) {
-          m.image_width = j["image_size"].at(0).get<int>();
-          m.image_height = j["image_size"].at(1).get<int>();
-          check_image_size(m.image_width, m.image_height, src);
-        }
-        const auto& frames = j.at("frames");
-        check_frames(static_cast<std::int64_t>(frames.size()), src);
-        for (std::size_t f = 0; f < frames.size(); ++f) {
-          const auto& ps = frames[f].at("positions");
-          Points2 p(static_cast<Eigen::Index>(ps.size()), 2);
-          for (std::size_t i = 0; i < ps.size(); ++i) {
-            if (ps[i].size() != 2)
-              throw Error("frame " + std::to_string(f) + ": a position is [x, y]", src);
-            for (int c = 0; c < 2; ++c) {
-              const double v = ps[i][c].get<double>();
-              if (!std::isfinite(v))
-                throw Error("frame " + std::to_string(f) + ": position is not finite", src);
-              p(static_cast<Eigen::Index>(i), c) = v;
-            }
-          }
-          if (!m.frames.empty() && p.rows() != m.frames[0].rows())
-            throw Error("frame " + std::to_string(f) + " has " + std::to_string(p.rows()) +
-                            " nodes, frame 0 has " + std::to_string(m.frames[0].rows()),
-                        src);
-          m.frames.push_back(std::move(p));
-          std::vector<unsigned char> lost(static_cast<std::size_t>(m.frames.back().rows()), 0);
-          if (frames[f].contains("lost")) {
-            const auto l = frames[f]["lost"].get<std::vector<int>>();
-            if (l.size() != lost.size())
-              throw Error("frame " + std::to_string(f) + ": lost flags do not match the nodes",
-                          src);
-            for (std::size_t i = 0; i < l.size(); ++i) lost[i] = l[i] != 0;
-          }
-          m.lost.push_back(std::move(lost));
-        }
-        if (j.contains("anchored")) m.anchored = j["anchored"].get<std::vector<int>>();
-        return m;
-      });
+  return read_json_document(text, source, "fapkit.track", "a file from fapkit track",
+                            [&](const nlohmann::json& j) { return track_from_json(j, src); });
 }
 
 DynamicModel read_dynamic_model_file(const std::filesystem::path& path) {

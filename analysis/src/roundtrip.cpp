@@ -39,7 +39,8 @@ std::vector<PointMotion> followed_motion(const DynamicModel& tracked, const Dyna
   const std::size_t frames = std::min(tracked.frames.size(), truth.frames.size());
   std::vector<PointMotion> out;
   for (const auto& [name, vertices] : model.fdp) {
-    const std::vector<int>& vs = vertices;  // (a structured binding cannot be captured before C++20 in clang 14)
+    const std::vector<int>& vs =
+        vertices;  // (a structured binding cannot be captured before C++20 in clang 14)
     auto at = [&](const Points2& p) {
       Eigen::Vector2d s = Eigen::Vector2d::Zero();
       for (int v : vs) s += p.row(v).transpose();

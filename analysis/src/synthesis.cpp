@@ -19,10 +19,10 @@ std::string write_animation(const Animation& a) {
   j["image_size"] = {a.image_width, a.image_height};
   j["fps"] = a.fps;
   auto& frames = j["frames"] = nlohmann::ordered_json::array();
-  auto r = [](double v) { return std::round(v * 1000) / 1000; };
   for (const Vertices& f : a.frames) {
     auto jf = nlohmann::ordered_json::array();
-    for (Eigen::Index i = 0; i < f.rows(); ++i) jf.push_back({r(f(i, 0)), r(f(i, 1)), r(f(i, 2))});
+    for (Eigen::Index i = 0; i < f.rows(); ++i)
+      jf.push_back({json_rounded(f(i, 0)), json_rounded(f(i, 1)), json_rounded(f(i, 2))});
     frames.push_back(std::move(jf));
   }
   return j.dump() + "\n";

@@ -2,12 +2,13 @@
 
 #include <charconv>
 #include <cmath>
-#include "fapkit/face/json_document.h"
 
+#include "fapkit/face/json_document.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/limits.h"
+#include "fapkit/fap/text.h"
 
 namespace fapkit {
 namespace {
@@ -27,16 +28,11 @@ int* expression_field(Expression& e, int i) {
   return f[i];
 }
 
-template <typename T>
-void append_number(std::string& out, T v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, end);
-}
-
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -119,7 +115,8 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
                       std::to_string(cells.size()),
                   src, line_no);
     if (!header_seen) {
-      if (cells[0] != "frame") throw Error("expected the header row 'frame,viseme_select1,…'", src, line_no);
+      if (cells[0] != "frame")
+        throw Error("expected the header row 'frame,viseme_select1,…'", src, line_no);
       header_seen = true;
       continue;
     }
@@ -130,13 +127,16 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
       int present = 0;
       for (int i = 0; i < n; ++i) present += !cells[first + i].empty();
       if (present == 0) return;
-      if (present != n) throw Error("FAP " + std::to_string(fap) + ": fill all its fields or none", src, line_no);
+      if (present != n)
+        throw Error("FAP " + std::to_string(fap) + ": fill all its fields or none", src, line_no);
       f.mask.set(fap - 1);
       for (int i = 0; i < n; ++i)
         *field_of(i) = static_cast<int>(parse_cell(cells[first + i], source, line_no));
     };
-    group(1, 4, [&](int i) { return viseme_field(f.viseme, i); }, 1);
-    group(5, 6, [&](int i) { return expression_field(f.expression, i); }, 2);
+    group(
+        1, 4, [&](int i) { return viseme_field(f.viseme, i); }, 1);
+    group(
+        5, 6, [&](int i) { return expression_field(f.expression, i); }, 2);
     for (int fap = 3; fap <= kNumFaps; ++fap) {
       std::string_view cell = cells[11 + fap - 3];
       if (!cell.empty()) f.set(fap, static_cast<float>(parse_cell(cell, source, line_no)));
@@ -184,7 +184,8 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
       f.number = jf.value("number", static_cast<std::int64_t>(s.frames.size()));
       if (jf.contains("viseme")) {
         f.mask.set(0);
-        for (int i = 0; i < 4; ++i) *viseme_field(f.viseme, i) = jf["viseme"].value(kVisemeFields[i], 0);
+        for (int i = 0; i < 4; ++i)
+          *viseme_field(f.viseme, i) = jf["viseme"].value(kVisemeFields[i], 0);
       }
       if (jf.contains("expression")) {
         f.mask.set(1);
@@ -195,7 +196,8 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
         for (const auto& [name, value] : jf["faps"].items()) {
           const FapInfo* info = find_fap(name);
           if (!info || info->number < 3)
-            throw Error("frame " + std::to_string(s.frames.size()) + ": unknown FAP '" + name + "'", src);
+            throw Error("frame " + std::to_string(s.frames.size()) + ": unknown FAP '" + name + "'",
+                        src);
           const double v = value.get<double>();
           if (!std::isfinite(v)) throw Error("FAP value is not finite", src);
           f.set(info->number, static_cast<float>(v));

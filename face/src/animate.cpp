@@ -8,7 +8,11 @@
 namespace fapkit {
 
 FaceAnimator::FaceAnimator(const FaceModel& model, AnimationMode mode)
-    : model_(model), mode_(mode), fapu_(model.fapu()), fields_(kNumFaps), has_field_(kNumFaps, false) {
+    : model_(model),
+      mode_(mode),
+      fapu_(model.fapu()),
+      fields_(kNumFaps),
+      has_field_(kNumFaps, false) {
   const int n = model_.vertex_count();
   if (mode_ == AnimationMode::AnimationUnits && !model_.has_animation_units)
     throw Error("model '" + model_.name + "' has no animation units of its own");
@@ -56,7 +60,8 @@ FaceAnimator::FaceAnimator(const FaceModel& model, AnimationMode mode)
   for (int fap = 3; fap <= kNumFaps; ++fap) {
     if (drives[fap - 1].empty()) continue;
     Vertices targets = Vertices::Zero(static_cast<Eigen::Index>(pulls.size()), 3);
-    for (const FapDrive& d : drives[fap - 1]) targets.row(row_of[d.vertex]) += d.per_unit.transpose();
+    for (const FapDrive& d : drives[fap - 1])
+      targets.row(row_of[d.vertex]) += d.per_unit.transpose();
     fields_[fap - 1] = deformer.solve(targets);
     has_field_[fap - 1] = true;
   }

@@ -28,7 +28,8 @@ Deformer::Deformer(const SpringMesh& mesh, const std::vector<Pull>& pulls)
   int hard_count = 0;
   for (const Pull& p : pulls_) {
     if (p.vertex < 0 || p.vertex >= n_)
-      throw Error("pull on vertex " + std::to_string(p.vertex) + ", outside 0.." + std::to_string(n_ - 1));
+      throw Error("pull on vertex " + std::to_string(p.vertex) + ", outside 0.." +
+                  std::to_string(n_ - 1));
     if (!(p.weight > 0)) throw Error("pull weight must be > 0");
     if (free_index_[p.vertex] == -2 || hard_index[p.vertex] >= 0)
       throw Error("vertex " + std::to_string(p.vertex) + " is pulled twice");

@@ -7,16 +7,13 @@
 #include "fapkit/fap/error.h"
 
 namespace fapkit {
-namespace {
-
-Eigen::Vector3d direction(const FapInfo& f) {
+Eigen::Vector3d fap_direction(int fap) {
+  const FapInfo& f = fap_info(fap);
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
   const int axis = f.axis == Axis::X ? 0 : f.axis == Axis::Y ? 1 : f.axis == Axis::Z ? 2 : -1;
   if (axis >= 0) d[axis] = f.sign;
   return d;
 }
-
-}  // namespace
 
 std::optional<Eigen::Vector3d> FaceModel::fdp_position(std::string_view point) const {
   return fdp_position(point, vertices);
@@ -76,7 +73,7 @@ std::vector<FapDrive> FaceModel::drives_for(int fap) const {
   if (it == fdp.end()) return out;
   Eigen::Vector3d per_unit = Eigen::Vector3d::Zero();
   if (info.kind == FapKind::Translation) {
-    per_unit = direction(info);
+    per_unit = fap_direction(fap);
   } else if (info.kind == FapKind::Rotation && fap >= 23 && fap <= 26 && eyeball_radius > 0) {
     // Eyeball yaw (to the left: +x) and pitch (down: −y), linearised: the pupil moves
     // by r·θ on the eyeball's front.

@@ -20,15 +20,6 @@ const char* region_name(Region r) {
   return r == Region::Eye ? "eye" : r == Region::Lip ? "lip" : "skin";
 }
 
-Eigen::Vector3d fap_direction(int fap) {
-  const FapInfo& f = fap_info(fap);
-  Eigen::Vector3d d = Eigen::Vector3d::Zero();
-  if (f.axis == Axis::X) d.x() = f.sign;
-  if (f.axis == Axis::Y) d.y() = f.sign;
-  if (f.axis == Axis::Z) d.z() = f.sign;
-  return d;
-}
-
 // Mouth and eye loops from the FDP points, for models that do not list them.
 void derive_loops(FaceModel& m) {
   auto single = [&](const char* name) {

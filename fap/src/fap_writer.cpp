@@ -6,16 +6,10 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/text.h"
 
 namespace fapkit {
 namespace {
-
-template <typename T>
-void append_number(std::string& out, T v) {
-  char buf[32];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, end);
-}
 
 std::string write_fap_named(const FapStream& s, std::string_view fallback_name) {
   std::string out;

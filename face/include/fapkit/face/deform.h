@@ -59,9 +59,9 @@ class Deformer {
  private:
   int n_;
   std::vector<Pull> pulls_;
-  std::vector<int> free_index_;   // node → row in the free system, -1 for hard pulls
-  std::vector<int> free_nodes_;   // row → node
-  Eigen::SparseMatrix<double> coupling_;  // free × hard: −L_fh
+  std::vector<int> free_index_;               // node → row in the free system, -1 for hard pulls
+  std::vector<int> free_nodes_;               // row → node
+  Eigen::SparseMatrix<double> coupling_;      // free × hard: −L_fh
   std::vector<std::pair<int, double>> soft_;  // (free row, weight), per pull (row -1 if hard)
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> llt_;
 };

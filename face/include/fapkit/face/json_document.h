@@ -3,11 +3,13 @@
 // each format's code only says what is inside.
 #pragma once
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 
 #include "fapkit/fap/error.h"
+#include "fapkit/fap/limits.h"
 
 namespace fapkit {
 
@@ -17,6 +19,18 @@ inline nlohmann::ordered_json json_document(std::string_view format) {
   j["format"] = std::string(format);
   j["version"] = 1;
   return j;
+}
+
+// Coordinates and values are written to 1/1000 (of a pixel, a model unit): files stay
+// small and diff well, far below any error the method makes.
+inline double json_rounded(double v) { return std::round(v * 1000) / 1000; }
+
+// "image_size": [width, height] in pixels, within the limits (fapkit/fap/limits.h).
+inline void read_image_size(const nlohmann::json& size, int& width, int& height,
+                            const std::string& source) {
+  width = size.at(0).get<int>();
+  height = size.at(1).get<int>();
+  check_image_size(width, height, source);
 }
 
 // Parses `text`, checks its "format", and calls body(json); nlohmann's exceptions

@@ -18,7 +18,7 @@
 namespace fapkit {
 
 using Vertices = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;  // N × 3
-using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;   // N × 2 (image points)
+using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;  // N × 2 (image points)
 using Triangle = std::array<int, 3>;
 
 enum class Region { Skin, Eye, Lip };
@@ -33,17 +33,17 @@ struct FapDrive {
 
 struct FaceModel {
   std::string name;
-  Vertices vertices;                   // neutral shape
-  std::vector<Triangle> triangles;     // counter-clockwise from the front where consistent
-  std::vector<Eigen::Vector2d> uvs;    // per vertex, [0, 1]², v up; may be empty
-  std::vector<Region> regions;         // per triangle; empty = all skin
+  Vertices vertices;                 // neutral shape
+  std::vector<Triangle> triangles;   // counter-clockwise from the front where consistent
+  std::vector<Eigen::Vector2d> uvs;  // per vertex, [0, 1]², v up; may be empty
+  std::vector<Region> regions;       // per triangle; empty = all skin
   // FDP point → vertices; the point is their mean (Candide's pupils are 4 vertices).
   std::map<std::string, std::vector<int>, std::less<>> fdp;
   // FDP points that are positions rather than vertices (7.1, the head's pivot).
   std::map<std::string, Eigen::Vector3d, std::less<>> fdp_extra;
-  std::vector<int> mouth_loop;               // inner-lip contour, counter-clockwise
-  std::vector<std::vector<int>> eye_loops;   // eye openings
-  std::vector<int> anchors;                  // skull vertices that expressions leave still
+  std::vector<int> mouth_loop;              // inner-lip contour, counter-clockwise
+  std::vector<std::vector<int>> eye_loops;  // eye openings
+  std::vector<int> anchors;                 // skull vertices that expressions leave still
   // Per FAP number (3..68): the vertices it moves beyond its own FDP point's default.
   // A FAP with no entry moves its FDP point's vertices by its table direction.
   std::map<int, std::vector<FapDrive>> drives;
@@ -75,6 +75,10 @@ struct FaceModel {
 
 // Unique undirected edges of the triangles, (i < j), sorted.
 std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangles);
+
+// A FAP's unit direction in the model's frame (x to the face's left, y up, z forward),
+// from the FAP table's axis and sign; zero for rotations and the visemes/expressions.
+Eigen::Vector3d fap_direction(int fap);
 
 // Smooth vertex normals of a shape: the area-weighted sum of its triangles' normals, unit
 // length; +z for a vertex on no triangle (or only degenerate ones).
