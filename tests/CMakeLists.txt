@@ -45,7 +45,7 @@ fapkit_test(analysis_tests analysis/image_io_test.cpp analysis/fit_test.cpp anal
   analysis/statistics_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs opencv_imgproc)
-fapkit_test(pipeline_tests pipeline/demo_test.cpp pipeline/analyze_test.cpp
+fapkit_test(pipeline_tests pipeline/demo_test.cpp pipeline/analyze_test.cpp pipeline/verbs_test.cpp
   LIBS fapkit::pipeline_media nlohmann_json::nlohmann_json)
 target_link_libraries(pipeline_tests PRIVATE opencv_imgcodecs)
 add_dependencies(pipeline_tests fapkit)

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -208,6 +209,34 @@ TEST_F(CliTest, EncodeHelpSaysWhichFapsItEncodes) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.output.find("not depth, eyeball or head-rotation FAPs"), std::string::npos)
       << r.output;
+}
+
+// The shared libraries the dynamic loader opens for a command (LD_DEBUG=files).
+std::string loaded_libraries(const std::string& args) {
+  const std::string command = "LD_DEBUG=files " + std::string(FAPKIT_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  char line[4096];
+  while (pipe && std::fgets(line, sizeof line, pipe))
+    if (std::strstr(line, "file=") && std::strstr(line, "needed by") == nullptr) out += line;
+  if (pipe) ::pclose(pipe);
+  return out;
+}
+
+// A verb that touches no image or video starts without OpenCV, OSMesa, dlib (and their
+// FFmpeg, GStreamer and GDAL); a verb that does opens them through the media library.
+TEST_F(CliTest, OnlyImageAndVideoVerbsLoadTheImageLibraries) {
+  const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
+  const std::string info = loaded_libraries("info " + smile);
+  ASSERT_NE(info.find("libfapkit_fap"), std::string::npos) << info;
+  for (const char* heavy : {"opencv", "OSMesa", "dlib", "avcodec", "gdal", "gstreamer",
+                            "libfapkit_pipeline_media", "libfapkit_vision", "libfapkit_player"})
+    EXPECT_EQ(info.find(heavy), std::string::npos) << heavy << " loaded by info:\n" << info;
+  const std::string play =
+      loaded_libraries("play --fap " + smile + " --size 32x32 -o " + (dir_ / "frames").string());
+  EXPECT_NE(play.find("libfapkit_pipeline_media"), std::string::npos) << play;
+  EXPECT_NE(play.find("OSMesa"), std::string::npos) << play;
+  EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00000.png"));
 }
 
 TEST_F(CliTest, UsageErrorsExit2) {

@@ -1,4 +1,6 @@
-// End to end: `fapkit demo --quick` and what it writes.
+// End to end: the demo (`fapkit demo --quick`) and what it writes.
+#include "fapkit/pipeline/demo.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -27,23 +29,26 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   const bool guard = fs::exists(candide);
   if (!guard)
     std::printf("note: no guard population: needs %s (../shared/models)\n", candide.c_str());
-  const auto r = test::run_fapkit("demo --quick -o " + out.string() +
-                                  (guard ? " --guard-model " + candide.string() : ""));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("demo: 24 sequences"), std::string::npos) << r.output;
+  pipeline::DemoOptions o;
+  o.out = out;
+  o.quick = true;
+  if (guard) o.guard_model = candide;
+  std::vector<std::string> stages;
+  const pipeline::DemoSummary summary =
+      pipeline::run_demo(o, [&](const std::string& stage, int, int) {
+        if (stages.empty() || stages.back() != stage) stages.push_back(stage);
+      });
+  EXPECT_EQ(summary.sequences, 24);
+  EXPECT_EQ(summary.round_trip.size(), 6u);
+  EXPECT_GE(stages.size(), 5u) << "synth, fit + track, analyze, apply + play + export report";
   if (guard) {
-    // Six rows: expression, tracked error %, flipped, truth error %, flipped. The truth,
-    // encoded with Candide-3 itself, gives the prototypes back.
-    const std::regex row(R"re(\n(\w+) +(\d+)% +(\d+) +(\d+)% +(\d+))re");
-    const std::string tail = r.output.substr(r.output.find("guard (candide3.wfm"));
-    int rows = 0;
-    for (auto it = std::sregex_iterator(tail.begin(), tail.end(), row);
-         it != std::sregex_iterator(); ++it, ++rows) {
-      SCOPED_TRACE((*it)[1].str());
-      EXPECT_LE(std::stoi((*it)[4].str()), 15);
-      EXPECT_EQ(std::stoi((*it)[5].str()), 0);
+    // The truth, encoded with Candide-3 itself, gives the prototypes back.
+    EXPECT_EQ(summary.guard_round_trip.size(), 6u);
+    for (const pipeline::GuardRoundTrip& r : summary.guard_round_trip) {
+      SCOPED_TRACE(r.expression);
+      EXPECT_LE(r.error_truth, 0.15);
+      EXPECT_EQ(r.flipped_truth, 0);
     }
-    EXPECT_EQ(rows, 6) << tail;
     EXPECT_TRUE(fs::exists(out / "analysis_guard" / "roundtrip.md"));
   }
 
