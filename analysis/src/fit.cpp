@@ -202,7 +202,10 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
     if (c.x < f.x + f.width / 2.0 && e.area() > best_l) best_l = e.area(), left_img = c;
     if (c.x >= f.x + f.width / 2.0 && e.area() > best_r) best_r = e.area(), right_img = c;
   }
-  double conf = 0.45;
+  // How far the correspondences are trusted: two plausible eyes, implausible ones (or the
+  // box alone with eyes found), the box alone; below kTrustEyes the box places the eyes.
+  constexpr double kTwoEyes = 0.9, kImplausibleEyes = 0.55, kBoxOnly = 0.45, kTrustEyes = 0.6;
+  double conf = kBoxOnly;
   Eigen::Vector2d eye_r, eye_l;  // the face's right (image left) and left pupils, full resolution
   const bool two_eyes = best_l > 0 && best_r > 0;
   if (two_eyes) {
@@ -211,13 +214,14 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
     const double d = (eye_l - eye_r).norm() * k;
     const bool plausible = d > 0.25 * f.width && d < 0.65 * f.width &&
                            std::abs(right_img.y - left_img.y) < 0.15 * f.width;
-    conf = plausible ? 0.9 : 0.55;
+    conf = plausible ? kTwoEyes : kImplausibleEyes;
   }
-  if (!two_eyes || conf < 0.6) {
+  if (!two_eyes || conf < kTrustEyes) {
     // From the box alone: eyes at 30 % / 70 % across, 38 % down (frontal Haar boxes).
-    eye_r = {(f.x + 0.30 * f.width) / k, (f.y + 0.38 * f.height) / k};
-    eye_l = {(f.x + 0.70 * f.width) / k, (f.y + 0.38 * f.height) / k};
-    conf = two_eyes ? 0.55 : 0.45;
+    constexpr double kRightEyeAcross = 0.30, kLeftEyeAcross = 0.70, kEyesDown = 0.38;
+    eye_r = {(f.x + kRightEyeAcross * f.width) / k, (f.y + kEyesDown * f.height) / k};
+    eye_l = {(f.x + kLeftEyeAcross * f.width) / k, (f.y + kEyesDown * f.height) / k};
+    conf = two_eyes ? kImplausibleEyes : kBoxOnly;
   }
   // The rest from the mean frontal face, in eye-distance units (reference/mean_face_68.tsv).
   const Eigen::Vector2d mid = (eye_l + eye_r) / 2;
@@ -226,9 +230,16 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
   auto at = [&](double x, double y_down) {
     return Eigen::Vector2d(mid + x * across + y_down * down);
   };
+  // Below the eye line and across from the mid-point, per eye distance.
+  constexpr double kNoseDown = 0.72, kChinDown = 1.766, kMouthDown = 1.13,
+                   kMouthCornerAcross = 0.40;
   std::vector<Correspondence> out = {
-      {"3.5", -1, eye_l},        {"3.6", -1, eye_r},          {"9.15", -1, at(0, 0.72)},
-      {"2.1", -1, at(0, 1.766)}, {"8.3", -1, at(0.40, 1.13)}, {"8.4", -1, at(-0.40, 1.13)},
+      {"3.5", -1, eye_l},
+      {"3.6", -1, eye_r},
+      {"9.15", -1, at(0, kNoseDown)},
+      {"2.1", -1, at(0, kChinDown)},
+      {"8.3", -1, at(kMouthCornerAcross, kMouthDown)},
+      {"8.4", -1, at(-kMouthCornerAcross, kMouthDown)},
   };
   if (confidence) *confidence = conf;
   return out;

@@ -207,7 +207,8 @@ void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& 
       all.push_back(dev[v]);
     }
     const double mad = median_of(all);
-    const double limit = std::max(o.robust_k * 1.4826 * mad, 1.5);
+    constexpr double kMadToSigma = 1.4826;  // the MAD of a normal distribution is 0.6745 σ
+    const double limit = std::max(o.robust_k * kMadToSigma * mad, o.robust_floor_px);
     for (int v = 0; v < n; ++v)
       if (!lost[v] && dev[v] > limit) lost[v] = 1;
 

@@ -391,10 +391,12 @@ void add_candide_fdp_map(FaceModel& m, std::string_view fdp_tsv, std::string_vie
     m.fdp[name] = list;
   }
   derive_loops(m);
-  // The skull: the top of the forehead does not move with expressions.
+  // The skull: the top of the forehead (this share of the height) does not move with
+  // expressions; Candide's top rows are the hairline and above.
+  constexpr double kSkullBand = 0.12;
   const double top = m.vertices.col(1).maxCoeff(), bottom = m.vertices.col(1).minCoeff();
   for (int v = 0; v < nv; ++v)
-    if (m.vertices(v, 1) > top - 0.12 * (top - bottom)) m.anchors.push_back(v);
+    if (m.vertices(v, 1) > top - kSkullBand * (top - bottom)) m.anchors.push_back(v);
   // UVs: the frontal projection, normalised.
   const Eigen::RowVector3d lo = m.vertices.colwise().minCoeff(),
                            hi = m.vertices.colwise().maxCoeff();
@@ -402,7 +404,10 @@ void add_candide_fdp_map(FaceModel& m, std::string_view fdp_tsv, std::string_vie
     m.uvs.emplace_back((m.vertices(v, 0) - lo.x()) / (hi.x() - lo.x()),
                        (m.vertices(v, 1) - lo.y()) / (hi.y() - lo.y()));
   if (m.fdp.count("3.5") && m.fdp.count("3.6")) {
-    m.eyeball_radius = 0.19 * (*m.fdp_position("3.5") - *m.fdp_position("3.6")).norm();
+    // An adult eyeball's radius (12 mm) over the mean inter-pupil distance (63 mm).
+    constexpr double kEyeballRadiusPerEyeDistance = 0.19;
+    m.eyeball_radius =
+        kEyeballRadiusPerEyeDistance * (*m.fdp_position("3.5") - *m.fdp_position("3.6")).norm();
     // Candide's eyeball units (FAPs 23–26) translate the iris corners by α per AU;
     // scale them by the eyeball radius so that value × AU is an angle.
     for (int fap = 23; fap <= 26; ++fap)

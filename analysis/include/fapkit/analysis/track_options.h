@@ -39,12 +39,13 @@ struct TrackOptions {
   double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
   double prior = 1e-3;           // weak pull of the FAP values towards 0 (× their own curvature)
   // KLT (+ deformation).
-  bool deform = true;       // false: plain KLT, the paper's comparison baseline
-  int window = 21;          // KLT window (pixels)
-  int levels = 3;           // pyramid levels above the base
-  double fb_max_px = 1.0;   // forward–backward error above this: lost
-  double robust_k = 3.0;    // displacement further than k·MAD from the median: lost
-  double pull_weight = 20;  // soft pull of well-tracked nodes (× the mean spring)
+  bool deform = true;            // false: plain KLT, the paper's comparison baseline
+  int window = 21;               // KLT window (pixels)
+  int levels = 3;                // pyramid levels above the base
+  double fb_max_px = 1.0;        // forward–backward error above this: lost
+  double robust_k = 3.0;         // displacement further than k·MAD from the median: lost
+  double robust_floor_px = 1.5;  // … and never for less than this (when the MAD is ~0)
+  double pull_weight = 20;       // soft pull of well-tracked nodes (× the mean spring)
 };
 
 struct TrackSummary {
