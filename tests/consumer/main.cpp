@@ -1,9 +1,12 @@
 // Built against the installed fapkit, linking every exported target and calling one
 // function of each: the package config must find everything those targets name.
 #include <fapkit/analysis/encode.h>
+#include <fapkit/analysis/track.h>
 #include <fapkit/converters/fap_table_io.h>
 #include <fapkit/face/model_io.h>
 #include <fapkit/fap/fap_io.h>
+#include <fapkit/pipeline/media.h>
+#include <fapkit/pipeline/model.h>
 #include <fapkit/player/renderer.h>
 
 int main() {
@@ -21,5 +24,9 @@ int main() {
   options.width = options.height = 64;
   fapkit::Renderer renderer(model, options);
   if (renderer.render(model.vertices).cols != 64) return 5;
+  if (fapkit::pipeline::run_model_info({}).vertices != model.vertex_count()) return 6;  // pipeline
+  if (fapkit_media_verbs()->version != fapkit::pipeline::kMediaVerbsVersion) return 7;    // media
+  const cv::Mat plot = fapkit::plot_series({{0.0, 1.0}}, {"x"}, "t", "y");              // vision
+  if (plot.empty()) return 8;
   return 0;
 }
