@@ -22,18 +22,27 @@ constexpr bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
 
+// A line's whitespace-separated tokens, one at a time.
+struct TokenCursor {
+  const char* p;
+  const char* end;
+  explicit TokenCursor(std::string_view line) : p(line.data()), end(line.data() + line.size()) {}
+  // Moves to the next token's first character; false at the end of the line.
+  bool next() {
+    while (p < end && is_space(*p)) ++p;
+    return p < end;
+  }
+  // The token that starts at `start`, with p moved past it.
+  std::string_view finish(const char* start) {
+    while (p < end && !is_space(*p)) ++p;
+    return {start, static_cast<std::size_t>(p - start)};
+  }
+};
+
 // Splits one line into whitespace-separated tokens, reusing `tokens`' storage.
 void tokenize(std::string_view line, std::vector<std::string_view>& tokens) {
   tokens.clear();
-  const char* p = line.data();
-  const char* end = p + line.size();
-  while (true) {
-    while (p < end && is_space(*p)) ++p;
-    if (p == end) return;
-    const char* start = p;
-    while (p < end && !is_space(*p)) ++p;
-    tokens.emplace_back(start, static_cast<std::size_t>(p - start));
-  }
+  for (TokenCursor c(line); c.next();) tokens.push_back(c.finish(c.p));
 }
 
 // A number token: integers take a fast path, anything else goes through from_chars.
@@ -250,30 +259,23 @@ class Reader {
   // list). A token that is not a finite number becomes NaN; errors re-tokenize.
   void scan_numbers() {
     nums_.clear();
-    const char* p = line_.data();
-    const char* end = p + line_.size();
-    while (true) {
-      while (p < end && is_space(*p)) ++p;
-      if (p == end) return;
-      const char* start = p;
+    for (TokenCursor c(line_); c.next();) {
       // Integer fast path: [-+]digits followed by whitespace or the end.
-      const char* q = p;
+      const char* q = c.p;
       bool negative = false;
       if (*q == '-' || *q == '+') negative = *q++ == '-';
       std::int64_t v = 0;
       const char* digits = q;
-      while (q < end && q - digits < 15 && static_cast<unsigned>(*q - '0') < 10)
+      while (q < c.end && q - digits < 15 && static_cast<unsigned>(*q - '0') < 10)
         v = v * 10 + (*q++ - '0');
-      if (q > digits && (q == end || is_space(*q))) {
+      if (q > digits && (q == c.end || is_space(*q))) {
         nums_.push_back(static_cast<double>(negative ? -v : v));
-        p = q;
+        c.p = q;
         continue;
       }
-      while (p < end && !is_space(*p)) ++p;
       double d = 0;
-      nums_.push_back(parse_number(std::string_view(start, static_cast<std::size_t>(p - start)), d)
-                          ? d
-                          : std::numeric_limits<double>::quiet_NaN());
+      nums_.push_back(parse_number(c.finish(c.p), d) ? d
+                                                     : std::numeric_limits<double>::quiet_NaN());
     }
   }
 
@@ -302,22 +304,14 @@ class Reader {
     if (ok) {
       if (f1 && f2) {
         // (1|4) + (1|6): 2, 5, 7, 10 are each reached one way only.
-        switch (extra) {
-          case 2:
-            n1 = 1, n2 = 1;
-            break;
-          case 5:
-            n1 = 4, n2 = 1;
-            break;
-          case 7:
-            n1 = 1, n2 = 6;
-            break;
-          case 10:
-            n1 = 4, n2 = 6;
-            break;
-          default:
-            ok = false;
-        }
+        struct Split {
+          std::size_t extra;
+          int n1, n2;
+        };
+        constexpr Split kSplits[] = {{2, 1, 1}, {5, 4, 1}, {7, 1, 6}, {10, 4, 6}};
+        ok = false;
+        for (const Split& sp : kSplits)
+          if (sp.extra == extra) n1 = sp.n1, n2 = sp.n2, ok = true;
       } else if (f1) {
         ok = extra == 1 || extra == 4;
         n1 = static_cast<int>(extra);
