@@ -114,7 +114,8 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
   pipeline::TrackOptions& flags = a->o;
   cmd->add_option("--video", flags.video, "a video file or a folder of frames")->required();
   cmd->add_option("--init", flags.init, "fitted face of the first frame (fapkit fit)")->required();
-  cmd->add_option("--model", flags.model.model, "model (default: the one the face was fitted with)");
+  cmd->add_option("--model", flags.model.model,
+                  "model (default: the one the face was fitted with)");
   cmd->add_option("--fdp-map", flags.model.fdp_map, "FDP map TSV for a .wfm");
   cmd->add_option("--method", a->method,
                   "model: head pose + FAPs aligned with the neutral appearance; klt: the paper's "
@@ -130,7 +131,8 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option(
       "--truth", flags.truth,
       "ground truth (fapkit.track JSON): print eq. (1) errors of both methods and plot them");
-  cmd->add_option("--plot", flags.plot, "error plot PNG (with --truth; default: beside the output)");
+  cmd->add_option("--plot", flags.plot,
+                  "error plot PNG (with --truth; default: beside the output)");
   cmd->add_flag("--anchor", a->anchor,
                 "model-based: re-anchor to dlib's 68 landmarks periodically and when the "
                 "residual degrades");
@@ -171,7 +173,8 @@ void add_synth(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--seed", flags.seed, "random seed")->capture_default_str();
   cmd->add_option("--outliers", flags.outlier_share, "share of deliberate outlier sequences")
       ->capture_default_str();
-  cmd->add_option("--noise", flags.noise_sigma, "camera noise (grey levels)")->capture_default_str();
+  cmd->add_option("--noise", flags.noise_sigma, "camera noise (grey levels)")
+      ->capture_default_str();
   cmd->add_option("--model", flags.model,
                   "face model to make and render the persons with (.wfm or model JSON; "
                   "default: the built-in face)");

@@ -8,6 +8,23 @@
 
 namespace fapkit::cli {
 
+namespace {
+
+int print_exports(const pipeline::ExportOptions& o, const pipeline::ExportSummary& s) {
+  for (const pipeline::ExportedFile& f : s.files)
+    if (f.error.empty())
+      std::printf("%s -> %s (%d frames as %d keyframes, %.1f KiB)\n", f.input.c_str(),
+                  f.output.c_str(), f.gltf.frames, f.gltf.keyframes,
+                  static_cast<double>(f.gltf.bytes) / 1024.0);
+    else
+      std::fprintf(stderr, "fapkit export: error: %s\n", f.error.c_str());
+  std::printf("exported %zu of %zu streams -> %s (%.3f s)\n", s.files.size() - s.failed,
+              s.files.size(), o.output_dir.c_str(), s.seconds);
+  return s.failed ? 2 : 0;
+}
+
+}  // namespace
+
 void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   auto* cmd = app.add_subcommand(
       "export", "Export a face (static, or animated by a .fap or an animation) as .glb/.gltf");
@@ -27,19 +44,36 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--texture", flags.gltf.texture,
                   "PNG or JPEG texture (default: the fitted face's photo)");
   cmd->add_flag("--bake", flags.gltf.bake, "one keyframe per frame (default: keyframe reduction)");
-  cmd->add_option("--tolerance", flags.gltf.tolerance, "keyframe reduction tolerance, in weight units")
+  cmd->add_option("--tolerance", flags.gltf.tolerance,
+                  "keyframe reduction tolerance, in weight units")
       ->capture_default_str();
   cmd->add_option("--targets", a->targets, "used (the stream's FAP directions) or all")
       ->capture_default_str();
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");
-  cmd->add_option("-o,--output", flags.output, "output .glb or .gltf")->required();
+  auto* out = cmd->add_option("-o,--output", flags.output, "output .glb or .gltf");
+  cmd->add_option("inputs", flags.inputs,
+                  "with --output-dir: streams to export (.fap/.csv/.json, or folders of them)");
+  auto* dir = cmd->add_option("--output-dir", flags.output_dir,
+                              "export every input on the one model into this folder (<stem>.<to>)");
+  out->excludes(dir);
+  cmd->add_option("--to", flags.to, "with --output-dir: glb or gltf")
+      ->check(CLI::IsMember({"glb", "gltf"}))
+      ->capture_default_str();
+  cmd->add_option("-j,--jobs", flags.jobs, "with --output-dir: inputs exported at once")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   verbs.push_back(
       {cmd, [a] {
          if (a->targets != "used" && a->targets != "all")
            throw Error("--targets must be used or all");
          pipeline::ExportOptions o = a->o;
+         if (o.output.empty() == o.output_dir.empty())
+           throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
+         if (!o.inputs.empty() && o.output_dir.empty())
+           throw Error("several inputs go with --output-dir DIR");
          o.all_targets = a->targets == "all";
          const pipeline::ExportSummary s = pipeline::run_export(o);
+         if (!o.output_dir.empty()) return print_exports(o, s);
          const GltfSummary& g = s.gltf;
          std::printf(
              "exported %d vertices, %d triangles, %d morph targets (%d sparse), %d frames as %d "

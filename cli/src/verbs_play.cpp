@@ -33,7 +33,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--face", flags.face,
                   "a fitted face (fapkit fit): play the stream on it, over its photo");
   add_model_flags(cmd, flags.model);
-  cmd->add_option("--texture", flags.texture, "photo that textures the face (through the model's UVs)");
+  cmd->add_option("--texture", flags.texture,
+                  "photo that textures the face (through the model's UVs)");
   cmd->add_option("--background", flags.background, "background colour #RRGGBB or image");
   cmd->add_option("--size", a->size, "output size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--fps", flags.fps, "output frame rate (default: the stream's)");
@@ -47,23 +48,37 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                   "also write a contact sheet PNG of every k-th frame");
   cmd->add_option("--every", flags.every,
                   "contact sheet: every k-th frame (default: 24 thumbnails in all)");
-  cmd->add_option("-o,--output", flags.output, "a folder (frame_%05d.png) or a .mp4/.avi/.mkv video")
-      ->required();
-  verbs.push_back({cmd, [a] {
-                     pipeline::PlayOptions o = a->o;
-                     parse_size(a->size, o.width_px, o.height_px);
-                     if (a->camera != "ortho" && a->camera != "persp")
-                       throw Error("--camera must be ortho or persp");
-                     o.perspective = a->camera == "persp";
-                     ProgressBar bar("play");
-                     const pipeline::PlaySummary s = media_verbs().play(o, std::ref(bar));
-                     for (const std::string& n : s.notes)
-                       std::fprintf(stderr, "play: note: %s\n", n.c_str());
-                     std::printf(
-                         "played %d frames at %.4g fps to %s in %.2f s (%.1f frames/s rendered)\n",
-                         s.frames, s.fps, s.sink.c_str(), s.seconds, s.render_fps);
-                     return 0;
-                   }});
+  auto* out = cmd->add_option("-o,--output", flags.output,
+                              "a folder (frame_%05d.png) or a .mp4/.avi/.mkv video");
+  cmd->add_option("inputs", flags.inputs,
+                  "with --output-dir: streams to play (.fap/.csv/.json, or folders of them)");
+  auto* dir = cmd->add_option("--output-dir", flags.output_dir,
+                              "play every input into this folder: <stem>/frame_%05d.png or "
+                              "<stem>.<to> each, with one renderer");
+  out->excludes(dir);
+  cmd->add_option("--to", flags.to, "with --output-dir: png (frame folders), mp4, mkv or avi")
+      ->check(CLI::IsMember({"png", "mp4", "mkv", "avi"}))
+      ->capture_default_str();
+  verbs.push_back(
+      {cmd, [a] {
+         pipeline::PlayOptions o = a->o;
+         if (o.output.empty() == o.output_dir.empty())
+           throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
+         if (!o.inputs.empty() && o.output_dir.empty())
+           throw Error("several inputs go with --output-dir DIR");
+         parse_size(a->size, o.width_px, o.height_px);
+         if (a->camera != "ortho" && a->camera != "persp")
+           throw Error("--camera must be ortho or persp");
+         o.perspective = a->camera == "persp";
+         ProgressBar bar("play");
+         const pipeline::PlaySummary s = media_verbs().play(o, std::ref(bar));
+         for (const std::string& n : s.notes) std::fprintf(stderr, "play: note: %s\n", n.c_str());
+         for (const pipeline::PlayedFile& f : s.files)
+           std::printf("%s -> %s (%d frames)\n", f.input.c_str(), f.output.c_str(), f.frames);
+         std::printf("played %d frames at %.4g fps to %s in %.2f s (%.1f frames/s rendered)\n",
+                     s.frames, s.fps, s.sink.c_str(), s.seconds, s.render_fps);
+         return 0;
+       }});
 }
 
 }  // namespace fapkit::cli

@@ -9,6 +9,8 @@
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/parallel.h"
+#include "fapkit/pipeline/inputs.h"
 
 namespace fapkit::pipeline {
 namespace {
@@ -25,32 +27,70 @@ MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf) {
   return frame_morph_animation(m, shapes_y_up, an.fps);
 }
 
-// A model or a fitted face, with the FAP directions as targets and a stream's weights.
-MorphAnimation fap_morphs(const ExportOptions& o, GltfOptions& gltf) {
-  FaceModel m;
-  if (!o.face.empty()) {
-    const FittedFace f = read_fitted_face_file(o.face);
-    m = f.as_model(load_face_model(f.model, o.model.fdp_map));
-    if (gltf.texture.empty() && std::filesystem::exists(f.image)) gltf.texture = f.image;
-  } else {
-    m = o.model.load();
-  }
-  const FaceAnimator animator(m);
-  if (o.fap.empty()) return fap_morph_animation(animator, nullptr, o.all_targets);
+// The model, or a fitted face's (with its photo as the texture unless one is given).
+FaceModel export_model(const ExportOptions& o, GltfOptions& gltf) {
+  if (o.face.empty()) return o.model.load();
+  const FittedFace f = read_fitted_face_file(o.face);
+  if (gltf.texture.empty() && std::filesystem::exists(f.image)) gltf.texture = f.image;
+  return f.as_model(load_face_model(f.model, o.model.fdp_map));
+}
+
+// The FAP directions as targets and a stream's weights (none: the targets alone).
+MorphAnimation fap_morphs(const ExportOptions& o, const FaceAnimator& animator,
+                          const std::string& fap) {
+  if (fap.empty()) return fap_morph_animation(animator, nullptr, o.all_targets);
   FapReadOptions read;
   read.values_x20 = o.values_x20;
-  const FapStream s = read_fap_any(o.fap, read);
+  const FapStream s = read_fap_any(fap, read);
   return fap_morph_animation(animator, &s, o.all_targets);
+}
+
+// Many streams on one model, `jobs` at a time; a bad input is reported and leaves nothing.
+void export_many(const ExportOptions& o, ExportSummary& summary) {
+  if (!o.fap.empty() || !o.anim.empty())
+    throw Error("with several inputs and --output-dir, give no --fap or --anim");
+  const std::vector<std::string> inputs = expand_inputs(o.inputs, {".fap", ".csv", ".json"});
+  const std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
+  std::error_code ec;
+  std::filesystem::create_directories(o.output_dir, ec);
+  if (ec) throw Error("cannot create the output folder", o.output_dir);
+  GltfOptions gltf = o.gltf;
+  const FaceModel m = export_model(o, gltf);
+  const FaceAnimator animator(m);
+  summary.files.resize(inputs.size());
+  parallel_for(
+      static_cast<int>(inputs.size()),
+      [&](int b, int e, int) {
+        for (int i = b; i < e; ++i) {
+          ExportedFile& f = summary.files[i];
+          f.input = inputs[i];
+          f.output = outputs[i];
+          try {
+            f.gltf = write_gltf(outputs[i], fap_morphs(o, animator, inputs[i]), gltf);
+          } catch (const std::exception& x) {
+            f.error = x.what();
+          }
+        }
+      },
+      1, o.jobs);
+  for (const ExportedFile& f : summary.files) summary.failed += !f.error.empty();
 }
 
 }  // namespace
 
 ExportSummary run_export(const ExportOptions& o, const Progress&) {
   const auto start = std::chrono::steady_clock::now();
-  GltfOptions gltf = o.gltf;
-  const MorphAnimation a = o.anim.empty() ? fap_morphs(o, gltf) : animation_morphs(o, gltf);
   ExportSummary s;
-  s.gltf = write_gltf(o.output, a, gltf);
+  if (!o.output_dir.empty()) {
+    export_many(o, s);
+  } else if (!o.anim.empty()) {
+    GltfOptions gltf = o.gltf;
+    s.gltf = write_gltf(o.output, animation_morphs(o, gltf), gltf);
+  } else {
+    GltfOptions gltf = o.gltf;
+    const FaceModel m = export_model(o, gltf);
+    s.gltf = write_gltf(o.output, fap_morphs(o, FaceAnimator(m), o.fap), gltf);
+  }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }

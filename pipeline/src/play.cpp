@@ -10,6 +10,7 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/ops.h"
+#include "fapkit/pipeline/inputs.h"
 #include "fapkit/player/play.h"
 
 namespace fapkit::pipeline {
@@ -114,6 +115,40 @@ void dress(Renderer& renderer, const PlayOptions& o, const Scene& sc) {
   }
 }
 
+// Many streams, one renderer: each into its own folder of frames or video in output_dir.
+PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
+  if (!o.fap.empty() || !o.anim.empty() || !o.contact_sheet.empty())
+    throw Error("with several inputs and --output-dir, give no --fap, --anim or --contact-sheet");
+  const std::vector<std::string> inputs = expand_inputs(o.inputs, {".fap", ".csv", ".json"});
+  std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
+  if (o.to == "png")
+    for (std::string& out : outputs) out = std::filesystem::path(out).replace_extension().string();
+  std::error_code ec;
+  std::filesystem::create_directories(o.output_dir, ec);
+  if (ec) throw Error("cannot create the output folder", o.output_dir);
+  PlaySummary summary;
+  summary.sink = o.output_dir;
+  std::unique_ptr<Renderer> renderer;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    PlayOptions one = o;
+    one.fap = inputs[i];
+    const Scene sc = one.face.empty() ? model_scene(one) : face_scene(one);
+    if (!renderer) {  // the same model, texture and background for every stream
+      renderer = std::make_unique<Renderer>(sc.model, render_options(o, sc));
+      dress(*renderer, o, sc);
+    }
+    auto sink = make_sink(outputs[i], sc.fps, {o.width_px, o.height_px});
+    const fapkit::PlaySummary s = play_shapes(sc.shapes, *renderer, *sink, {});
+    summary.files.push_back({inputs[i], outputs[i], s.frames});
+    summary.frames += s.frames;
+    summary.seconds += s.seconds;
+    summary.fps = sc.fps;
+    if (progress) progress(static_cast<int>(i) + 1, static_cast<int>(inputs.size()));
+  }
+  summary.render_fps = summary.seconds > 0 ? summary.frames / summary.seconds : 0;
+  return summary;
+}
+
 }  // namespace
 
 PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
@@ -122,6 +157,7 @@ PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
       o.height_px > kMaxSidePx)
     throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" + std::to_string(o.width_px) +
                 "x" + std::to_string(o.height_px) + "')");
+  if (!o.output_dir.empty()) return play_many(o, progress);
   if (o.fap.empty() == o.anim.empty()) throw Error("give either --fap X.fap or --anim anim.json");
   const Scene sc = o.anim.empty() && o.face.empty() ? model_scene(o) : face_scene(o);
   Renderer renderer(sc.model, render_options(o, sc));
@@ -135,7 +171,7 @@ PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
   auto sink = make_sink(o.output, sc.fps, {o.width_px, o.height_px});
   const fapkit::PlaySummary s = play_shapes(sc.shapes, renderer, *sink, po, progress);
   if (!o.contact_sheet.empty()) write_image(o.contact_sheet, contact_sheet(s.kept, s.kept_numbers));
-  return {s.frames, sc.fps, sink->description(), s.seconds, s.fps_achieved, sc.notes};
+  return {s.frames, sc.fps, sink->description(), s.seconds, s.fps_achieved, sc.notes, {}};
 }
 
 }  // namespace fapkit::pipeline

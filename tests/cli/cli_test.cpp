@@ -239,6 +239,26 @@ TEST_F(CliTest, OnlyImageAndVideoVerbsLoadTheImageLibraries) {
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00000.png"));
 }
 
+// play and export over many inputs: --output-dir maps onto one call; inputs without it,
+// or both -o and --output-dir, are usage errors.
+TEST_F(CliTest, PlayAndExportManyInputs) {
+  const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
+  auto r = run_fapkit("export " + smile + " " + smile + " --output-dir " + (dir_ / "g").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // two inputs named alike: one would overwrite the other
+  EXPECT_NE(r.output.find("would both write"), std::string::npos) << r.output;
+  r = run_fapkit("export " + smile + " --output-dir " + (dir_ / "g").string() + " --to gltf");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "g" / "smile.gltf"));
+  EXPECT_NE(r.output.find("exported 1 of 1 streams"), std::string::npos) << r.output;
+  r = run_fapkit("play " + smile + " -o " + (dir_ / "p").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("several inputs go with --output-dir DIR"), std::string::npos)
+      << r.output;
+  r = run_fapkit("play " + smile + " --size 32x32 --output-dir " + (dir_ / "p").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "p" / "smile" / "frame_00000.png"));
+}
+
 TEST_F(CliTest, UsageErrorsExit2) {
   EXPECT_EQ(run_fapkit("").exit_code, 2);
   EXPECT_EQ(run_fapkit("frobnicate").exit_code, 2);

@@ -40,7 +40,10 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
       });
   EXPECT_EQ(summary.sequences, 24);
   EXPECT_EQ(summary.round_trip.size(), 6u);
-  EXPECT_GE(stages.size(), 5u) << "synth, fit + track, analyze, apply + play + export report";
+  std::vector<std::string> expected = {"synth", "fit + track", "analyze"};
+  if (guard) expected.insert(expected.end(), {"guard: synth", "guard: fit + track"});
+  expected.push_back("apply + play + export");
+  EXPECT_EQ(stages, expected);
   if (guard) {
     // The truth, encoded with Candide-3 itself, gives the prototypes back.
     EXPECT_EQ(summary.guard_round_trip.size(), 6u);

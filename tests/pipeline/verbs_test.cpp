@@ -151,6 +151,38 @@ TEST_F(PipelineVerbs, FapFilesOneAndMany) {
   EXPECT_EQ(pipeline::run_validate(v).problems, 0);
 }
 
+// Many streams in one call: one output per input, a bad input reported and skipped.
+TEST_F(PipelineVerbs, ManyStreamsPlayAndExportInOneCall) {
+  const fs::path smile = test::source_dir() / "samples" / "fap" / "smile.fap";
+  const fs::path in = dir_ / "many";
+  fs::create_directories(in);
+  for (const char* name : {"a.fap", "b.fap"})
+    fs::copy_file(smile, in / name, fs::copy_options::overwrite_existing);
+  const std::size_t frames = read_fap_file(smile).frames.size();
+  pipeline::PlayOptions play;
+  play.inputs = {in.string()};
+  play.output_dir = (dir_ / "played").string();
+  play.width_px = play.height_px = 48;
+  const pipeline::PlaySummary p = pipeline::run_play(play);
+  ASSERT_EQ(p.files.size(), 2u);
+  EXPECT_EQ(p.frames, static_cast<int>(2 * frames));
+  EXPECT_EQ(p.files[1].output, (dir_ / "played" / "b").string());
+  EXPECT_TRUE(fs::exists(dir_ / "played" / "b" / "frame_00000.png"));
+
+  write_file_atomic(in / "c.fap", "2.1 broken 25 1\n1 0 0\n0 7\n");
+  pipeline::ExportOptions ex;
+  ex.inputs = {in.string()};
+  ex.output_dir = (dir_ / "glb").string();
+  ex.jobs = 2;
+  const pipeline::ExportSummary x = pipeline::run_export(ex);
+  ASSERT_EQ(x.files.size(), 3u);
+  EXPECT_EQ(x.failed, 1);
+  EXPECT_EQ(x.files[0].gltf.frames, static_cast<int>(frames));
+  EXPECT_EQ(fs::file_size(dir_ / "glb" / "b.glb"), x.files[1].gltf.bytes);
+  EXPECT_FALSE(x.files[2].error.empty());
+  EXPECT_FALSE(fs::exists(dir_ / "glb" / "c.glb")) << "a failed input leaves nothing";
+}
+
 TEST_F(PipelineVerbs, ModelInfoAndExport) {
   const pipeline::ModelInfoSummary s = pipeline::run_model_info({});
   const FaceModel& m = builtin_face();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fapkit/converters/gltf.h"
 #include "fapkit/pipeline/options.h"
@@ -17,9 +18,22 @@ struct ExportOptions {
   bool values_x20 = false;
   GltfOptions gltf;    // gltf.texture empty: the fitted face's photo, if any
   std::string output;  // .glb or .gltf
+  // Many streams in one call, instead of `fap` and `output`: every input (.fap/.csv/.json
+  // files, or folders of them) on the one model or face → <output_dir>/<stem>.<to>.
+  std::vector<std::string> inputs;
+  std::string output_dir;
+  std::string to = "glb";  // glb or gltf
+  int jobs = 1;            // inputs exported at once
+};
+struct ExportedFile {
+  std::string input, output;
+  GltfSummary gltf;
+  std::string error;  // not empty: this input failed and wrote nothing
 };
 struct ExportSummary {
-  GltfSummary gltf;
+  GltfSummary gltf;                 // one input: its export
+  std::vector<ExportedFile> files;  // with output_dir, in the input order
+  int failed = 0;
   double seconds = 0;
 };
 ExportSummary run_export(const ExportOptions& options, const Progress& progress = {});

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fapkit/pipeline/options.h"
 
@@ -23,6 +24,16 @@ struct PlayOptions {
   std::string contact_sheet;  // also a contact sheet PNG of every `every`-th frame
   int every = 0;              // 0: 24 thumbnails in all
   std::string output;         // a folder (frame_%05d.png) or a .mp4/.avi/.mkv video
+  // Many streams in one call, instead of `fap` and `output`: every input (.fap/.csv/.json
+  // files, or folders of them) → <output_dir>/<stem>/frame_%05d.png, or
+  // <output_dir>/<stem>.<to> for a video; one renderer (and start-up) for all of them.
+  std::vector<std::string> inputs;
+  std::string output_dir;
+  std::string to = "png";  // png, mp4, mkv or avi
+};
+struct PlayedFile {
+  std::string input, output;
+  int frames = 0;
 };
 struct PlaySummary {
   int frames = 0;
@@ -30,6 +41,7 @@ struct PlaySummary {
   std::string sink;  // what was written
   double seconds = 0, render_fps = 0;
   std::vector<std::string> notes;
+  std::vector<PlayedFile> files;  // with output_dir: one per input, in the input order
 };
 PlaySummary run_play(const PlayOptions& options, const Progress& progress = {});
 

@@ -14,7 +14,7 @@ namespace fapkit::pipeline {
 struct TrackOptions {
   std::string video;             // a video file or a folder of frames
   std::string init;              // fitted face of the first frame (fapkit fit)
-  ModelSpec model = {"", ""};           // model.model empty: the one the face was fitted with
+  ModelSpec model = {"", ""};    // model.model empty: the one the face was fitted with
   fapkit::TrackOptions tracker;  // tracker.landmark_model set: anchoring on
   std::string output;            // dynamic model JSON
   std::string overlay;  // optional: the wireframe on the video (.mkv/.mp4/.avi or a folder)
