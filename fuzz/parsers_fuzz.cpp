@@ -7,7 +7,7 @@
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fit.h"
 #include "fapkit/analysis/fitted_face.h"
-#include "fapkit/analysis/image_io.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/converters/fap_table_io.h"

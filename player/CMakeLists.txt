@@ -1,11 +1,15 @@
 # fapkit::player — headless OSMesa rendering, frame sinks (PNG folders, video), playback.
-# OpenCV here is image I/O and video only (imgcodecs, videoio): the video sink has to be
-# OpenCV's FFmpeg backend; the vision algorithms stay in analysis/.
+# Images through stb_image and libpng (image_io.h), not OpenCV's imgcodecs; the video sink
+# (OpenCV's FFmpeg backend, videoio) is its own library, fapkit::video, opened on demand.
+# OpenCV's core and imgproc hold the frames and draw the contact sheets.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(glm REQUIRED)
-fapkit_module(player SOURCES src/renderer.cpp src/sinks.cpp src/play.cpp
-  DEPS fapkit::face opencv_core PRIVATE_DEPS PkgConfig::OSMESA glm::glm opencv_imgproc opencv_imgcodecs
-  opencv_videoio Threads::Threads)
+find_package(PNG REQUIRED)
+fapkit_module(player SOURCES src/renderer.cpp src/sinks.cpp src/play.cpp src/image_io.cpp
+  DEPS fapkit::face opencv_core PRIVATE_DEPS PkgConfig::OSMESA glm::glm opencv_imgproc PNG::PNG
+  Threads::Threads)
+# The video sink, opened by make_video_sink when a video is written (not linked by player).
+fapkit_module(video SOURCES src/video_sink.cpp DEPS fapkit::player PRIVATE_DEPS opencv_videoio)
 target_include_directories(fapkit_player PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libopencv-dev opencv-data libeigen3-dev libtinygltf-dev libglm-dev
   libosmesa6-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libstb-dev libdlib-dev libdlib-data
+  libcli11-dev nlohmann-json3-dev libstb-dev libpng-dev libdlib-dev libdlib-data
 
 )
 

@@ -39,13 +39,13 @@ add_test(NAME install_consumer
 endif()
 fapkit_test(face_tests face/model_io_test.cpp face/deform_test.cpp face/animate_test.cpp
   LIBS fapkit::face)
-fapkit_test(player_tests player/renderer_test.cpp LIBS fapkit::player)
+fapkit_test(player_tests player/renderer_test.cpp player/image_io_test.cpp LIBS fapkit::player)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
-fapkit_test(analysis_tests analysis/image_io_test.cpp analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
+fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
   analysis/statistics_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs opencv_imgproc)
 fapkit_test(pipeline_tests pipeline/demo_test.cpp pipeline/analyze_test.cpp pipeline/verbs_test.cpp
-  LIBS fapkit::pipeline_media nlohmann_json::nlohmann_json)
+  LIBS fapkit::pipeline_media fapkit::pipeline_play nlohmann_json::nlohmann_json)
 target_link_libraries(pipeline_tests PRIVATE opencv_imgcodecs)
 add_dependencies(pipeline_tests fapkit)

@@ -9,7 +9,7 @@
 #include <opencv2/video/tracking.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "fapkit/analysis/image_io.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/analysis/landmarks.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/face/deform.h"

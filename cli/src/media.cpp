@@ -1,63 +1,36 @@
 #include "media.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
-#include <filesystem>
-#include <string>
-#include <vector>
-
 #include "fapkit/fap/error.h"
-
-namespace fs = std::filesystem;
+#include "fapkit/fap/plugin.h"
+#include "fapkit/pipeline/fap_files.h"
 
 namespace fapkit::cli {
 namespace {
 
-constexpr const char* kLibrary = "libfapkit_pipeline_media.so";
-
-// Where the library is: $FAPKIT_MEDIA_LIBRARY; beside the binary's libraries once
-// installed (<prefix>/bin/fapkit → <prefix>/lib*/); in the build tree.
-std::vector<std::string> candidates() {
-  std::vector<std::string> out;
-  if (const char* env = std::getenv("FAPKIT_MEDIA_LIBRARY")) out.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    out.push_back((exe.parent_path().parent_path() / FAPKIT_INSTALL_LIBDIR / kLibrary).string());
-    out.push_back((exe.parent_path() / kLibrary).string());
-  }
-  out.emplace_back(FAPKIT_BUILD_MEDIA_LIBRARY);
-  return out;
-}
-
-const pipeline::MediaVerbs* open_media() {
-  std::string tried;
-  for (const std::string& path : candidates()) {
-    if (!fs::exists(path)) {
-      tried += "\n  " + path + ": not there";
-      continue;
-    }
-    void* library = ::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-    if (!library) {
-      tried += "\n  " + path + ": " + ::dlerror();
-      continue;
-    }
-    using Entry = const pipeline::MediaVerbs* (*)();
-    const auto entry = reinterpret_cast<Entry>(::dlsym(library, "fapkit_media_verbs"));
-    const pipeline::MediaVerbs* verbs = entry ? entry() : nullptr;
-    if (verbs && verbs->version == pipeline::kMediaVerbsVersion) return verbs;
-    tried += "\n  " + path + ": not this build's media library";
-  }
-  throw Failure("cannot open the image and video library (" + std::string(kLibrary) +
-                "); looked for:" + tried);
-}
+// The pipeline's libraries sit together (build tree: pipeline/; installed: lib/), so each
+// is looked for beside libfapkit_pipeline, which the binary links.
+const void* beside_pipeline() { return reinterpret_cast<const void*>(&pipeline::run_info); }
 
 }  // namespace
 
 const pipeline::MediaVerbs& media_verbs() {
-  static const pipeline::MediaVerbs* const verbs = open_media();
+  using Entry = const pipeline::MediaVerbs* (*)();
+  static const pipeline::MediaVerbs* const verbs = [] {
+    const auto entry = reinterpret_cast<Entry>(
+        plugin_symbol("libfapkit_pipeline_media.so", "fapkit_media_verbs", beside_pipeline()));
+    const pipeline::MediaVerbs* v = entry();
+    if (v->version != pipeline::kMediaVerbsVersion)
+      throw Failure("libfapkit_pipeline_media.so is of another fapkit build");
+    return v;
+  }();
   return *verbs;
+}
+
+pipeline::PlayVerb play_verb() {
+  using Entry = pipeline::PlayVerb (*)();
+  static const pipeline::PlayVerb verb = reinterpret_cast<Entry>(
+      plugin_symbol("libfapkit_pipeline_play.so", "fapkit_play_verb", beside_pipeline()))();
+  return verb;
 }
 
 }  // namespace fapkit::cli

@@ -1,12 +1,16 @@
-// The image and video verbs, from libfapkit_pipeline_media opened on first use: the verbs
-// that do not need them start without OpenCV, OSMesa and dlib (fapkit/pipeline/media.h).
+// The image and video verbs, from the libraries opened on first use
+// (fapkit/pipeline/media.h): the other verbs start without OpenCV, OSMesa and dlib.
 #pragma once
 
 #include "fapkit/pipeline/media.h"
 
 namespace fapkit::cli {
 
-// Throws fapkit::Failure naming what was looked for when the library cannot be opened.
+// fit, track, synth, analyze, demo: libfapkit_pipeline_media. Throws fapkit::Failure
+// naming where it looked when the library cannot be opened.
 const pipeline::MediaVerbs& media_verbs();
+
+// play: libfapkit_pipeline_play.
+pipeline::PlayVerb play_verb();
 
 }  // namespace fapkit::cli

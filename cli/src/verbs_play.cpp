@@ -71,7 +71,7 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
            throw Error("--camera must be ortho or persp");
          o.perspective = a->camera == "persp";
          ProgressBar bar("play");
-         const pipeline::PlaySummary s = media_verbs().play(o, std::ref(bar));
+         const pipeline::PlaySummary s = play_verb()(o, std::ref(bar));
          for (const std::string& n : s.notes) std::fprintf(stderr, "play: note: %s\n", n.c_str());
          for (const pipeline::PlayedFile& f : s.files)
            std::printf("%s -> %s (%d frames)\n", f.input.c_str(), f.output.c_str(), f.frames);

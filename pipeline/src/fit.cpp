@@ -3,11 +3,11 @@
 #include <filesystem>
 
 #include "fapkit/analysis/fit.h"
-#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/landmarks.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;

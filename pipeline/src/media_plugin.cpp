@@ -1,9 +1,9 @@
-// The entry point of libfapkit_pipeline_media for programs that open it at run time.
+// libfapkit_pipeline_media's entry point (fapkit/pipeline/media.h).
 #include "fapkit/pipeline/media.h"
 
 extern "C" const fapkit::pipeline::MediaVerbs* fapkit_media_verbs() {
   using namespace fapkit::pipeline;
-  static const MediaVerbs verbs{kMediaVerbsVersion, run_fit,  run_track, run_synth,
-                                run_analyze,        run_play, run_demo};
+  static const MediaVerbs verbs{kMediaVerbsVersion, run_fit,     run_track,
+                                run_synth,          run_analyze, run_demo};
   return &verbs;
 }

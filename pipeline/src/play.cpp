@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
@@ -11,6 +10,7 @@
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/ops.h"
 #include "fapkit/pipeline/inputs.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/player/play.h"
 
 namespace fapkit::pipeline {

@@ -4,12 +4,12 @@
 #include <filesystem>
 #include <sstream>
 
-#include "fapkit/analysis/image_io.h"
 #include "fapkit/analysis/landmarks.h"
 #include "fapkit/analysis/track.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;

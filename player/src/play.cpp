@@ -8,8 +8,8 @@ namespace fapkit {
 namespace {
 
 template <typename ShapeAt>
-PlaySummary run(int n, ShapeAt shape_at, Renderer& renderer, FrameSink& sink, const PlayOptions& options,
-                const Progress& progress) {
+PlaySummary run(int n, ShapeAt shape_at, Renderer& renderer, FrameSink& sink,
+                const PlayOptions& options, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   PlaySummary summary;
   for (int i = 0; i < n; ++i) {
@@ -32,15 +32,18 @@ PlaySummary run(int n, ShapeAt shape_at, Renderer& renderer, FrameSink& sink, co
 
 PlaySummary play_shapes(const std::vector<Vertices>& shapes, Renderer& renderer, FrameSink& sink,
                         const PlayOptions& options, const Progress& progress) {
-  return run(static_cast<int>(shapes.size()), [&](int i) -> const Vertices& { return shapes[i]; }, renderer,
-             sink, options, progress);
+  return run(
+      static_cast<int>(shapes.size()), [&](int i) -> const Vertices& { return shapes[i]; },
+      renderer, sink, options, progress);
 }
 
-PlaySummary play(const FapStream& stream, const FaceAnimator& animator, Renderer& renderer, FrameSink& sink,
-                 const PlayOptions& options, const Progress& progress) {
-  const FapStream s = options.fps > 0 && options.fps != stream.fps ? resample(stream, options.fps) : stream;
-  return run(static_cast<int>(s.frames.size()), [&](int i) { return animator.shape(s.frames[i]); }, renderer,
-             sink, options, progress);
+PlaySummary play(const FapStream& stream, const FaceAnimator& animator, Renderer& renderer,
+                 FrameSink& sink, const PlayOptions& options, const Progress& progress) {
+  const FapStream s =
+      options.fps > 0 && options.fps != stream.fps ? resample(stream, options.fps) : stream;
+  return run(
+      static_cast<int>(s.frames.size()), [&](int i) { return animator.shape(s.frames[i]); },
+      renderer, sink, options, progress);
 }
 
 }  // namespace fapkit

@@ -4,13 +4,12 @@
 #include <deque>
 #include <exception>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <thread>
 
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/plugin.h"
 
 namespace fs = std::filesystem;
 
@@ -113,59 +112,6 @@ class PngSink final : public FrameSink {
   std::exception_ptr failure_;
 };
 
-class VideoSink final : public FrameSink {
- public:
-  VideoSink(fs::path file, double fps, cv::Size size) : file_(std::move(file)) {
-    const std::string ext = file_.extension().string();
-    std::vector<int> fourccs;
-    if (ext == ".mp4") {
-      // H.264 plays in browsers; MPEG-4 Part 2 is the fallback where libx264 is missing.
-      fourccs = {cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
-                 cv::VideoWriter::fourcc('m', 'p', '4', 'v')};
-    } else if (ext == ".avi") {
-      fourccs = {cv::VideoWriter::fourcc('M', 'J', 'P', 'G')};
-    } else if (ext == ".mkv") {
-      fourccs = {cv::VideoWriter::fourcc('F', 'F', 'V', '1')};
-    } else {
-      throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)",
-                  file_.string());
-    }
-    tmp_ = temp_path_beside(file_);
-    for (int fourcc : fourccs) {
-      if (writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size)) {
-        codec_ = std::string{
-            static_cast<char>(fourcc & 255), static_cast<char>((fourcc >> 8) & 255),
-            static_cast<char>((fourcc >> 16) & 255), static_cast<char>((fourcc >> 24) & 255)};
-        break;
-      }
-    }
-    if (codec_.empty())
-      throw Failure("OpenCV's FFmpeg backend cannot write this file", file_.string());
-  }
-  ~VideoSink() override {
-    if (!closed_) {
-      writer_.release();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  void write(const cv::Mat& bgr) override { writer_.write(bgr); }
-  void close() override {
-    writer_.release();
-    std::error_code ec;
-    fs::rename(tmp_, file_, ec);
-    if (ec) throw Failure("cannot move the video into place", file_.string());
-    closed_ = true;
-  }
-  std::string description() const override { return file_.string() + " (" + codec_ + ")"; }
-
- private:
-  fs::path file_, tmp_;
-  std::string codec_;
-  cv::VideoWriter writer_;
-  bool closed_ = false;
-};
-
 }  // namespace
 
 std::unique_ptr<FrameSink> make_png_sink(const fs::path& folder, int threads) {
@@ -173,34 +119,17 @@ std::unique_ptr<FrameSink> make_png_sink(const fs::path& folder, int threads) {
 }
 
 std::unique_ptr<FrameSink> make_video_sink(const fs::path& file, double fps, cv::Size size) {
-  return std::make_unique<VideoSink>(file, fps, size);
+  // In libfapkit_video (OpenCV's videoio, FFmpeg, GStreamer), opened on the first video.
+  using Factory = FrameSink* (*)(const fs::path&, double, cv::Size);
+  static const auto factory =
+      reinterpret_cast<Factory>(plugin_symbol("libfapkit_video.so", "fapkit_make_video_sink",
+                                              reinterpret_cast<const void*>(&make_png_sink)));
+  return std::unique_ptr<FrameSink>(factory(file, fps, size));
 }
 
 std::unique_ptr<FrameSink> make_sink(const fs::path& output, double fps, cv::Size size) {
   if (output.extension().empty()) return make_png_sink(output);
   return make_video_sink(output, fps, size);
-}
-
-std::vector<unsigned char> encode_png(const cv::Mat& image) {
-  std::vector<unsigned char> out;
-  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 1};
-  if (!cv::imencode(".png", image, out, params)) throw Failure("PNG encoding failed");
-  return out;
-}
-
-void write_image(const fs::path& path, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  const std::string ext = path.extension().string();
-  if (ext == ".png") {
-    bytes = encode_png(image);
-  } else if (ext == ".jpg" || ext == ".jpeg") {
-    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, 92}))
-      throw Failure("JPEG encoding failed", path.string());
-  } else {
-    throw Error("unknown image format '" + ext + "' (expected .png or .jpg)", path.string());
-  }
-  write_file_atomic(path,
-                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers,

@@ -224,23 +224,33 @@ std::string loaded_libraries(const std::string& args) {
 }
 
 // A verb that touches no image or video starts without OpenCV, OSMesa, dlib (and their
-// FFmpeg, GStreamer and GDAL); a verb that does opens them through the media library.
-TEST_F(CliTest, OnlyImageAndVideoVerbsLoadTheImageLibraries) {
+// FFmpeg, GStreamer and GDAL); play opens the renderer's libraries and libpng, but no
+// image codecs, video or dlib unless it writes a video; fit opens the media library.
+TEST_F(CliTest, EachVerbLoadsOnlyTheLibrariesItUses) {
   const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
   const std::string info = loaded_libraries("info " + smile);
   ASSERT_NE(info.find("libfapkit_fap"), std::string::npos) << info;
   for (const char* heavy : {"opencv", "OSMesa", "dlib", "avcodec", "gdal", "gstreamer",
-                            "libfapkit_pipeline_media", "libfapkit_vision", "libfapkit_player"})
+                            "libfapkit_pipeline_", "libfapkit_vision", "libfapkit_player"})
     EXPECT_EQ(info.find(heavy), std::string::npos) << heavy << " loaded by info:\n" << info;
   const std::string play =
       loaded_libraries("play --fap " + smile + " --size 32x32 -o " + (dir_ / "frames").string());
-  EXPECT_NE(play.find("libfapkit_pipeline_media"), std::string::npos) << play;
-  EXPECT_NE(play.find("OSMesa"), std::string::npos) << play;
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00000.png"));
+  for (const char* used : {"libfapkit_pipeline_play", "libfapkit_player", "OSMesa", "libpng"})
+    EXPECT_NE(play.find(used), std::string::npos) << used << " not loaded by play:\n" << play;
+  for (const char* heavy : {"imgcodecs", "videoio", "dlib", "avcodec", "gdal", "gstreamer",
+                            "libfapkit_pipeline_media", "libfapkit_vision", "libfapkit_video"})
+    EXPECT_EQ(play.find(heavy), std::string::npos) << heavy << " loaded by play:\n" << play;
+  const std::string video =
+      loaded_libraries("play --fap " + smile + " --size 32x32 -o " + (dir_ / "smile.mkv").string());
+  EXPECT_TRUE(fs::exists(dir_ / "smile.mkv"));
+  for (const char* used : {"libfapkit_video", "videoio"})
+    EXPECT_NE(video.find(used), std::string::npos) << used << " not loaded for a video";
+  const std::string fit =
+      loaded_libraries("fit --image " + smile + " --auto -o " + (dir_ / "f.json").string());
+  EXPECT_NE(fit.find("libfapkit_pipeline_media"), std::string::npos) << fit;
 }
 
-// play and export over many inputs: --output-dir maps onto one call; inputs without it,
-// or both -o and --output-dir, are usage errors.
 TEST_F(CliTest, PlayAndExportManyInputs) {
   const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
   auto r = run_fapkit("export " + smile + " " + smile + " --output-dir " + (dir_ / "g").string());

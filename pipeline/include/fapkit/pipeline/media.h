@@ -1,9 +1,12 @@
-// The verbs that read or write images and video (fit, track, synth, analyze, play, demo)
-// live in their own shared library, libfapkit_pipeline_media, so that a program that uses
-// only the others (the fapkit binary running info, convert, encode, export …) never loads
-// OpenCV, OSMesa or dlib — about 250 shared libraries and a quarter of a second at start.
-// Link fapkit::pipeline_media and call run_fit … directly; or open the library at run time
-// and take this table from it (the CLI does, cli/src/media.cpp).
+// The verbs that read or write images and video live in shared libraries of their own, so
+// that a program that uses only the others (the fapkit binary running info, convert,
+// encode, export …) never loads OpenCV, OSMesa or dlib — about 250 shared libraries and a
+// quarter of a second at start:
+//   libfapkit_pipeline_play   play (OSMesa, libpng; videoio only when it writes a video);
+//   libfapkit_pipeline_media  fit, track, synth, analyze, demo (OpenCV, dlib, OSMesa).
+// Link fapkit::pipeline_play / fapkit::pipeline_media and call run_play, run_fit …
+// directly; or open the libraries at run time and take their entry points (the CLI does,
+// cli/src/media.cpp).
 #pragma once
 
 #include "fapkit/pipeline/analyze.h"
@@ -21,14 +24,16 @@ struct MediaVerbs {
   TrackSummary (*track)(const TrackOptions&, const Progress&);
   SynthSummary (*synth)(const SynthOptions&, const Progress&);
   AnalyzeSummary (*analyze)(const AnalyzeOptions&, const Progress&);
-  PlaySummary (*play)(const PlayOptions&, const Progress&);
   DemoSummary (*demo)(const DemoOptions&, const StageProgress&);
 };
 
 // Bumped when a struct above changes; a library of another version is refused.
-inline constexpr int kMediaVerbsVersion = 1;
+inline constexpr int kMediaVerbsVersion = 2;
+
+using PlayVerb = PlaySummary (*)(const PlayOptions&, const Progress&);
 
 }  // namespace fapkit::pipeline
 
-// The library's one C entry point (dlsym name "fapkit_media_verbs").
+// The libraries' C entry points (dlsym names "fapkit_media_verbs", "fapkit_play_verb").
 extern "C" const fapkit::pipeline::MediaVerbs* fapkit_media_verbs();
+extern "C" fapkit::pipeline::PlayVerb fapkit_play_verb();

@@ -22,12 +22,12 @@ namespace fapkit {
 
 struct RenderOptions {
   int width = 512, height = 512;
-  bool perspective = false;       // orthographic by default (the paper's frontal view)
-  double fov_deg = 20;            // vertical field of view for perspective
+  bool perspective = false;  // orthographic by default (the paper's frontal view)
+  double fov_deg = 20;       // vertical field of view for perspective
   std::array<float, 3> background{0.12f, 0.12f, 0.14f};  // RGB in [0, 1]
-  bool wireframe = false;         // mesh edges over the face (the paper's figures)
-  bool fdp_points = false;        // FDP points as dots
-  bool lighting = true;           // Lambert shading of the untextured face
+  bool wireframe = false;   // mesh edges over the face (the paper's figures)
+  bool fdp_points = false;  // FDP points as dots
+  bool lighting = true;     // Lambert shading of the untextured face
   // Framing: the part of model space shown, centre and half-height (model units).
   // Zero half-height: framed from the model's neutral bounding box with a margin.
   std::array<double, 2> view_center{0, 0};

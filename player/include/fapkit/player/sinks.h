@@ -10,6 +10,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "fapkit/player/image_io.h"
+
 namespace fapkit {
 
 class FrameSink {
@@ -27,18 +29,14 @@ class FrameSink {
 std::unique_ptr<FrameSink> make_png_sink(const std::filesystem::path& folder, int threads = 0);
 
 // A video through OpenCV's FFmpeg backend, codec by extension: .mp4 → avc1 (H.264,
-// plays in browsers; mp4v where libx264 is missing), .avi → MJPG, .mkv → FFV1 (lossless). Throws fapkit::Error for other
-// extensions or when the backend cannot open the file.
+// plays in browsers; mp4v where libx264 is missing), .avi → MJPG, .mkv → FFV1 (lossless). Throws
+// fapkit::Error for other extensions or when the backend cannot open the file.
 std::unique_ptr<FrameSink> make_video_sink(const std::filesystem::path& file, double fps,
                                            cv::Size size);
 
 // A folder (no extension) or a video file, by `output`'s extension.
-std::unique_ptr<FrameSink> make_sink(const std::filesystem::path& output, double fps, cv::Size size);
-
-// PNG bytes of an 8-bit image at zlib level 1 (fast); throws fapkit::Error on failure.
-std::vector<unsigned char> encode_png(const cv::Mat& image);
-// Writes an image atomically (PNG or JPEG by extension).
-void write_image(const std::filesystem::path& path, const cv::Mat& image);
+std::unique_ptr<FrameSink> make_sink(const std::filesystem::path& output, double fps,
+                                     cv::Size size);
 
 // A grid of frames, each labelled with its frame number, `columns` wide, each scaled
 // to `thumb_width` pixels.

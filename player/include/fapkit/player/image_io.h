@@ -1,9 +1,10 @@
-// Reading photos and video frames: fapkit's one image reader.
+// fapkit's one image reader and writer: PNG, JPEG (and BMP, TGA, GIF to read) through
+// stb_image and libpng directly, not OpenCV's imgcodecs, which would bring GDAL and a
+// hundred shared libraries into every process that shows a picture.
 //
 // The size is read from the file's header and checked against limits().image_side
 // before anything is decoded, so a small file claiming 100000x100000 pixels costs
-// nothing; formats whose header claimed_image_size does not know (TIFF, WebP, …) are
-// checked after decoding, within OpenCV's own 2^30-pixel guard.
+// nothing; other formats are checked after decoding.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace fapkit {
 
@@ -24,5 +26,12 @@ std::optional<ImageSize> claimed_image_size(std::string_view file_bytes);
 
 // An 8-bit BGR image; throws fapkit::Error naming the file when it cannot read one.
 cv::Mat read_image(const std::filesystem::path& path);
+
+// PNG bytes of an 8-bit BGR or grey image at zlib level 1 with the Sub filter (fast);
+// throws fapkit::Failure on failure.
+std::vector<unsigned char> encode_png(const cv::Mat& image);
+
+// Writes an image atomically, PNG or JPEG (quality 92) by extension.
+void write_image(const std::filesystem::path& path, const cv::Mat& image);
 
 }  // namespace fapkit

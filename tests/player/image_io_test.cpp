@@ -1,5 +1,5 @@
 // The one image reader: sizes are checked from the header, before decoding.
-#include "fapkit/analysis/image_io.h"
+#include "fapkit/player/image_io.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -53,7 +53,7 @@ TEST(ReadImage, ClaimedSizeIsRefusedBeforeDecoding) {
   l.image_side = 200000;
   const test::ScopedLimits scoped(l);
   // Past the limit the decoder runs, and finds no data.
-  EXPECT_EQ(message_of(p), p.string() + ": not an image OpenCV can read (PNG, JPEG, …)");
+  EXPECT_EQ(message_of(p), p.string() + ": not an image fapkit can read (PNG, JPEG, BMP, TGA, GIF)");
   fs::remove(p);
 }
 
@@ -100,7 +100,7 @@ TEST(ReadImage, MissingAndGarbageFilesNameTheFile) {
   EXPECT_EQ(message_of("/nonexistent/x.png"), "/nonexistent/x.png: cannot open for reading");
   const fs::path p = temp("garbage.png");
   std::ofstream(p, std::ios::binary) << "not an image at all";
-  EXPECT_EQ(message_of(p), p.string() + ": not an image OpenCV can read (PNG, JPEG, …)");
+  EXPECT_EQ(message_of(p), p.string() + ": not an image fapkit can read (PNG, JPEG, BMP, TGA, GIF)");
   fs::remove(p);
 }
 
