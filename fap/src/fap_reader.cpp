@@ -404,21 +404,11 @@ class Reader {
 }  // namespace
 
 std::string_view to_string(FrameNumbering n) {
-  switch (n) {
-    case FrameNumbering::Empty:
-      return "empty";
-    case FrameNumbering::ZeroBased:
-      return "0-based";
-    case FrameNumbering::OneBased:
-      return "1-based";
-    case FrameNumbering::Milliseconds:
-      return "milliseconds";
-    case FrameNumbering::Constant:
-      return "constant";
-    case FrameNumbering::Irregular:
-      return "irregular";
-  }
-  return "?";
+  // In the enum's order (fap_io.h).
+  constexpr std::string_view kNames[] = {"empty",        "0-based",  "1-based",
+                                         "milliseconds", "constant", "irregular"};
+  const auto i = static_cast<std::size_t>(n);
+  return i < std::size(kNames) ? kNames[i] : "?";
 }
 
 FapStream read_fap(std::string_view text, std::string_view source, const FapReadOptions& options,
