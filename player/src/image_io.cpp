@@ -5,6 +5,7 @@
 #include <climits>
 #include <cstdint>
 #include <cstring>
+#include <opencv2/imgproc.hpp>
 #include <string_view>
 
 // stb's decoder and JPEG writer, compiled into this file only (STB_*_STATIC), so that no
@@ -100,12 +101,8 @@ cv::Mat read_image(const std::filesystem::path& path) {
   if (!rgb) throw Error("not an image fapkit can read (PNG, JPEG, BMP, TGA, GIF)", path.string());
   const std::unique_ptr<stbi_uc, void (*)(void*)> owned(rgb, stbi_image_free);
   check_image_size(w, h, path.string());
-  cv::Mat bgr(h, w, CV_8UC3);
-  for (int y = 0; y < h; ++y) {
-    const stbi_uc* in = rgb + static_cast<std::size_t>(y) * w * 3;
-    auto* out = bgr.ptr<unsigned char>(y);
-    for (int x = 0; x < w; ++x, in += 3, out += 3) out[0] = in[2], out[1] = in[1], out[2] = in[0];
-  }
+  cv::Mat bgr;
+  cv::cvtColor(cv::Mat(h, w, CV_8UC3, rgb), bgr, cv::COLOR_RGB2BGR);
   return bgr;
 }
 
@@ -166,13 +163,8 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image) {
   } else if (ext == ".jpg" || ext == ".jpeg") {
     if (image.type() != CV_8UC3)
       throw Failure("JPEG: an 8-bit BGR image is expected", path.string());
-    cv::Mat rgb(image.rows, image.cols, CV_8UC3);
-    for (int y = 0; y < image.rows; ++y) {
-      const auto* in = image.ptr<unsigned char>(y);
-      auto* o = rgb.ptr<unsigned char>(y);
-      for (int x = 0; x < image.cols; ++x, in += 3, o += 3)
-        o[0] = in[2], o[1] = in[1], o[2] = in[0];
-    }
+    cv::Mat rgb;
+    cv::cvtColor(image, rgb, cv::COLOR_BGR2RGB);
     constexpr int kJpegQuality = 92;
     const auto append = [](void* context, void* data, int size) {
       auto* b = static_cast<std::vector<unsigned char>*>(context);
