@@ -61,10 +61,7 @@ std::string write_fitted_face(const FittedFace& f) {
   j["image_size"] = {f.image_width, f.image_height};
   j["scale"] = f.scale;
   j["confidence"] = f.confidence;
-  auto& ps = j["positions"] = nlohmann::ordered_json::array();
-  for (Eigen::Index i = 0; i < f.positions.rows(); ++i)
-    ps.push_back({json_rounded(f.positions(i, 0)), json_rounded(f.positions(i, 1)),
-                  json_rounded(f.positions(i, 2))});
+  j["positions"] = json_points(f.positions);
   return j.dump(1) + "\n";
 }
 
@@ -72,9 +69,7 @@ FittedFace read_fitted_face(std::string_view text, std::string_view source) {
   return read_json_document<FittedFace>(
       text, source, "fapkit.fitted", "a file from fapkit fit",
       [&](const nlohmann::json& j, FittedFace& f, const std::string& src) {
-        f.model = j.value("model", "builtin");
-        f.image = j.value("image", "");
-        read_image_size(j.at("image_size"), f.image_width, f.image_height, src);
+        read_model_and_image(j, f.model, f.image, f.image_width, f.image_height, src);
         f.scale = j.value("scale", 1.0);
         f.confidence = j.value("confidence", 1.0);
         const auto& ps = j.at("positions");

@@ -19,12 +19,7 @@ std::string write_animation(const Animation& a) {
   j["image_size"] = {a.image_width, a.image_height};
   j["fps"] = a.fps;
   auto& frames = j["frames"] = nlohmann::ordered_json::array();
-  for (const Vertices& f : a.frames) {
-    auto jf = nlohmann::ordered_json::array();
-    for (Eigen::Index i = 0; i < f.rows(); ++i)
-      jf.push_back({json_rounded(f(i, 0)), json_rounded(f(i, 1)), json_rounded(f(i, 2))});
-    frames.push_back(std::move(jf));
-  }
+  for (const Vertices& f : a.frames) frames.push_back(json_points(f));
   return j.dump() + "\n";
 }
 
@@ -32,10 +27,8 @@ Animation read_animation(std::string_view text, std::string_view source) {
   return read_json_document<Animation>(
       text, source, "fapkit.anim", "from fapkit apply or clone",
       [&](const nlohmann::json& j, Animation& a, const std::string& src) {
-        a.model = j.value("model", "builtin");
+        read_model_and_image(j, a.model, a.image, a.image_width, a.image_height, src);
         a.face = j.value("face", "");
-        a.image = j.value("image", "");
-        read_image_size(j.at("image_size"), a.image_width, a.image_height, src);
         a.fps = read_fps(j, src);
         check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
         for (const auto& jf : j.at("frames")) {

@@ -13,16 +13,16 @@ namespace {
 void print_model_info(const pipeline::ModelInfoSummary& s, bool json) {
   const Fapu& f = s.fapu;
   if (json) {
-    nlohmann::ordered_json j;
-    j["name"] = s.name;
-    j["vertices"] = s.vertices;
-    j["triangles"] = s.triangles;
-    j["fdp_points"] = s.fdp_points;
-    j["frontal_fdp_missing"] = s.frontal_missing;
-    j["fapu"] = {
+    const nlohmann::ordered_json fapu = {
         {"ES0", f.es0}, {"IRISD0", f.irisd0}, {"ENS0", f.ens0}, {"MNS0", f.mns0}, {"MW0", f.mw0}};
-    j["animated_faps"] = s.animated_faps;
-    j["animation_units"] = s.animation_units;
+    const nlohmann::ordered_json j = {{"name", s.name},
+                                      {"vertices", s.vertices},
+                                      {"triangles", s.triangles},
+                                      {"fdp_points", s.fdp_points},
+                                      {"frontal_fdp_missing", s.frontal_missing},
+                                      {"fapu", fapu},
+                                      {"animated_faps", s.animated_faps},
+                                      {"animation_units", s.animation_units}};
     std::cout << j.dump(2) << "\n";
     return;
   }

@@ -34,11 +34,33 @@ inline void read_image_size(const nlohmann::json& size, int& width, int& height,
   check_image_size(width, height, source);
 }
 
+// "model" ("builtin" when absent), "image" ("" when absent) and "image_size": the model a
+// face document's vertices belong to and the photo whose pixel frame they are in.
+inline void read_model_and_image(const nlohmann::json& j, std::string& model, std::string& image,
+                                 int& width, int& height, const std::string& source) {
+  model = j.value("model", "builtin");
+  image = j.value("image", "");
+  read_image_size(j.at("image_size"), width, height, source);
+}
+
 // "fps", 25 when absent, within 0..10000.
 inline double read_fps(const nlohmann::json& j, const std::string& source) {
   const double fps = j.value("fps", 25.0);
   if (!(fps > 0) || fps > 1e4) throw Error("fps must be within 0..10000", source);
   return fps;
+}
+
+// The rows of `points` as [[x, y], …] or [[x, y, z], …], each value json_rounded: what
+// read_points reads back.
+template <typename Matrix>
+nlohmann::ordered_json json_points(const Matrix& points) {
+  auto rows = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    auto row = nlohmann::ordered_json::array();
+    for (Eigen::Index c = 0; c < points.cols(); ++c) row.push_back(json_rounded(points(i, c)));
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 // [[x, y], …] or [[x, y, z], …]: rows of `Dims` finite numbers (|v| ≤ 1e7), as a
