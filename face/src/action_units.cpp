@@ -104,9 +104,9 @@ FapStream faps_from_action_units(const LandmarkTrack& track, std::string_view so
   for (const LandmarkFrame& f : track.frames) {
     if (std::all_of(f.action_units.begin(), f.action_units.end(),
                     [](double v) { return std::isnan(v); }))
-      throw Error("frame " + std::to_string(f.number) +
-                      " has no action-unit intensities (AU01_r … AU45_r)",
-                  std::string(source));
+      throw Error(
+          "frame " + std::to_string(f.number) + " has no action-unit intensities (AU01_r … AU45_r)",
+          std::string(source));
     FapFrame frame = action_unit_faps(f.action_units);
     frame.number = static_cast<std::int64_t>(out.frames.size());
     out.frames.push_back(frame);

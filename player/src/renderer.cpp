@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "fapkit/face/head.h"
 #include "fapkit/fap/error.h"
 
 namespace fapkit {
@@ -22,27 +23,34 @@ layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_uv;
 layout(location = 3) in float a_material;
+layout(location = 4) in vec3 a_colour;
 uniform mat4 u_mvp;
 out vec3 v_normal;
 out vec2 v_uv;
 out vec3 v_pos;
+out vec3 v_colour;
 flat out int v_material;
 void main() {
   gl_Position = u_mvp * vec4(a_pos, 1.0);
   v_normal = a_normal;
   v_uv = a_uv;
   v_pos = a_pos;
+  v_colour = a_colour;
   v_material = int(a_material + 0.5);
 }
 )";
 
-// Materials: 0 skin, 1 eye, 2 mouth interior, 3 lips.
+// Materials: 0 the photo (as it is, unlit), 1 the head's atlas × the vertex colour, lit;
+// the control mesh drawn as it is (RenderOptions::head false): 2 skin, 3 eye, 4 mouth
+// interior, 5 lips, textured with the photo when there is one.
 const char* kFaceFragment = R"(#version 330 core
 in vec3 v_normal;
 in vec2 v_uv;
 in vec3 v_pos;
+in vec3 v_colour;
 flat in int v_material;
 uniform sampler2D u_texture;
+uniform sampler2D u_atlas;
 uniform int u_textured;
 uniform int u_lighting;
 uniform vec3 u_light;
@@ -50,22 +58,33 @@ uniform vec2 u_pupil[2];
 uniform float u_iris_radius;
 out vec4 frag;
 void main() {
-  if (v_material == 2) { frag = vec4(0.16, 0.03, 0.04, 1.0); return; }
   vec3 c;
-  if (u_textured == 1) {
+  bool lit = true;
+  if (v_material == 0) {
     c = texture(u_texture, v_uv).rgb;
+    lit = false;
   } else if (v_material == 1) {
+    c = texture(u_atlas, v_uv).rgb * v_colour;
+  } else if (v_material == 4) {
+    frag = vec4(0.16, 0.03, 0.04, 1.0);
+    return;
+  } else if (u_textured == 1) {
+    c = texture(u_texture, v_uv).rgb;
+    lit = false;
+  } else if (v_material == 3) {
     float d = min(distance(v_pos.xy, u_pupil[0]), distance(v_pos.xy, u_pupil[1]));
     c = d < 0.45 * u_iris_radius ? vec3(0.03) :
         d < u_iris_radius ? vec3(0.28, 0.18, 0.10) : vec3(0.93, 0.91, 0.88);
-  } else if (v_material == 3) {
+  } else if (v_material == 5) {
     c = vec3(0.74, 0.42, 0.40);
   } else {
     c = vec3(0.88, 0.70, 0.58);
   }
-  if (u_lighting == 1 && u_textured == 0) {
-    float lambert = abs(dot(normalize(v_normal), u_light));
-    c *= 0.30 + 0.70 * lambert;
+  if (lit && u_lighting == 1) {
+    vec3 n = normalize(v_normal);
+    float lambert = abs(dot(n, u_light));
+    float spec = pow(abs(dot(n, normalize(u_light + vec3(0.0, 0.0, 1.0)))), 24.0);
+    c = c * (0.32 + 0.68 * lambert) + (v_material == 1 ? 0.05 * spec : 0.0);
   }
   frag = vec4(c, 1.0);
 }
@@ -167,6 +186,7 @@ struct VertexRecord {
   float normal[3];
   float uv[2];
   float material;
+  float colour[3];
 };
 
 }  // namespace
@@ -182,18 +202,23 @@ bool RenderOptions::IsValid(std::string* why) const {
     return fail("field of view must be within 1..170 degrees");
   if ((image_width > 0) != (image_height > 0))
     return fail("image size needs both width and height");
+  if (samples < 0 || samples > 16) return fail("samples must be within 0..16");
   return true;
 }
 
 struct Renderer::Impl {
   FaceModel model;
+  bool use_head = false;
+  HeadMesh head;
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;
   GLuint face_program = 0, flat_program = 0, background_program = 0;
   GLuint face_vao = 0, face_vbo = 0, flat_vao = 0, flat_vbo = 0, bg_vao = 0, bg_vbo = 0;
-  GLuint texture = 0, background_texture = 0;
+  GLuint texture = 0, background_texture = 0, atlas = 0;
+  GLuint fbo = 0, fbo_colour = 0, fbo_depth = 0;  // multisampled, when samples > 1
   bool textured = false;
-  std::vector<Eigen::Vector2d> uvs;  // top-down, per vertex
+  std::vector<Eigen::Vector2d> uvs;       // top-down, per control vertex (photo)
+  std::vector<Eigen::Vector2d> head_uvs;  // the photo's, per head vertex
   std::vector<VertexRecord> records;
   std::vector<float> lines, points;
   std::vector<std::array<int, 2>> edges;
@@ -206,14 +231,18 @@ struct Renderer::Impl {
     if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
       throw Failure("OSMesaMakeCurrent failed");
   }
+  void create_context(const RenderOptions& o);
+  void create_buffers();
+  void create_multisampling(const RenderOptions& o);
+  void set_camera(const RenderOptions& o);
+  void head_records(const Vertices& shape);
+  void control_records(const Vertices& shape);
+  void draw_background(const RenderOptions& o);
+  void draw_face(const RenderOptions& o, const Vertices& shape);
+  void draw_overlays(const RenderOptions& o, const Vertices& shape);
 };
 
-Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
-    : impl_(std::make_unique<Impl>()), options_(options) {
-  std::string why;
-  if (!options_.IsValid(&why)) throw Error("render options: " + why);
-  Impl& s = *impl_;
-  s.model = model;
+void Renderer::Impl::create_context(const RenderOptions& o) {
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
@@ -225,50 +254,151 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
                          OSMESA_CONTEXT_MINOR_VERSION,
                          3,
                          0};
-  s.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!s.ctx)
+  ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!ctx)
     throw Failure(
         "OSMesa could not create an OpenGL 3.3 core context (is Mesa's llvmpipe "
         "installed? Debian package libosmesa6)");
-  s.buffer.resize(static_cast<std::size_t>(options_.width) * options_.height * 4);
-  s.make_current(options_.width, options_.height);
+  buffer.resize(static_cast<std::size_t>(o.width) * o.height * 4);
+  make_current(o.width, o.height);
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 of the buffer is the image's top row
+  face_program = program(kFaceVertex, kFaceFragment);
+  flat_program = program(kFlatVertex, kFlatFragment);
+  background_program = program(kBackgroundVertex, kBackgroundFragment);
+}
 
-  s.face_program = program(kFaceVertex, kFaceFragment);
-  s.flat_program = program(kFlatVertex, kFlatFragment);
-  s.background_program = program(kBackgroundVertex, kBackgroundFragment);
-
-  glGenVertexArrays(1, &s.face_vao);
-  glGenBuffers(1, &s.face_vbo);
-  glBindVertexArray(s.face_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, s.face_vbo);
+void Renderer::Impl::create_buffers() {
+  glGenVertexArrays(1, &face_vao);
+  glGenBuffers(1, &face_vbo);
+  glBindVertexArray(face_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, face_vbo);
   const auto stride = static_cast<GLsizei>(sizeof(VertexRecord));
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(offsetof(VertexRecord, pos)));
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(offsetof(VertexRecord, normal)));
-  glVertexAttribPointer(2, 2, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(offsetof(VertexRecord, uv)));
-  glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<void*>(offsetof(VertexRecord, material)));
-  for (GLuint a = 0; a < 4; ++a) glEnableVertexAttribArray(a);
+  auto attribute = [&](GLuint index, GLint size, std::size_t offset) {
+    glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offset));
+    glEnableVertexAttribArray(index);
+  };
+  attribute(0, 3, offsetof(VertexRecord, pos));
+  attribute(1, 3, offsetof(VertexRecord, normal));
+  attribute(2, 2, offsetof(VertexRecord, uv));
+  attribute(3, 1, offsetof(VertexRecord, material));
+  attribute(4, 3, offsetof(VertexRecord, colour));
 
-  glGenVertexArrays(1, &s.flat_vao);
-  glGenBuffers(1, &s.flat_vbo);
-  glBindVertexArray(s.flat_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, s.flat_vbo);
+  glGenVertexArrays(1, &flat_vao);
+  glGenBuffers(1, &flat_vbo);
+  glBindVertexArray(flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, flat_vbo);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
 
-  glGenVertexArrays(1, &s.bg_vao);
-  glGenBuffers(1, &s.bg_vbo);
-  glBindVertexArray(s.bg_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, s.bg_vbo);
+  glGenVertexArrays(1, &bg_vao);
+  glGenBuffers(1, &bg_vbo);
+  glBindVertexArray(bg_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, bg_vbo);
   const float quad[] = {0, 0, 1, 0, 0, 1, 1, 1};
   glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
   glEnableVertexAttribArray(0);
   glBindVertexArray(0);
+}
+
+// Anti-aliasing: the frame is drawn into a multisampled framebuffer and resolved into
+// OSMesa's buffer at the end (llvmpipe samples up to GL_MAX_SAMPLES, 4 on Mesa 22).
+void Renderer::Impl::create_multisampling(const RenderOptions& o) {
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  const int samples = std::min(o.samples, static_cast<int>(max_samples));
+  if (samples <= 1) return;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenRenderbuffers(1, &fbo_colour);
+  glBindRenderbuffer(GL_RENDERBUFFER, fbo_colour);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, o.width, o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, fbo_colour);
+  glGenRenderbuffers(1, &fbo_depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, fbo_depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, o.width,
+                                   o.height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, fbo_depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fbo);
+    fbo = 0;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::Impl::set_camera(const RenderOptions& o) {
+  const auto f = [](double v) { return static_cast<float>(v); };
+  const double aspect = static_cast<double>(o.width) / o.height;
+  // What is drawn: the head (without its neck, for framing) or the control mesh.
+  const Vertices& drawn = use_head ? head.neutral : model.vertices;
+  const double zmin = drawn.col(2).minCoeff(), zmax = drawn.col(2).maxCoeff();
+  const double depth = std::max(1e-6, zmax - zmin);
+  glm::mat4 proj{1.0f};
+  if (o.image_width > 0) {
+    // Image coordinates in pixels of the photo with y negated (shape = (x, −y, z), so
+    // that +y is up as FAPs expect): the photo spans x ∈ [0, W], y ∈ [−H, 0].
+    const double iw = o.view_half_height > 0 ? 2 * o.view_half_height * aspect : o.image_width;
+    const double ih = o.view_half_height > 0 ? 2 * o.view_half_height : o.image_height;
+    // The whole photo, or the window view_center ± view_half_height (y-up pixels).
+    const double x0 = o.view_half_height > 0 ? o.view_center[0] - iw / 2 : 0;
+    const double y0 = o.view_half_height > 0 ? o.view_center[1] + ih / 2 : 0;
+    double l = x0, r = x0 + iw, t = y0, b = y0 - ih;
+    if (iw / ih > aspect) {
+      const double extra = (iw / aspect - ih) / 2;
+      t += extra, b -= extra;
+    } else {
+      const double extra = (ih * aspect - iw) / 2;
+      l -= extra, r += extra;
+    }
+    mvp = glm::ortho(f(l), f(r), f(b), f(t), f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
+    return;
+  }
+  double cx = o.view_center[0], cy = o.view_center[1];
+  double hh = o.view_half_height;
+  if (hh <= 0) {
+    // Framed on the face (the control mesh), as the paper's figures are, and the top of
+    // the head when there is one.
+    const Eigen::RowVector3d lo = model.vertices.colwise().minCoeff();
+    Eigen::RowVector3d hi = model.vertices.colwise().maxCoeff();
+    if (use_head) hi.y() = std::max(hi.y(), head.neutral.col(1).maxCoeff());
+    cx = (lo.x() + hi.x()) / 2;
+    cy = (lo.y() + hi.y()) / 2;
+    hh = 0.55 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) / aspect);
+  }
+  if (o.perspective) {
+    const double fov = o.fov_deg * M_PI / 180;
+    const double dist = hh / std::tan(fov / 2) + zmax;
+    const glm::mat4 view = glm::lookAt(glm::vec3(f(cx), f(cy), f(dist)),
+                                       glm::vec3(f(cx), f(cy), 0.f), glm::vec3(0.f, 1.f, 0.f));
+    mvp = glm::perspective(f(fov), f(aspect), f(std::max(1e-3, dist - zmax - 2 * depth)),
+                           f(dist - zmin + 2 * depth)) *
+          view;
+  } else {
+    mvp = glm::ortho(f(cx - hh * aspect), f(cx + hh * aspect), f(cy - hh), f(cy + hh),
+                     f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
+  }
+}
+
+Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
+    : impl_(std::make_unique<Impl>()), options_(options) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw Error("render options: " + why);
+  Impl& s = *impl_;
+  s.model = model;
+  s.use_head = options_.head;
+  if (s.use_head) s.head = build_head(model);
+  s.create_context(options_);
+  s.create_buffers();
+  s.create_multisampling(options_);
+  if (s.use_head) {
+    constexpr int kAtlasPx = 512;  // ≈ 190 texels per eye distance: finer than a 512² frame
+    const std::vector<std::uint8_t> rgb = head_skin_atlas(model, s.head, kAtlasPx);
+    const cv::Mat atlas(kAtlasPx, kAtlasPx, CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
+    cv::Mat bgr;
+    cv::cvtColor(atlas, bgr, cv::COLOR_RGB2BGR);
+    s.atlas = upload_texture(0, bgr);
+  }
 
   s.edges = mesh_edges(model.triangles);
   for (const auto& [name, vs] : model.fdp)
@@ -282,56 +412,7 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
     irisd = 0;
   }
   s.iris_radius = static_cast<float>(0.5 * irisd * 1.15);
-
-  // Camera.
-  const auto f = [](double v) { return static_cast<float>(v); };
-  const double aspect = static_cast<double>(options_.width) / options_.height;
-  const double zmin = model.vertices.col(2).minCoeff(), zmax = model.vertices.col(2).maxCoeff();
-  const double depth = std::max(1e-6, zmax - zmin);
-  glm::mat4 proj{1.0f};
-  if (options_.image_width > 0) {
-    // Image coordinates in pixels of the photo with y negated (shape = (x, −y, z), so
-    // that +y is up as FAPs expect): the photo spans x ∈ [0, W], y ∈ [−H, 0].
-    const double iw = options_.view_half_height > 0 ? 2 * options_.view_half_height * aspect
-                                                    : options_.image_width;
-    const double ih =
-        options_.view_half_height > 0 ? 2 * options_.view_half_height : options_.image_height;
-    // The whole photo, or the window view_center ± view_half_height (y-up pixels).
-    const double x0 = options_.view_half_height > 0 ? options_.view_center[0] - iw / 2 : 0;
-    const double y0 = options_.view_half_height > 0 ? options_.view_center[1] + ih / 2 : 0;
-    double l = x0, r = x0 + iw, t = y0, b = y0 - ih;
-    if (iw / ih > aspect) {
-      const double extra = (iw / aspect - ih) / 2;
-      t += extra, b -= extra;
-    } else {
-      const double extra = (ih * aspect - iw) / 2;
-      l -= extra, r += extra;
-    }
-    proj = glm::ortho(f(l), f(r), f(b), f(t), f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
-  } else {
-    double cx = options_.view_center[0], cy = options_.view_center[1];
-    double hh = options_.view_half_height;
-    if (hh <= 0) {
-      const Eigen::RowVector3d lo = model.vertices.colwise().minCoeff(),
-                               hi = model.vertices.colwise().maxCoeff();
-      cx = (lo.x() + hi.x()) / 2;
-      cy = (lo.y() + hi.y()) / 2;
-      hh = 0.55 * std::max(hi.y() - lo.y(), (hi.x() - lo.x()) / aspect);
-    }
-    if (options_.perspective) {
-      const double fov = options_.fov_deg * M_PI / 180;
-      const double dist = hh / std::tan(fov / 2) + zmax;
-      const glm::mat4 view = glm::lookAt(glm::vec3(f(cx), f(cy), f(dist)),
-                                         glm::vec3(f(cx), f(cy), 0.f), glm::vec3(0.f, 1.f, 0.f));
-      proj = glm::perspective(f(fov), f(aspect), f(std::max(1e-3, dist - zmax - 2 * depth)),
-                              f(dist - zmin + 2 * depth)) *
-             view;
-    } else {
-      proj = glm::ortho(f(cx - hh * aspect), f(cx + hh * aspect), f(cy - hh), f(cy + hh),
-                        f(-(zmax + 2 * depth)), f(-(zmin - 2 * depth)));
-    }
-  }
-  s.mvp = proj;
+  s.set_camera(options_);
   s.uvs.resize(model.vertex_count(), Eigen::Vector2d::Zero());
 }
 
@@ -354,6 +435,11 @@ Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
   return {(x + 1) / 2 * options_.width, (1 - y) / 2 * options_.height};
 }
 
+int Renderer::head_vertices() const { return impl_->use_head ? impl_->head.vertex_count() : 0; }
+int Renderer::head_triangles() const {
+  return impl_->use_head ? static_cast<int>(impl_->head.triangles.size()) : 0;
+}
+
 void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d>& uv_top_down) {
   Impl& s = *impl_;
   s.make_current(options_.width, options_.height);
@@ -366,6 +452,7 @@ void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d
                 "), got " + std::to_string(uv_top_down.size()));
   s.texture = upload_texture(s.texture, bgr);
   s.uvs = uv_top_down;
+  if (s.use_head) s.head_uvs = s.head.carry_uvs(uv_top_down);
   s.textured = true;
 }
 
@@ -380,137 +467,182 @@ void Renderer::set_background(const cv::Mat& bgr) {
   s.background_texture = upload_texture(s.background_texture, bgr);
 }
 
-cv::Mat Renderer::render(const Vertices& shape) {
-  Impl& s = *impl_;
-  const FaceModel& m = s.model;
-  if (shape.rows() != m.vertex_count())
-    throw Error("render: shape has " + std::to_string(shape.rows()) + " vertices, the model " +
-                std::to_string(m.vertex_count()));
-  s.make_current(options_.width, options_.height);
+void Renderer::Impl::head_records(const Vertices& control) {
+  const Vertices shape = head.shape(control);
+  const Vertices normals = vertex_normals(shape, head.triangles);
+  for (std::size_t t = 0; t < head.triangles.size(); ++t) {
+    const HeadPart part = head.parts[t];
+    if (!drawn_with(part, textured)) continue;
+    const bool photo = textured && photo_part(part);
+    for (int v : head.triangles[t]) {
+      VertexRecord r{};
+      for (int k = 0; k < 3; ++k) {
+        r.pos[k] = static_cast<float>(shape(v, k));
+        r.normal[k] = static_cast<float>(normals(v, k));
+        r.colour[k] = head.colours[v][k];
+      }
+      const Eigen::Vector2d& uv = photo ? head_uvs[v] : head.atlas_uvs[v];
+      r.uv[0] = static_cast<float>(uv.x());
+      r.uv[1] = static_cast<float>(uv.y());
+      r.material = photo ? 0.f : 1.f;
+      records.push_back(r);
+    }
+  }
+}
 
-  const Vertices normals = vertex_normals(shape, m.triangles);
-
-  s.records.clear();
+void Renderer::Impl::control_records(const Vertices& shape) {
+  const Vertices normals = vertex_normals(shape, model.triangles);
   auto push = [&](int v, float material, const Eigen::Vector3d* override_pos = nullptr) {
     VertexRecord r{};
     const Eigen::Vector3d p = override_pos ? *override_pos : Eigen::Vector3d(shape.row(v));
     for (int k = 0; k < 3; ++k) {
       r.pos[k] = static_cast<float>(p[k]);
       r.normal[k] = static_cast<float>(normals(v, k));
+      r.colour[k] = 1.f;
     }
-    r.uv[0] = static_cast<float>(s.uvs[v].x());
-    r.uv[1] = static_cast<float>(s.uvs[v].y());
+    r.uv[0] = static_cast<float>(uvs[v].x());
+    r.uv[1] = static_cast<float>(uvs[v].y());
     r.material = material;
-    s.records.push_back(r);
+    records.push_back(r);
   };
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    const Region region = m.regions.empty() ? Region::Skin : m.regions[t];
-    const float material = region == Region::Eye ? 1.f : region == Region::Lip ? 3.f : 0.f;
-    for (int v : m.triangles[t]) push(v, material);
+  for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+    const Region region = model.regions.empty() ? Region::Skin : model.regions[t];
+    const float material = region == Region::Eye ? 3.f : region == Region::Lip ? 5.f : 2.f;
+    for (int v : model.triangles[t]) push(v, material);
   }
   // Mouth interior: a fan over the inner-lip contour, set back behind the lips.
-  if (m.mouth_loop.size() >= 3) {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (int v : m.mouth_loop) centre += shape.row(v).transpose();
-    centre /= static_cast<double>(m.mouth_loop.size());
-    double width = 0;
-    for (int v : m.mouth_loop) width = std::max(width, (shape.row(v).transpose() - centre).norm());
-    const Eigen::Vector3d back(0, 0, -0.6 * width);
-    const Eigen::Vector3d centre_back = centre + back;
-    for (std::size_t i = 0; i < m.mouth_loop.size(); ++i) {
-      const int a = m.mouth_loop[i], b = m.mouth_loop[(i + 1) % m.mouth_loop.size()];
-      const Eigen::Vector3d pa = shape.row(a).transpose() + 0.5 * back;
-      const Eigen::Vector3d pb = shape.row(b).transpose() + 0.5 * back;
-      push(a, 2, &centre_back);
-      push(a, 2, &pa);
-      push(b, 2, &pb);
-    }
+  const auto& loop = model.mouth_loop;
+  if (loop.size() < 3) return;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int v : loop) centre += shape.row(v).transpose();
+  centre /= static_cast<double>(loop.size());
+  double width = 0;
+  for (int v : loop) width = std::max(width, (shape.row(v).transpose() - centre).norm());
+  const Eigen::Vector3d back(0, 0, -0.6 * width);
+  const Eigen::Vector3d centre_back = centre + back;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const int a = loop[i], b = loop[(i + 1) % loop.size()];
+    const Eigen::Vector3d pa = shape.row(a).transpose() + 0.5 * back;
+    const Eigen::Vector3d pb = shape.row(b).transpose() + 0.5 * back;
+    push(a, 4, &centre_back);
+    push(a, 4, &pa);
+    push(b, 4, &pb);
   }
+}
 
+void Renderer::Impl::draw_background(const RenderOptions& o) {
+  if (!background_texture) return;
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(background_program);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, background_texture);
+  glUniform1i(glGetUniformLocation(background_program, "u_texture"), 0);
+  glUniform1i(glGetUniformLocation(background_program, "u_image_mode"), o.image_width > 0 ? 1 : 0);
+  glUniform2f(glGetUniformLocation(background_program, "u_image_size"),
+              static_cast<float>(o.image_width), static_cast<float>(o.image_height));
+  glUniformMatrix4fv(glGetUniformLocation(background_program, "u_mvp"), 1, GL_FALSE,
+                     glm::value_ptr(mvp));
+  glBindVertexArray(bg_vao);
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+}
+
+void Renderer::Impl::draw_face(const RenderOptions& o, const Vertices& shape) {
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1, 1);
+  glUseProgram(face_program);
+  auto uniform = [&](const char* name) { return glGetUniformLocation(face_program, name); };
+  glUniformMatrix4fv(uniform("u_mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glUniform1i(uniform("u_textured"), textured ? 1 : 0);
+  glUniform1i(uniform("u_lighting"), o.lighting ? 1 : 0);
+  glUniform1i(uniform("u_texture"), 0);
+  glUniform1i(uniform("u_atlas"), 1);
+  const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
+  glUniform3f(uniform("u_light"), light.x(), light.y(), light.z());
+  float pupils[4] = {1e9f, 1e9f, 1e9f, 1e9f};
+  for (int e = 0; e < 2; ++e)
+    if (pupil[e] >= 0) {
+      const auto p = model.fdp_position(e == 0 ? "3.5" : "3.6", shape);
+      pupils[2 * e] = static_cast<float>(p->x());
+      pupils[2 * e + 1] = static_cast<float>(p->y());
+    }
+  glUniform2fv(uniform("u_pupil"), 2, pupils);
+  glUniform1f(uniform("u_iris_radius"), iris_radius);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, textured ? texture : 0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, atlas);
+  glBindVertexArray(face_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, face_vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(records.size() * sizeof(VertexRecord)),
+               records.data(), GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(records.size()));
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  glActiveTexture(GL_TEXTURE0);
+}
+
+void Renderer::Impl::draw_overlays(const RenderOptions& o, const Vertices& shape) {
+  if (!o.wireframe && !o.fdp_points) return;
+  glUseProgram(flat_program);
+  glUniformMatrix4fv(glGetUniformLocation(flat_program, "u_mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
+  glBindVertexArray(flat_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, flat_vbo);
+  auto draw = [&](const std::vector<float>& xyz, GLenum mode, std::array<float, 4> colour) {
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(xyz.size() * sizeof(float)), xyz.data(),
+                 GL_STREAM_DRAW);
+    glUniform4f(glGetUniformLocation(flat_program, "u_color"), colour[0], colour[1], colour[2],
+                colour[3]);
+    glDrawArrays(mode, 0, static_cast<GLsizei>(xyz.size() / 3));
+  };
+  if (o.wireframe) {
+    lines.clear();
+    for (const auto& e : edges)
+      for (int v : e)
+        for (int k = 0; k < 3; ++k) lines.push_back(static_cast<float>(shape(v, k)));
+    // The control mesh lies on the head's surface: drawn over it, not depth-tested.
+    if (use_head) glDisable(GL_DEPTH_TEST);
+    draw(lines, GL_LINES, {0.1f, 0.9f, 0.3f, 1});
+  }
+  if (o.fdp_points) {
+    points.clear();
+    for (int v : fdp_vertices)
+      for (int k = 0; k < 3; ++k) points.push_back(static_cast<float>(shape(v, k)));
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glUniform1f(glGetUniformLocation(flat_program, "u_point_size"),
+                std::max(3.0f, static_cast<float>(o.height) / 120.f));
+    glDisable(GL_DEPTH_TEST);
+    draw(points, GL_POINTS, {1.0f, 0.2f, 0.2f, 1});
+  }
+}
+
+cv::Mat Renderer::render(const Vertices& shape) {
+  Impl& s = *impl_;
+  if (shape.rows() != s.model.vertex_count())
+    throw Error("render: shape has " + std::to_string(shape.rows()) + " vertices, the model " +
+                std::to_string(s.model.vertex_count()));
+  s.make_current(options_.width, options_.height);
+  s.records.clear();
+  if (s.use_head) {
+    s.head_records(shape);
+  } else {
+    s.control_records(shape);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, s.fbo);
   const auto& bg = options_.background;
   glViewport(0, 0, options_.width, options_.height);
   glClearColor(bg[0], bg[1], bg[2], 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glDisable(GL_CULL_FACE);
-
-  if (s.background_texture) {
-    glDisable(GL_DEPTH_TEST);
-    glUseProgram(s.background_program);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, s.background_texture);
-    glUniform1i(glGetUniformLocation(s.background_program, "u_texture"), 0);
-    glUniform1i(glGetUniformLocation(s.background_program, "u_image_mode"),
-                options_.image_width > 0 ? 1 : 0);
-    glUniform2f(glGetUniformLocation(s.background_program, "u_image_size"),
-                static_cast<float>(options_.image_width),
-                static_cast<float>(options_.image_height));
-    glUniformMatrix4fv(glGetUniformLocation(s.background_program, "u_mvp"), 1, GL_FALSE,
-                       glm::value_ptr(s.mvp));
-    glBindVertexArray(s.bg_vao);
-    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-  }
-
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(1, 1);
-  glUseProgram(s.face_program);
-  glUniformMatrix4fv(glGetUniformLocation(s.face_program, "u_mvp"), 1, GL_FALSE,
-                     glm::value_ptr(s.mvp));
-  glUniform1i(glGetUniformLocation(s.face_program, "u_textured"), s.textured ? 1 : 0);
-  glUniform1i(glGetUniformLocation(s.face_program, "u_lighting"), options_.lighting ? 1 : 0);
-  glUniform1i(glGetUniformLocation(s.face_program, "u_texture"), 0);
-  const Eigen::Vector3f light = Eigen::Vector3f(0.25f, 0.35f, 1.0f).normalized();
-  glUniform3f(glGetUniformLocation(s.face_program, "u_light"), light.x(), light.y(), light.z());
-  float pupils[4] = {1e9f, 1e9f, 1e9f, 1e9f};
-  for (int e = 0; e < 2; ++e)
-    if (s.pupil[e] >= 0) {
-      const auto p = m.fdp_position(e == 0 ? "3.5" : "3.6", shape);
-      pupils[2 * e] = static_cast<float>(p->x());
-      pupils[2 * e + 1] = static_cast<float>(p->y());
-    }
-  glUniform2fv(glGetUniformLocation(s.face_program, "u_pupil"), 2, pupils);
-  glUniform1f(glGetUniformLocation(s.face_program, "u_iris_radius"), s.iris_radius);
-  if (s.textured) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, s.texture);
-  }
-  glBindVertexArray(s.face_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, s.face_vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.records.size() * sizeof(VertexRecord)),
-               s.records.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(s.records.size()));
-  glDisable(GL_POLYGON_OFFSET_FILL);
-
-  if (options_.wireframe || options_.fdp_points) {
-    glUseProgram(s.flat_program);
-    glUniformMatrix4fv(glGetUniformLocation(s.flat_program, "u_mvp"), 1, GL_FALSE,
-                       glm::value_ptr(s.mvp));
-    glBindVertexArray(s.flat_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, s.flat_vbo);
-    if (options_.wireframe) {
-      s.lines.clear();
-      for (const auto& e : s.edges)
-        for (int v : e)
-          for (int k = 0; k < 3; ++k) s.lines.push_back(static_cast<float>(shape(v, k)));
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.lines.size() * sizeof(float)),
-                   s.lines.data(), GL_STREAM_DRAW);
-      glUniform4f(glGetUniformLocation(s.flat_program, "u_color"), 0.1f, 0.9f, 0.3f, 1);
-      glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(s.lines.size() / 3));
-    }
-    if (options_.fdp_points) {
-      s.points.clear();
-      for (int v : s.fdp_vertices)
-        for (int k = 0; k < 3; ++k) s.points.push_back(static_cast<float>(shape(v, k)));
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(s.points.size() * sizeof(float)),
-                   s.points.data(), GL_STREAM_DRAW);
-      glEnable(GL_PROGRAM_POINT_SIZE);
-      glUniform1f(glGetUniformLocation(s.flat_program, "u_point_size"),
-                  std::max(3.0f, static_cast<float>(options_.height) / 120.f));
-      glUniform4f(glGetUniformLocation(s.flat_program, "u_color"), 1.0f, 0.2f, 0.2f, 1);
-      glDisable(GL_DEPTH_TEST);
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(s.points.size() / 3));
-    }
+  s.draw_background(options_);
+  s.draw_face(options_, shape);
+  s.draw_overlays(options_, shape);
+  if (s.fbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, s.fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, options_.width, options_.height, 0, 0, options_.width, options_.height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
   glFinish();
   const cv::Mat rgba(options_.height, options_.width, CV_8UC4, s.buffer.data());

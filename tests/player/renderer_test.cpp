@@ -13,10 +13,10 @@
 
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/player/play.h"
-#include "fapkit/player/sinks.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/player/play.h"
+#include "fapkit/player/sinks.h"
 #include "shared_data.h"
 
 namespace fapkit {
@@ -48,7 +48,8 @@ void check_golden(const std::string& name, const cv::Mat& image) {
     GTEST_SKIP() << "rewrote " << path;
   }
   const cv::Mat golden = cv::imread(path.string(), cv::IMREAD_COLOR);
-  ASSERT_FALSE(golden.empty()) << "missing golden image " << path << " (run with FAPKIT_UPDATE_GOLDEN=1)";
+  ASSERT_FALSE(golden.empty()) << "missing golden image " << path
+                               << " (run with FAPKIT_UPDATE_GOLDEN=1)";
   ASSERT_EQ(golden.size(), image.size());
   // llvmpipe versions may differ in the last bit of rasterisation: a tolerance, not equality.
   EXPECT_GT(psnr(golden, image), 35.0) << name;
@@ -56,7 +57,8 @@ void check_golden(const std::string& name, const cv::Mat& image) {
 
 // Mean grey level in a square around `p` (pixels).
 double mean_around(const cv::Mat& img, Eigen::Vector2d p, int half) {
-  const cv::Rect r(static_cast<int>(p.x()) - half, static_cast<int>(p.y()) - half, 2 * half + 1, 2 * half + 1);
+  const cv::Rect r(static_cast<int>(p.x()) - half, static_cast<int>(p.y()) - half, 2 * half + 1,
+                   2 * half + 1);
   cv::Mat grey;
   cv::cvtColor(img(r & cv::Rect(0, 0, img.cols, img.rows)), grey, cv::COLOR_BGR2GRAY);
   return cv::mean(grey)[0];
@@ -120,9 +122,127 @@ TEST(Renderer, ALeftSideFapChangesTheImagesRightHalfOnly) {
   cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
   const int half = diff.cols / 2;
   const int left = cv::countNonZero(diff(cv::Rect(0, 0, half - 2, diff.rows)) > 8);
-  const int right = cv::countNonZero(diff(cv::Rect(half + 2, 0, diff.cols - half - 2, diff.rows)) > 8);
+  const int right =
+      cv::countNonZero(diff(cv::Rect(half + 2, 0, diff.cols - half - 2, diff.rows)) > 8);
   EXPECT_GT(right, 100) << "the face's left is the viewer's right";
   EXPECT_LT(left, right / 20) << left << " vs " << right;
+}
+
+// #16's figures, on the full head at 512².
+struct HeadView {
+  const FaceModel& m = builtin_face();
+  const FaceAnimator a{m};
+  RenderOptions o = [] {
+    RenderOptions r;
+    r.width = r.height = 512;
+    return r;
+  }();
+  Renderer r{m, o};
+  cv::Mat at(const FapFrame& f) { return r.render(a.shape(f)); }
+};
+
+// Pixels that are teeth: bright and nearly grey.
+int teeth_pixels(const cv::Mat& img, const cv::Rect& box) {
+  int n = 0;
+  for (int y = box.y; y < box.y + box.height; ++y)
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const int lo = std::min({p[0], p[1], p[2]}), hi = std::max({p[0], p[1], p[2]});
+      n += lo > 150 && hi - lo < 45;
+    }
+  return n;
+}
+
+TEST(HeadRendering, OpenJawShowsTeeth) {
+  HeadView v;
+  const Vertices open = v.a.shape(frame({{3, 600}}));
+  // The mouth: between the inner lip corners, from the upper to the lower inner lip.
+  const Eigen::Vector2d l = v.r.project(*v.m.fdp_position("2.4", open)),
+                        rc = v.r.project(*v.m.fdp_position("2.5", open)),
+                        up = v.r.project(*v.m.fdp_position("2.2", open)),
+                        lo = v.r.project(*v.m.fdp_position("2.3", open));
+  const cv::Rect box(cv::Point(static_cast<int>(rc.x()), static_cast<int>(up.y()) - 2),
+                     cv::Point(static_cast<int>(l.x()), static_cast<int>(lo.y()) + 2));
+  const int open_teeth = teeth_pixels(v.r.render(open), box);
+  const int closed_teeth = teeth_pixels(v.at({}), box);
+  std::printf("teeth-bright pixels in the mouth (%dx%d px): open jaw 600 %d, closed %d\n",
+              box.width, box.height, open_teeth, closed_teeth);
+  EXPECT_GT(open_teeth, 100);
+  EXPECT_EQ(closed_teeth, 0) << "closed lips hide the teeth";
+}
+
+TEST(HeadRendering, RaisedBrowsChangeTheBrowArea) {
+  HeadView v;
+  const cv::Mat neutral = v.at({});
+  const cv::Mat raised =
+      v.at(frame({{31, 300}, {32, 300}, {33, 300}, {34, 300}, {35, 300}, {36, 300}}));
+  cv::Mat diff;
+  cv::absdiff(neutral, raised, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  for (const char* brow : {"4.3", "4.4"}) {
+    const Eigen::Vector2d p = v.r.project(*v.m.fdp_position(brow));
+    const cv::Rect area(static_cast<int>(p.x()) - 30, static_cast<int>(p.y()) - 20, 60, 40);
+    const int changed = cv::countNonZero(diff(area) > 25);
+    std::printf("brow %s: %d of %d pixels changed by more than 25 grey levels\n", brow, changed,
+                area.area());
+    EXPECT_GT(changed, 150) << brow;
+  }
+  const Eigen::Vector2d mouth = v.r.project(*v.m.fdp_position("2.2"));
+  EXPECT_EQ(cv::countNonZero(diff(cv::Rect(static_cast<int>(mouth.x()) - 40,
+                                           static_cast<int>(mouth.y()) - 20, 80, 40)) > 8),
+            0)
+      << "the mouth stays";
+}
+
+// The centroid (pixels) of the pupil-dark pixels around an FDP point.
+Eigen::Vector2d pupil_centroid(const cv::Mat& img, const Eigen::Vector2d& around) {
+  cv::Mat grey;
+  cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (int y = static_cast<int>(around.y()) - 22; y <= static_cast<int>(around.y()) + 22; ++y)
+    for (int x = static_cast<int>(around.x()) - 30; x <= static_cast<int>(around.x()) + 30; ++x)
+      if (grey.at<std::uint8_t>(y, x) < 25) sum += Eigen::Vector2d(x, y), ++n;
+  return n ? Eigen::Vector2d(sum / n) : Eigen::Vector2d(-1e6, -1e6);
+}
+
+TEST(HeadRendering, YawLeftEyeballMovesTheLeftPupilOnly) {
+  HeadView v;
+  const cv::Mat neutral = v.at({}), turned = v.at(frame({{23, 30000}}));
+  const Eigen::Vector2d lp = v.r.project(*v.m.fdp_position("3.5")),
+                        rp = v.r.project(*v.m.fdp_position("3.6"));
+  const Eigen::Vector2d left = pupil_centroid(turned, lp) - pupil_centroid(neutral, lp);
+  const Eigen::Vector2d right = pupil_centroid(turned, rp) - pupil_centroid(neutral, rp);
+  std::printf(
+      "yaw_l_eyeball 30000: left pupil centroid moves (%.2f, %.2f) px, right (%.2f, %.2f)\n",
+      left.x(), left.y(), right.x(), right.y());
+  // 0.3 rad on a 0.22-ES0 eyeball at 134 px per ES0: about 8.7 px, to the image's right
+  // (the face's left is +x).
+  EXPECT_GT(left.x(), 7.0);
+  EXPECT_LT(std::abs(left.y()), 1.0);
+  EXPECT_LT(right.norm(), 0.25);
+}
+
+TEST(HeadRendering, At45DegreesOfYawTheSilhouetteKeepsItsArea) {
+  HeadView v;
+  auto area = [&](const cv::Mat& img) {
+    const auto& bg = v.o.background;
+    const cv::Vec3b b(static_cast<std::uint8_t>(bg[2] * 255 + 0.5),
+                      static_cast<std::uint8_t>(bg[1] * 255 + 0.5),
+                      static_cast<std::uint8_t>(bg[0] * 255 + 0.5));
+    int n = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+        n += std::abs(p[0] - b[0]) + std::abs(p[1] - b[1]) + std::abs(p[2] - b[2]) > 6;
+      }
+    return n;
+  };
+  const int frontal = area(v.at({}));
+  const int yawed = area(v.at(frame({{49, 78540}})));  // π/4 in 1e-5 rad
+  std::printf("silhouette: frontal %d px, 45 deg of yaw %d px (%.0f %%)\n", frontal, yawed,
+              100.0 * yawed / frontal);
+  EXPECT_GE(yawed, 0.8 * frontal);
 }
 
 TEST(Renderer, TexturesComeFromThePhoto) {
@@ -150,7 +270,8 @@ class SinkTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("fapkit_sink_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("fapkit_sink_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -225,8 +346,9 @@ TEST(Player, EveryRealSampleFilePlaysOnBothModels) {
     const FaceModel* model;
     AnimationMode mode;
   };
-  for (const Case& c : {Case{&builtin_face(), AnimationMode::Deformation}, Case{&cand, AnimationMode::Deformation},
-                        Case{&cand, AnimationMode::AnimationUnits}}) {
+  for (const Case& c :
+       {Case{&builtin_face(), AnimationMode::Deformation}, Case{&cand, AnimationMode::Deformation},
+        Case{&cand, AnimationMode::AnimationUnits}}) {
     const FaceAnimator a(*c.model, c.mode);
     RenderOptions o;
     o.width = o.height = 64;

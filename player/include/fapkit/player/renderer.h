@@ -28,6 +28,11 @@ struct RenderOptions {
   bool wireframe = false;   // mesh edges over the face (the paper's figures)
   bool fdp_points = false;  // FDP points as dots
   bool lighting = true;     // Lambert shading of the untextured face
+  // The full head (fapkit/face/head.h): the face refined, skull, eyes, teeth, tongue and
+  // mouth. False: the control mesh as it is, flat-shaded per region (what `synth` renders
+  // its ground truth with, the paper's look).
+  bool head = true;
+  int samples = 4;  // multisampling (anti-aliasing); 0 or 1: none
   // Framing: the part of model space shown, centre and half-height (model units).
   // Zero half-height: framed from the model's neutral bounding box with a margin.
   std::array<double, 2> view_center{0, 0};
@@ -63,6 +68,9 @@ class Renderer {
   Eigen::Vector2d project(const Eigen::Vector3d& point) const;
 
   const RenderOptions& options() const { return options_; }
+  // The drawn head's size (0 without RenderOptions::head).
+  int head_vertices() const;
+  int head_triangles() const;
   std::string gl_renderer() const;
 
  private:

@@ -1,0 +1,149 @@
+// The head's skin atlas (see head.h): painted from the model's FDP points in its own UV
+// space, so that brows and lips sit where the mesh puts them and move with it.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "fapkit/face/head.h"
+
+namespace fapkit {
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+Rgb lerp(Rgb a, Rgb b, double t) {
+  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+}
+double smooth(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b, double& along) {
+  const Eigen::Vector2d ab = b - a;
+  along = std::clamp((p - a).dot(ab) / std::max(1e-12, ab.squaredNorm()), 0.0, 1.0);
+  return (p - a - along * ab).norm();
+}
+// Smooth value noise in [-1, 1], a few octaves of sines (no tables to ship).
+double noise(double x, double y) {
+  return 0.6 * std::sin(3.1 * x + 1.7 * std::sin(2.3 * y)) * std::cos(2.7 * y + 0.9 * x) +
+         0.4 * std::sin(7.3 * x - 5.1 * y + 1.3 + std::sin(4.1 * y)) * std::sin(6.1 * y + 2.2 * x);
+}
+
+const Rgb kSkinBase{0.86, 0.67, 0.55}, kBlush{0.85, 0.52, 0.48}, kLipColour{0.70, 0.36, 0.37},
+    kBrow{0.22, 0.14, 0.10}, kSclera{0.95, 0.93, 0.90}, kIris{0.30, 0.20, 0.12},
+    kPupil{0.03, 0.03, 0.03};
+
+}  // namespace
+
+std::vector<std::uint8_t> head_skin_atlas(const FaceModel& m, const HeadMesh& head, int size) {
+  size = std::clamp(size, 64, 4096);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(size) * size * 3, 255);
+  // The model's frontal (x, y) → its UV (v up): an affine fit over the vertices.
+  Eigen::MatrixXd a(m.vertex_count(), 3), uv(m.vertex_count(), 2);
+  for (int v = 0; v < m.vertex_count(); ++v) {
+    a.row(v) << m.vertices(v, 0), m.vertices(v, 1), 1;
+    uv.row(v) = m.uvs.empty() ? Eigen::RowVector2d(0, 0) : Eigen::RowVector2d(m.uvs[v].transpose());
+  }
+  const Eigen::MatrixXd to_uv = a.colPivHouseholderQr().solve(uv);  // 3 × 2
+  Eigen::Matrix2d lin = to_uv.topRows<2>().transpose();
+  const Eigen::Vector2d shift = to_uv.row(2).transpose();
+  if (std::abs(lin.determinant()) < 1e-12) lin = Eigen::Matrix2d::Identity();
+  const Eigen::Matrix2d to_xy = lin.inverse();
+  const double s = m.fapu().es0;
+  auto at = [&](const char* p) -> Eigen::Vector2d {
+    auto q = m.fdp_position(p);
+    return q ? Eigen::Vector2d(q->head<2>()) : Eigen::Vector2d(1e9, 1e9);
+  };
+  // Brows: inner, middle, outer point each side, thick at the inner end.
+  const Eigen::Vector2d brows[2][3] = {{at("4.1"), at("4.3"), at("4.5")},
+                                       {at("4.2"), at("4.4"), at("4.6")}};
+  const Eigen::Vector2d cheeks[2] = {at("5.1"), at("5.2")};
+  // Lips: the model's lip triangles, as a coverage test in (x, y).
+  std::vector<std::array<Eigen::Vector2d, 3>> lips;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    if (!m.regions.empty() && m.regions[t] == Region::Lip)
+      lips.push_back({m.vertices.row(m.triangles[t][0]).head<2>().transpose(),
+                      m.vertices.row(m.triangles[t][1]).head<2>().transpose(),
+                      m.vertices.row(m.triangles[t][2]).head<2>().transpose()});
+  Eigen::Vector2d lip_lo(1e300, 1e300), lip_hi = -lip_lo;
+  for (const auto& tri : lips)
+    for (const auto& q : tri) lip_lo = lip_lo.cwiseMin(q), lip_hi = lip_hi.cwiseMax(q);
+  auto lip_distance = [&](const Eigen::Vector2d& p) {
+    double best = 1e9;
+    if ((p - lip_lo).minCoeff() < -0.05 * s || (lip_hi - p).minCoeff() < -0.05 * s) return best;
+    for (const auto& tri : lips) {
+      double lo = 1e300, hi = -1e300;  // either winding
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d e = tri[(k + 1) % 3] - tri[k], q = p - tri[k];
+        const double cross = e.x() * q.y() - e.y() * q.x();
+        lo = std::min(lo, cross);
+        hi = std::max(hi, cross);
+      }
+      double along;
+      double d = 1e9;
+      for (int k = 0; k < 3; ++k)
+        d = std::min(d, segment_distance(p, tri[k], tri[(k + 1) % 3], along));
+      if (lo >= 0 || hi <= 0) return 0.0;  // inside
+      best = std::min(best, d);
+    }
+    return best;
+  };
+  auto put = [&](int x, int y, Rgb c) {
+    std::uint8_t* px = &rgb[(static_cast<std::size_t>(y) * size + x) * 3];
+    px[0] = static_cast<std::uint8_t>(std::clamp(c.r, 0.0, 1.0) * 255 + 0.5);
+    px[1] = static_cast<std::uint8_t>(std::clamp(c.g, 0.0, 1.0) * 255 + 0.5);
+    px[2] = static_cast<std::uint8_t>(std::clamp(c.b, 0.0, 1.0) * 255 + 0.5);
+  };
+  const int face_w = static_cast<int>(kAtlasFaceWidth * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < face_w; ++x) {
+      const Eigen::Vector2d uvp(((x + 0.5) / size - kAtlasPad) / (kAtlasFaceWidth - 2 * kAtlasPad),
+                                1 - ((y + 0.5) / size - kAtlasPad) / (1 - 2 * kAtlasPad));
+      const Eigen::Vector2d p = to_xy * (uvp - shift);
+      const Eigen::Vector2d q = p / s;
+      Rgb c = kSkinBase;
+      const double n = noise(4 * q.x(), 4 * q.y());
+      c = {c.r * (1 + 0.02 * n), c.g * (1 + 0.03 * n), c.b * (1 + 0.035 * n)};
+      for (const auto& ch : cheeks)
+        c = lerp(c, kBlush, 0.35 * std::exp(-(p - ch).squaredNorm() / std::pow(0.22 * s, 2)));
+      // Lips, with a soft edge.
+      if (!lips.empty())
+        c = lerp(c, kLipColour, 1 - smooth(-0.012 * s, 0.012 * s, lip_distance(p)));
+      // Brows: distance to the two segments, a taper from 0.045 to 0.022 eye distances, hair
+      // strokes across.
+      for (const auto& br : brows) {
+        double best = 1e9, where = 0;
+        for (int k = 0; k < 2; ++k) {
+          double along;
+          const double d = segment_distance(p, br[k], br[k + 1], along);
+          if (d < best) best = d, where = (k + along) / 2;
+        }
+        const double half = (0.045 - 0.023 * where) * s;
+        const double strokes = 0.85 + 0.15 * noise(60 * p.x() / s, 9 * p.y() / s);
+        c = lerp(c, kBrow, 0.85 * strokes * (1 - smooth(0.35 * half, 1.1 * half, best)));
+      }
+      put(x, y, c);
+    }
+  // The iris square at the strip's top: sclera, a brown iris with a dark limbus, pupil.
+  const int side = size - face_w;
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const double dx = (x + 0.5) / side * 2 - 1, dy = (y + 0.5) / side * 2 - 1;
+      const double r = std::hypot(dx, dy) / 0.95, iris = head.iris_fraction;
+      Rgb c = kSclera;
+      if (iris > 0 && r < iris) {
+        const double streak = 0.85 + 0.15 * std::sin(40 * std::atan2(dy, dx));
+        c = lerp(kIris, {0.12, 0.08, 0.05}, smooth(0.75 * iris, iris, r));
+        c = {c.r * streak, c.g * streak, c.b * streak};
+        c = lerp(kPupil, c, smooth(0.38 * iris, 0.45 * iris, r));
+      } else if (iris > 0) {
+        c = lerp(c, {0.92, 0.80, 0.78}, 0.4 * smooth(0.6, 1.0, r));
+      }
+      put(face_w + x, y, c);
+    }
+  return rgb;
+}
+
+}  // namespace fapkit

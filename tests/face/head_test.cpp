@@ -1,0 +1,143 @@
+// The head built around a control mesh (fapkit/face/head.h): what it keeps, what rides
+// what, and that it follows the head's pose exactly.
+#include "fapkit/face/head.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "fapkit/face/animate.h"
+#include "fapkit/face/model_io.h"
+
+namespace fapkit {
+namespace {
+
+FapFrame frame(std::initializer_list<std::pair<int, float>> faps) {
+  FapFrame f;
+  for (auto [fap, v] : faps) f.set(fap, v);
+  return f;
+}
+
+// The mean head position of the vertices of `part`.
+Eigen::Vector3d part_centre(const HeadMesh& h, const Vertices& shape, HeadPart part) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t t = 0; t < h.triangles.size(); ++t)
+    if (h.parts[t] == part)
+      for (int v : h.triangles[t]) c += shape.row(v).transpose(), ++n;
+  return n ? Eigen::Vector3d(c / n) : c;
+}
+
+TEST(Head, KeepsEveryControlVertexAndIsClosedAndFine) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  // Butterfly interpolates: each control vertex of the face is a head vertex, unmoved.
+  int found = 0;
+  for (int v = 0; v < m.vertex_count(); ++v)
+    for (int k = 0; k < h.face_vertices; ++k)
+      if ((h.neutral.row(k) - m.vertices.row(v)).norm() < 1e-12) {
+        ++found;
+        break;
+      }
+  EXPECT_EQ(found, m.vertex_count());
+  // 250 control triangles become 16 × 250 in the face; the skull, eyes and mouth add more.
+  EXPECT_GE(h.triangles.size(), 16 * m.triangles.size() + 2000);
+  EXPECT_EQ(h.neutral.rows(), static_cast<Eigen::Index>(h.colours.size()));
+  // Closed: the skull reaches behind the face by about three eye distances.
+  EXPECT_LT(h.neutral.col(2).minCoeff(), m.vertices.col(2).minCoeff() - 1.5);
+  EXPECT_EQ(h.eyes.size(), 2u);
+}
+
+TEST(Head, FollowsTheHeadPoseExactly) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  const FaceAnimator a(m);
+  const FapFrame smile = frame({{3, 200}, {12, 150}, {13, 150}, {23, 20000}});
+  FapFrame turned = smile;
+  turned.set(49, 60000);
+  turned.set(48, -20000);
+  const Vertices local = h.shape(a.shape(smile)), moved = h.shape(a.shape(turned));
+  const Eigen::Matrix3d r = a.head_rotation(turned);
+  const Eigen::RowVector3d c = a.pivot().transpose();
+  double worst = 0;
+  for (Eigen::Index v = 0; v < local.rows(); ++v)
+    worst = std::max(worst, ((local.row(v) - c) * r.transpose() + c - moved.row(v)).norm());
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Head, LowerTeethAndTongueRideTheJawOnly) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  const FaceAnimator a(m);
+  const Vertices neutral = h.shape(m.vertices);
+  const double mns = a.fapu().mns0 / 1024;
+  for (auto [fap, axis] : {std::pair{3, 1}, std::pair{14, 2}, std::pair{15, 0}}) {
+    const Vertices s = h.shape(a.shape(frame({{fap, 400}})));
+    const Eigen::Vector3d jaw =
+        *m.fdp_position("2.1", a.shape(frame({{fap, 400}}))) - *m.fdp_position("2.1");
+    const Eigen::Vector3d tongue =
+        part_centre(h, s, HeadPart::Tongue) - part_centre(h, neutral, HeadPart::Tongue);
+    EXPECT_GT(jaw.norm(), 100 * mns) << "FAP " << fap << " moves the chin";
+    EXPECT_NEAR((tongue - jaw).norm(), 0, 1e-9) << "FAP " << fap;
+    EXPECT_GT(std::abs(tongue[axis]), 0.9 * jaw.norm());
+  }
+  // The lower lip alone (FAP 5) leaves the teeth where they are.
+  const Vertices lip = h.shape(a.shape(frame({{5, 300}})));
+  EXPECT_LT(
+      (part_centre(h, lip, HeadPart::Teeth) - part_centre(h, neutral, HeadPart::Teeth)).norm(),
+      1e-9);
+}
+
+TEST(Head, EyeballsTurnAboutTheirCentres) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  const FaceAnimator a(m);
+  const Vertices s = h.shape(a.shape(frame({{23, 30000}})));
+  for (const HeadMesh::Eye& e : h.eyes) {
+    double off = 0, moved = 0;
+    for (int v : e.vertices) {
+      off = std::max(off, std::abs((s.row(v).transpose() - e.centre).norm() - e.radius));
+      moved = std::max(moved, (s.row(v) - h.neutral.row(v)).norm());
+    }
+    EXPECT_LT(off, 1e-9) << "still a sphere about its centre";
+    const bool left = e.pupil == m.fdp.at("3.5")[0];
+    if (left) {
+      // 30000 AU = 0.3 rad: the front of the eye moves by about r·sin(0.3).
+      EXPECT_GT(moved, 0.9 * e.radius * std::sin(0.3));
+    } else {
+      EXPECT_LT(moved, 1e-12) << "the right eye stays";
+    }
+  }
+}
+
+TEST(Head, AtlasPaintsBrowsLipsAndTheIris) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  constexpr int kSize = 512;
+  const std::vector<std::uint8_t> rgb = head_skin_atlas(m, h, kSize);
+  ASSERT_EQ(rgb.size(), static_cast<std::size_t>(kSize) * kSize * 3);
+  auto grey_at_model = [&](const Eigen::Vector3d& p) {
+    // The texel under a model point: the vertex nearest to it carries its UV.
+    int best = 0;
+    for (int v = 0; v < m.vertex_count(); ++v)
+      if ((m.vertices.row(v).transpose() - p).norm() <
+          (m.vertices.row(best).transpose() - p).norm())
+        best = v;
+    const Eigen::Vector2d uv = atlas_face_uv(m.uvs[best]);
+    const std::size_t i = (static_cast<std::size_t>(uv.y() * kSize) * kSize +
+                           static_cast<std::size_t>(uv.x() * kSize)) *
+                          3;
+    return (rgb[i] + rgb[i + 1] + rgb[i + 2]) / 3.0;
+  };
+  const double brow = grey_at_model(*m.fdp_position("4.3"));
+  const double forehead = grey_at_model(Eigen::Vector3d(0.3, 0.88, 0));
+  EXPECT_LT(brow, forehead - 60) << "brows are dark on the skin";
+  // The iris square's centre is the pupil: near black.
+  const std::size_t c = (static_cast<std::size_t>(kAtlasStrip / 2 * kSize) * kSize +
+                         static_cast<std::size_t>((kAtlasFaceWidth + kAtlasStrip / 2) * kSize)) *
+                        3;
+  EXPECT_LT(rgb[c], 20);
+}
+
+}  // namespace
+}  // namespace fapkit
