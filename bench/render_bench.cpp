@@ -37,11 +37,18 @@ class NullSink final : public FrameSink {
   std::string description() const override { return "null"; }
 };
 
-void BM_RenderOnly(benchmark::State& state) {
-  const int size = static_cast<int>(state.range(0));
-  const FaceAnimator animator(builtin_face());
+// Args: size, multisampling, the full head (1) or the control mesh (0).
+RenderOptions options(const benchmark::State& state) {
   RenderOptions o;
-  o.width = o.height = size;
+  o.width = o.height = static_cast<int>(state.range(0));
+  o.samples = static_cast<int>(state.range(1));
+  o.head = state.range(2) != 0;
+  return o;
+}
+
+void BM_RenderOnly(benchmark::State& state) {
+  const FaceAnimator animator(builtin_face());
+  const RenderOptions o = options(state);
   Renderer renderer(builtin_face(), o);
   const FapStream s = animation(100);
   NullSink sink;
@@ -50,10 +57,8 @@ void BM_RenderOnly(benchmark::State& state) {
 }
 
 void BM_RenderToPng(benchmark::State& state) {
-  const int size = static_cast<int>(state.range(0));
   const FaceAnimator animator(builtin_face());
-  RenderOptions o;
-  o.width = o.height = size;
+  const RenderOptions o = options(state);
   Renderer renderer(builtin_face(), o);
   const FapStream s = animation(100);
   const auto dir = std::filesystem::temp_directory_path() / "fapkit_render_bench";
@@ -65,8 +70,15 @@ void BM_RenderToPng(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * 100);
 }
 
-BENCHMARK(BM_RenderOnly)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_RenderToPng)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+void cases(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"size", "samples", "head"});
+  for (const auto& a : std::vector<std::vector<std::int64_t>>{
+           {512, 4, 1}, {512, 0, 1}, {512, 0, 0}, {1024, 4, 1}, {1024, 0, 0}})
+    b->Args(a);
+  b->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+}
+BENCHMARK(BM_RenderOnly)->Apply(cases);
+BENCHMARK(BM_RenderToPng)->Apply(cases);
 
 }  // namespace
 

@@ -50,6 +50,9 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--targets", a->targets, "used (the stream's FAP directions) or all")
       ->capture_default_str();
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");
+  cmd->add_flag("--control-mesh", flags.control_mesh,
+                "export the model's control mesh, not the full head (skull, eyes, teeth, "
+                "tongue; exported when there is no photo texture)");
   auto* out = cmd->add_option("-o,--output", flags.output, "output .glb or .gltf");
   cmd->add_option("inputs", flags.inputs,
                   "with --output-dir: streams to export (.fap/.csv/.json, or folders of them)");

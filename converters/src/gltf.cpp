@@ -9,6 +9,11 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 
+// stb's PNG writer for the head's atlas, compiled into this file only.
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb/stb_image_write.h>
+
 namespace fs = std::filesystem;
 
 namespace fapkit {
@@ -94,6 +99,23 @@ MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Verti
     if (k > 0) w[k - 1] = 1.f;
     a.weights.push_back(std::move(w));
   }
+  return a;
+}
+
+MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model) {
+  const HeadMesh head = build_head(model);
+  constexpr int kAtlasPx = 1024;
+  MorphAnimation a = control;
+  a.neutral = head.shape(control.neutral);
+  a.triangles.clear();
+  for (std::size_t t = 0; t < head.triangles.size(); ++t)
+    if (drawn_with(head.parts[t], false)) a.triangles.push_back(head.triangles[t]);
+  a.uv_top_down = head.atlas_uvs;
+  a.colours = head.colours;
+  a.atlas_rgb = head_skin_atlas(model, head, kAtlasPx);
+  a.atlas_px = kAtlasPx;
+  for (std::size_t t = 0; t < control.targets.size(); ++t)
+    a.targets[t] = head.shape(control.neutral + control.targets[t]) - a.neutral;
   return a;
 }
 
@@ -193,6 +215,12 @@ tinygltf::Primitive base_mesh(tinygltf::Model& g, const MorphAnimation& a, doubl
     prim.attributes["TEXCOORD_0"] =
         add_floats(g, uv, TINYGLTF_TYPE_VEC2, n, {}, {}, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
+  if (static_cast<int>(a.colours.size()) == n) {
+    std::vector<float> rgb;
+    for (const auto& c : a.colours) rgb.insert(rgb.end(), c.begin(), c.end());
+    prim.attributes["COLOR_0"] =
+        add_floats(g, rgb, TINYGLTF_TYPE_VEC3, n, {}, {}, TINYGLTF_TARGET_ARRAY_BUFFER);
+  }
   std::vector<std::uint32_t> idx;
   for (const Triangle& t : a.triangles)
     idx.insert(idx.end(), {static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
@@ -241,19 +269,29 @@ int morph_target(tinygltf::Model& g, const Vertices& t, double k, int& sparse_ta
   return static_cast<int>(g.accessors.size() - 1);
 }
 
-// The material: the photo (PNG or JPEG bytes, embedded as they are), or skin.
-tinygltf::Material material(tinygltf::Model& g, const std::string& texture, bool has_uvs) {
+// The material: the photo (PNG or JPEG bytes, embedded as they are), the head's atlas
+// (encoded as PNG), or skin.
+tinygltf::Material material(tinygltf::Model& g, const std::string& texture, bool has_uvs,
+                            const MorphAnimation& a) {
   tinygltf::Material mat;
   mat.name = "skin";
   mat.doubleSided = true;
   mat.pbrMetallicRoughness.metallicFactor = 0;
   mat.pbrMetallicRoughness.roughnessFactor = 0.8;
-  if (texture.empty()) {
+  std::string bytes;
+  if (texture.empty() && a.atlas_px > 0 && has_uvs) {
+    stbi_write_png_to_func(
+        [](void* out, void* data, int size) {
+          static_cast<std::string*>(out)->append(static_cast<const char*>(data),
+                                                 static_cast<std::size_t>(size));
+        },
+        &bytes, a.atlas_px, a.atlas_px, 3, a.atlas_rgb.data(), a.atlas_px * 3);
+  } else if (texture.empty()) {
     mat.pbrMetallicRoughness.baseColorFactor = {0.88, 0.70, 0.58, 1.0};
     return mat;
   }
   if (!has_uvs) throw Error("a texture needs UVs, and the mesh has none");
-  const std::string bytes = read_file(texture);
+  if (!texture.empty()) bytes = read_file(texture);
   tinygltf::Image img;
   if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0)
     img.mimeType = "image/png";
@@ -262,7 +300,7 @@ tinygltf::Material material(tinygltf::Model& g, const std::string& texture, bool
     img.mimeType = "image/jpeg";
   else
     throw Error("texture must be a PNG or JPEG file", texture);
-  img.name = fs::path(texture).filename().string();
+  img.name = texture.empty() ? "skin atlas" : fs::path(texture).filename().string();
   img.bufferView = add_view(g, bytes.data(), bytes.size());
   g.images.push_back(img);
   tinygltf::Sampler s;
@@ -375,7 +413,7 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   tinygltf::Primitive prim = base_mesh(g, a, k);
   for (const Vertices& t : a.targets)
     prim.targets.push_back({{"POSITION", morph_target(g, t, k, summary.sparse_targets)}});
-  g.materials.push_back(material(g, o.texture, prim.attributes.count("TEXCOORD_0") > 0));
+  g.materials.push_back(material(g, o.texture, prim.attributes.count("TEXCOORD_0") > 0, a));
   prim.material = 0;
   tinygltf::Mesh mesh;
   mesh.name = a.name;

@@ -38,7 +38,7 @@ constexpr double kSkullCentreAboveEyes = 0.15;
 constexpr double kSkullCentreBehindPupils = 0.72;
 constexpr double kNeckRadius[2] = {0.62, 0.68};
 constexpr double kNeckLength = 2.0;
-constexpr int kSkullRings = 16;
+constexpr int kSkullRings = 12;
 
 // One refinement step of the butterfly scheme (Dyn, Levin & Gregory 1990) on `tris`,
 // whose vertices are `rows`: new vertices are appended to rows, old ones keep their index.
@@ -174,13 +174,16 @@ struct Builder {
       }
   }
   // An ellipsoid (or the part of it with polar angle in [t0, t1] from `axis` = +z)
-  // about `centre` with `radius`, each vertex following `row_at(point)`.
+  // about `centre` with `radius`, each vertex following `row_at(point)`. Its triangles
+  // run counter-clockwise seen from outside, as the face's do (the mouth cavity, seen
+  // from inside, is made the other way: `inside`).
   void ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radius, double t0, double t1,
                  int stacks, int slices, HeadPart part, std::array<float, 3> colour,
                  const std::function<Row(const Eigen::Vector3d&)>& row_at,
-                 const std::function<Eigen::Vector2d(const Eigen::Vector3d&)>& uv_at) {
+                 const std::function<Eigen::Vector2d(const Eigen::Vector3d&)>& uv_at,
+                 bool inside = false) {
     grid(stacks, slices, true, part, [&](int i, int j) {
-      const double th = t0 + (t1 - t0) * i / stacks, ph = 2 * M_PI * j / slices;
+      const double th = t0 + (t1 - t0) * i / stacks, ph = (inside ? 2 : -2) * M_PI * j / slices;
       const Eigen::Vector3d u(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
                               std::cos(th));
       const Eigen::Vector3d p = centre + radius.cwiseProduct(u);
@@ -426,7 +429,7 @@ void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {
   for (int side : {1, -1}) {
     const Eigen::Vector3d centre(c.x() + side * (xs + 0.02 * f.s), ye, ze);
     b.ellipsoid(
-        centre, Eigen::Vector3d(0.07, 0.42, 0.24) * f.s, 0, M_PI, 8, 14, HeadPart::Scalp,
+        centre, Eigen::Vector3d(0.07, 0.42, 0.24) * f.s, 0, M_PI, 6, 10, HeadPart::Scalp,
         mix(kSkin, {0.85f, 0.55f, 0.50f}, 0.3), [](const Eigen::Vector3d&) { return Row{}; },
         [](const Eigen::Vector3d&) { return kWhiteUv; });
   }
@@ -466,9 +469,10 @@ std::vector<HeadMesh::Eye> add_eyes(Builder& b, const Frame& f,
     const int first = static_cast<int>(b.rows.size());
     const double half = kAtlasStrip / 2 * 0.95;
     const Eigen::Vector2d iris_uv(kAtlasFaceWidth + kAtlasStrip / 2, kAtlasStrip / 2);
+    // The front cap only (to 112°): the rest is never seen through the lids.
     b.ellipsoid(
-        e.centre, Eigen::Vector3d::Constant(e.radius), 0, M_PI, 16, 24, HeadPart::Eyeball, kWhite,
-        [](const Eigen::Vector3d&) { return Row{}; },
+        e.centre, Eigen::Vector3d::Constant(e.radius), 0, 0.62 * M_PI, 8, 20, HeadPart::Eyeball,
+        kWhite, [](const Eigen::Vector3d&) { return Row{}; },
         [&](const Eigen::Vector3d& u) {
           return u.z() > 0 ? Eigen::Vector2d(iris_uv + half * Eigen::Vector2d(u.x(), -u.y()))
                            : kWhiteUv;
@@ -538,18 +542,18 @@ void add_mouth(Builder& b, const Frame& f) {
   }
   b.ellipsoid(
       Eigen::Vector3d(mc.x(), mc.y() - 0.13 * s, z_lip - 0.32 * s),
-      Eigen::Vector3d(0.75 * w, 0.06 * s, 0.28 * s), 0, M_PI, 10, 16, HeadPart::Tongue, kTongue,
+      Eigen::Vector3d(0.75 * w, 0.06 * s, 0.28 * s), 0, M_PI, 6, 12, HeadPart::Tongue, kTongue,
       [&](const Eigen::Vector3d&) { return jaw; }, [](const Eigen::Vector3d&) { return kWhiteUv; });
   // The cavity: the back half of an ellipsoid, its floor following the jaw, darker deeper.
   const Eigen::Vector3d cc(mc.x(), mc.y() - 0.04 * s, z_lip - 0.22 * s),
       cr(1.0 * w, 0.30 * s, 0.34 * s);
   const int first = static_cast<int>(b.rows.size());
   b.ellipsoid(
-      cc, cr, M_PI / 2, M_PI, 8, 20, HeadPart::Mouth, kMouth,
+      cc, cr, M_PI / 2, M_PI, 6, 16, HeadPart::Mouth, kMouth,
       [&](const Eigen::Vector3d& p) {
         return scaled(jaw, std::clamp((cc.y() - p.y()) / cr.y(), 0.0, 1.0));
       },
-      [](const Eigen::Vector3d&) { return kWhiteUv; });
+      [](const Eigen::Vector3d&) { return kWhiteUv; }, true);
   for (int v = first; v < static_cast<int>(b.rows.size()); ++v) {
     const double depth = (cc.z() - b.neutral(v).z()) / cr.z();
     b.colours[v] = mix(kMouth, {0.10f, 0.02f, 0.03f}, std::clamp(depth, 0.0, 1.0));
@@ -603,6 +607,13 @@ HeadMesh build_head(const FaceModel& model, const HeadOptions& o) {
   }
   h.from_control.resize(n, model.vertex_count());
   h.from_control.setFromTriplets(entries.begin(), entries.end());
+  // Whether every edge two triangles share runs opposite ways in them (the built-in
+  // head: yes; Candide-3's face: no) — then the player may cull back faces.
+  std::set<std::pair<int, int>> directed;
+  h.consistent = true;
+  for (const Triangle& t : b.tris)
+    for (int k = 0; k < 3; ++k)
+      if (!directed.insert({t[k], t[(k + 1) % 3]}).second) h.consistent = false;
   h.triangles = std::move(b.tris);
   h.parts = std::move(b.parts);
   h.colours = std::move(b.colours);

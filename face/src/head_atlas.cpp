@@ -114,6 +114,9 @@ std::vector<std::uint8_t> head_skin_atlas(const FaceModel& m, const HeadMesh& he
       // Brows: distance to the two segments, a taper from 0.045 to 0.022 eye distances, hair
       // strokes across.
       for (const auto& br : brows) {
+        const Eigen::Vector2d lo = br[0].cwiseMin(br[1]).cwiseMin(br[2]),
+                              hi = br[0].cwiseMax(br[1]).cwiseMax(br[2]);
+        if ((p - lo).minCoeff() < -0.06 * s || (hi - p).minCoeff() < -0.06 * s) continue;
         double best = 1e9, where = 0;
         for (int k = 0; k < 2; ++k) {
           double along;

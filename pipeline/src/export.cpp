@@ -36,13 +36,19 @@ FaceModel export_model(const ExportOptions& o, GltfOptions& gltf) {
 }
 
 // The FAP directions as targets and a stream's weights (none: the targets alone).
-MorphAnimation fap_morphs(const ExportOptions& o, const FaceAnimator& animator,
-                          const std::string& fap) {
-  if (fap.empty()) return fap_morph_animation(animator, nullptr, o.all_targets);
-  FapReadOptions read;
-  read.values_x20 = o.values_x20;
-  const FapStream s = read_fap_any(fap, read);
-  return fap_morph_animation(animator, &s, o.all_targets);
+// Without a photo, on the full head (unless the control mesh is asked for).
+MorphAnimation fap_morphs(const ExportOptions& o, const GltfOptions& gltf,
+                          const FaceAnimator& animator, const std::string& fap) {
+  MorphAnimation a;
+  if (fap.empty()) {
+    a = fap_morph_animation(animator, nullptr, o.all_targets);
+  } else {
+    FapReadOptions read;
+    read.values_x20 = o.values_x20;
+    const FapStream s = read_fap_any(fap, read);
+    a = fap_morph_animation(animator, &s, o.all_targets);
+  }
+  return o.control_mesh || !gltf.texture.empty() ? a : with_head(a, animator.model());
 }
 
 // Many streams on one model, `jobs` at a time; a bad input is reported and leaves nothing.
@@ -66,7 +72,7 @@ void export_many(const ExportOptions& o, ExportSummary& summary) {
           f.input = inputs[i];
           f.output = outputs[i];
           try {
-            f.gltf = write_gltf(outputs[i], fap_morphs(o, animator, inputs[i]), gltf);
+            f.gltf = write_gltf(outputs[i], fap_morphs(o, gltf, animator, inputs[i]), gltf);
           } catch (const std::exception& x) {
             f.error = x.what();
           }
@@ -89,7 +95,7 @@ ExportSummary run_export(const ExportOptions& o, const Progress&) {
   } else {
     GltfOptions gltf = o.gltf;
     const FaceModel m = export_model(o, gltf);
-    s.gltf = write_gltf(o.output, fap_morphs(o, FaceAnimator(m), o.fap), gltf);
+    s.gltf = write_gltf(o.output, fap_morphs(o, gltf, FaceAnimator(m), o.fap), gltf);
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

@@ -83,7 +83,9 @@ void main() {
   if (lit && u_lighting == 1) {
     vec3 n = normalize(v_normal);
     float lambert = abs(dot(n, u_light));
-    float spec = pow(abs(dot(n, normalize(u_light + vec3(0.0, 0.0, 1.0)))), 24.0);
+    float h = abs(dot(n, normalize(u_light + vec3(0.0, 0.0, 1.0))));
+    float h4 = (h * h) * (h * h), h8 = h4 * h4;
+    float spec = h8 * h8 * h8;  // h^24 by multiplying: llvmpipe's pow is a long polynomial
     c = c * (0.32 + 0.68 * lambert) + (v_material == 1 ? 0.05 * spec : 0.0);
   }
   frag = vec4(c, 1.0);
@@ -158,7 +160,9 @@ GLuint program(const char* vs, const char* fs) {
   return p;
 }
 
-GLuint upload_texture(GLuint tex, const cv::Mat& bgr) {
+// `mipmaps` for photos, which may be far larger than the frame; the head's atlas is drawn
+// near 1:1 and sampled bilinearly (half the texel reads per pixel in llvmpipe).
+GLuint upload_texture(GLuint tex, const cv::Mat& bgr, bool mipmaps = true) {
   if (!tex) glGenTextures(1, &tex);
   cv::Mat img;
   if (bgr.channels() == 4) {
@@ -173,8 +177,9 @@ GLuint upload_texture(GLuint tex, const cv::Mat& bgr) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_BGR, GL_UNSIGNED_BYTE,
                img.data);
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
+                  mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
@@ -213,7 +218,10 @@ struct Renderer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<std::uint8_t> buffer;
   GLuint face_program = 0, flat_program = 0, background_program = 0;
-  GLuint face_vao = 0, face_vbo = 0, flat_vao = 0, flat_vbo = 0, bg_vao = 0, bg_vbo = 0;
+  GLuint face_vao = 0, face_vbo = 0, face_ibo = 0, flat_vao = 0, flat_vbo = 0, bg_vao = 0,
+         bg_vbo = 0;
+  std::vector<std::uint32_t> indices;  // the head's drawn triangles
+  int indices_textured = -1;           // the texture state `indices` were made for
   GLuint texture = 0, background_texture = 0, atlas = 0;
   GLuint fbo = 0, fbo_colour = 0, fbo_depth = 0;  // multisampled, when samples > 1
   bool textured = false;
@@ -270,8 +278,10 @@ void Renderer::Impl::create_context(const RenderOptions& o) {
 void Renderer::Impl::create_buffers() {
   glGenVertexArrays(1, &face_vao);
   glGenBuffers(1, &face_vbo);
+  glGenBuffers(1, &face_ibo);
   glBindVertexArray(face_vao);
   glBindBuffer(GL_ARRAY_BUFFER, face_vbo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, face_ibo);
   const auto stride = static_cast<GLsizei>(sizeof(VertexRecord));
   auto attribute = [&](GLuint index, GLint size, std::size_t offset) {
     glVertexAttribPointer(index, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offset));
@@ -397,7 +407,7 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
     const cv::Mat atlas(kAtlasPx, kAtlasPx, CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
     cv::Mat bgr;
     cv::cvtColor(atlas, bgr, cv::COLOR_RGB2BGR);
-    s.atlas = upload_texture(0, bgr);
+    s.atlas = upload_texture(0, bgr, false);
   }
 
   s.edges = mesh_edges(model.triangles);
@@ -467,26 +477,36 @@ void Renderer::set_background(const cv::Mat& bgr) {
   s.background_texture = upload_texture(s.background_texture, bgr);
 }
 
+// The head is drawn indexed: one record per head vertex (5 617 for the built-in head)
+// instead of one per triangle corner; llvmpipe shades each vertex once.
 void Renderer::Impl::head_records(const Vertices& control) {
   const Vertices shape = head.shape(control);
   const Vertices normals = vertex_normals(shape, head.triangles);
-  for (std::size_t t = 0; t < head.triangles.size(); ++t) {
-    const HeadPart part = head.parts[t];
-    if (!drawn_with(part, textured)) continue;
-    const bool photo = textured && photo_part(part);
-    for (int v : head.triangles[t]) {
-      VertexRecord r{};
-      for (int k = 0; k < 3; ++k) {
-        r.pos[k] = static_cast<float>(shape(v, k));
-        r.normal[k] = static_cast<float>(normals(v, k));
-        r.colour[k] = head.colours[v][k];
-      }
-      const Eigen::Vector2d& uv = photo ? head_uvs[v] : head.atlas_uvs[v];
-      r.uv[0] = static_cast<float>(uv.x());
-      r.uv[1] = static_cast<float>(uv.y());
-      r.material = photo ? 0.f : 1.f;
-      records.push_back(r);
+  for (int v = 0; v < head.vertex_count(); ++v) {
+    VertexRecord r{};
+    for (int k = 0; k < 3; ++k) {
+      r.pos[k] = static_cast<float>(shape(v, k));
+      r.normal[k] = static_cast<float>(normals(v, k));
+      r.colour[k] = head.colours[v][k];
     }
+    const bool photo = textured && v < head.face_vertices;
+    const Eigen::Vector2d& uv = photo ? head_uvs[v] : head.atlas_uvs[v];
+    r.uv[0] = static_cast<float>(uv.x());
+    r.uv[1] = static_cast<float>(uv.y());
+    r.material = photo ? 0.f : 1.f;
+    records.push_back(r);
+  }
+  if (indices_textured != static_cast<int>(textured)) {
+    indices.clear();
+    for (std::size_t t = 0; t < head.triangles.size(); ++t)
+      if (drawn_with(head.parts[t], textured))
+        for (int v : head.triangles[t]) indices.push_back(static_cast<std::uint32_t>(v));
+    glBindVertexArray(face_vao);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, face_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(indices.size() * sizeof(std::uint32_t)), indices.data(),
+                 GL_STATIC_DRAW);
+    indices_textured = static_cast<int>(textured);
   }
 }
 
@@ -577,7 +597,15 @@ void Renderer::Impl::draw_face(const RenderOptions& o, const Vertices& shape) {
   glBindBuffer(GL_ARRAY_BUFFER, face_vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(records.size() * sizeof(VertexRecord)),
                records.data(), GL_STREAM_DRAW);
-  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(records.size()));
+  if (use_head) {
+    // A closed, consistently wound head: its back faces are hidden anyway, and llvmpipe
+    // drops them before rasterising.
+    if (head.consistent) glEnable(GL_CULL_FACE);
+    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
+  } else {
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(records.size()));
+  }
+  glDisable(GL_CULL_FACE);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glActiveTexture(GL_TEXTURE0);
 }

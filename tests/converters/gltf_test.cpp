@@ -108,6 +108,35 @@ TEST_F(GltfTest, BakedJsonGltfAndAllTargets) {
   EXPECT_CLIENTS_ACCEPT(dir_ / "all.gltf", g.targets, 2);
 }
 
+// The full head: the player's head, its colours and atlas, the eyes turning in a target.
+TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
+  const FaceModel& model = builtin_face();
+  const FaceAnimator a(model);
+  FapStream s = smile_with_nod(10);
+  for (std::size_t i = 0; i < s.frames.size(); ++i)
+    s.frames[i].set(23, 3000.f * static_cast<float>(i));  // the left eye turns
+  const MorphAnimation control = fap_morph_animation(a, &s);
+  const MorphAnimation m = with_head(control, model);
+  const HeadMesh head = build_head(model);
+  ASSERT_EQ(m.neutral.rows(), head.neutral.rows());
+  EXPECT_EQ(m.colours.size(), static_cast<std::size_t>(head.vertex_count()));
+  EXPECT_GT(m.triangles.size(), 8000u);
+  // The eye's target turns the left eyeball, and only it.
+  const auto eye = std::find(m.target_names.begin(), m.target_names.end(), "yaw_l_eyeball_pos");
+  ASSERT_NE(eye, m.target_names.end());
+  const Vertices& t = m.targets[static_cast<std::size_t>(eye - m.target_names.begin())];
+  for (const HeadMesh::Eye& e : head.eyes) {
+    double moved = 0;
+    for (int v : e.vertices) moved = std::max(moved, t.row(v).norm());
+    const bool left = e.pupil == model.fdp.at("3.5")[0];
+    if (left) EXPECT_GT(moved, 0.5 * e.radius * std::sin(0.27));
+    if (!left) EXPECT_EQ(moved, 0);
+  }
+  const GltfSummary g = write_gltf(dir_ / "head.glb", m);
+  EXPECT_EQ(g.vertices, head.vertex_count());
+  EXPECT_CLIENTS_ACCEPT(dir_ / "head.glb", g.targets, 2);
+}
+
 // A stream that only turns the head (FAPs 48–50) still exports its rotation channel.
 TEST_F(GltfTest, AHeadRotationAloneIsExported) {
   const FaceAnimator a(builtin_face());

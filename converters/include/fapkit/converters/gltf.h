@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fapkit/face/animate.h"
+#include "fapkit/face/head.h"
 #include "fapkit/fap/stream.h"
 
 namespace fapkit {
@@ -38,6 +39,11 @@ struct MorphAnimation {
   Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
   std::map<std::string, Eigen::Vector3d> points;  // FDP points of the neutral
   double units_per_es0 = 1;                       // the neutral's ES0, for metres
+  // The full head's look (with_head): per-vertex colours (COLOR_0) and the skin atlas
+  // (RGB, atlas_px², rows top-down) that uv_top_down points into.
+  std::vector<std::array<float, 3>> colours;
+  std::vector<std::uint8_t> atlas_rgb;
+  int atlas_px = 0;
 };
 
 // From a FAP stream on an animator's model (stream null: the static model, no animation).
@@ -47,11 +53,17 @@ MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream
 MorphAnimation frame_morph_animation(const FaceModel& model, const std::vector<Vertices>& frames,
                                      double fps);
 
+// The same animation on the full head built around its model (fapkit/face/head.h), as the
+// player draws it without a photo: skull, eyes, teeth, tongue, the refined face. Each
+// target becomes the head's displacement at that target (the eyeballs' turn included),
+// the UVs the head's atlas, embedded as the texture.
+MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model);
+
 struct GltfOptions {
   bool bake = false;         // one keyframe per frame
   double tolerance = 0.002;  // keyframe reduction: max weight error
   double metres_per_es0 = 0.063;
-  std::string texture;  // a PNG or JPEG photo; empty: a skin-coloured material
+  std::string texture;  // a PNG or JPEG photo; empty: the head's atlas, or a skin colour
 };
 
 struct GltfSummary {

@@ -68,6 +68,9 @@ struct HeadMesh {
   Vertices neutral;  // the head on the neutral control shape
   std::vector<Triangle> triangles;
   std::vector<HeadPart> parts;  // per triangle
+  // Every triangle counter-clockwise seen from outside (the cavity from inside): back
+  // faces may be culled. False when the model's own winding is inconsistent.
+  bool consistent = false;
   // Per vertex: the colour under white light (linear RGB in [0, 1]) and the UV of the
   // head's skin atlas (v down, see head_skin_atlas).
   std::vector<std::array<float, 3>> colours;

@@ -10,11 +10,13 @@
 namespace fapkit::pipeline {
 
 struct ExportOptions {
-  std::string fap;           // a stream: morph targets + a weight animation
-  std::string anim;          // or an animation (apply, clone): one target per frame
-  ModelSpec model;           // without `face` or `anim`
-  std::string face;          // a fitted face: its neutral shape and photo
-  bool all_targets = false;  // every FAP direction, not only the stream's
+  std::string fap;            // a stream: morph targets + a weight animation
+  std::string anim;           // or an animation (apply, clone): one target per frame
+  ModelSpec model;            // without `face` or `anim`
+  std::string face;           // a fitted face: its neutral shape and photo
+  bool all_targets = false;   // every FAP direction, not only the stream's
+  bool control_mesh = false;  // the model's control mesh instead of the full head
+                              // (the head is exported when there is no photo texture)
   bool values_x20 = false;
   GltfOptions gltf;    // gltf.texture empty: the fitted face's photo, if any
   std::string output;  // .glb or .gltf
