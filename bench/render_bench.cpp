@@ -37,11 +37,11 @@ class NullSink final : public FrameSink {
   std::string description() const override { return "null"; }
 };
 
-// Args: size, multisampling, the full head (1) or the control mesh (0).
+// Args: size, anti-aliasing (4x multisampling: 1), the full head (1) or the control mesh (0).
 RenderOptions options(const benchmark::State& state) {
   RenderOptions o;
   o.width = o.height = static_cast<int>(state.range(0));
-  o.samples = static_cast<int>(state.range(1));
+  o.antialias = state.range(1) != 0;
   o.head = state.range(2) != 0;
   return o;
 }
@@ -71,9 +71,9 @@ void BM_RenderToPng(benchmark::State& state) {
 }
 
 void cases(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"size", "samples", "head"});
+  b->ArgNames({"size", "aa", "head"});
   for (const auto& a : std::vector<std::vector<std::int64_t>>{
-           {512, 4, 1}, {512, 0, 1}, {512, 0, 0}, {1024, 4, 1}, {1024, 0, 0}})
+           {512, 1, 1}, {512, 0, 1}, {512, 0, 0}, {1024, 1, 1}, {1024, 0, 0}})
     b->Args(a);
   b->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 }

@@ -44,8 +44,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--control-mesh", flags.control_mesh,
                 "draw the model's control mesh as it is (the paper's look) instead of the full "
                 "head (refined face, skull, eyes, teeth, tongue)");
-  cmd->add_option("--samples", flags.samples, "multisampling per pixel (anti-aliasing; 0: none)")
-      ->check(CLI::Range(0, 16));
+  cmd->add_flag("!--no-antialias", flags.antialias,
+                "no multisampling: hard edges, about 2.5x the frames per second");
   cmd->add_flag("--units", flags.animation_units,
                 "use the model's own animation units (Candide-3) instead of the deformation");
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");

@@ -30,7 +30,7 @@ RenderOptions synth_camera(int width_px, int height_px, const FaceModel& model) 
   // The ground truth is the control mesh itself, drawn as it is: what the tracker follows
   // are its vertices, not a refined surface between them.
   o.head = false;
-  o.samples = 0;
+  o.antialias = false;
   // Framed for the built-in face; another model is framed alike, by its own extent.
   const FaceModel& builtin = builtin_face();
   auto extent = [](const FaceModel& m) {

@@ -40,9 +40,10 @@ void main() {
 }
 )";
 
-// Materials: 0 the photo (as it is, unlit), 1 the head's atlas × the vertex colour, lit;
-// the control mesh drawn as it is (RenderOptions::head false): 2 skin, 3 eye, 4 mouth
-// interior, 5 lips, textured with the photo when there is one.
+// Materials: 0 the photo (as it is, unlit), 1 the head's atlas × the vertex colour, lit,
+// 2 the vertex colour, lit (no texture read: llvmpipe's are dear); the control mesh drawn
+// as it is (RenderOptions::head false): 3 skin, 4 eye, 5 mouth interior, 6 lips,
+// textured with the photo when there is one.
 const char* kFaceFragment = R"(#version 330 core
 in vec3 v_normal;
 in vec2 v_uv;
@@ -65,17 +66,19 @@ void main() {
     lit = false;
   } else if (v_material == 1) {
     c = texture(u_atlas, v_uv).rgb * v_colour;
-  } else if (v_material == 4) {
+  } else if (v_material == 2) {
+    c = v_colour;
+  } else if (v_material == 5) {
     frag = vec4(0.16, 0.03, 0.04, 1.0);
     return;
   } else if (u_textured == 1) {
     c = texture(u_texture, v_uv).rgb;
     lit = false;
-  } else if (v_material == 3) {
+  } else if (v_material == 4) {
     float d = min(distance(v_pos.xy, u_pupil[0]), distance(v_pos.xy, u_pupil[1]));
     c = d < 0.45 * u_iris_radius ? vec3(0.03) :
         d < u_iris_radius ? vec3(0.28, 0.18, 0.10) : vec3(0.93, 0.91, 0.88);
-  } else if (v_material == 5) {
+  } else if (v_material == 6) {
     c = vec3(0.74, 0.42, 0.40);
   } else {
     c = vec3(0.88, 0.70, 0.58);
@@ -86,7 +89,7 @@ void main() {
     float h = abs(dot(n, normalize(u_light + vec3(0.0, 0.0, 1.0))));
     float h4 = (h * h) * (h * h), h8 = h4 * h4;
     float spec = h8 * h8 * h8;  // h^24 by multiplying: llvmpipe's pow is a long polynomial
-    c = c * (0.32 + 0.68 * lambert) + (v_material == 1 ? 0.05 * spec : 0.0);
+    c = c * (0.32 + 0.68 * lambert) + (v_material <= 2 ? 0.05 * spec : 0.0);
   }
   frag = vec4(c, 1.0);
 }
@@ -207,7 +210,6 @@ bool RenderOptions::IsValid(std::string* why) const {
     return fail("field of view must be within 1..170 degrees");
   if ((image_width > 0) != (image_height > 0))
     return fail("image size needs both width and height");
-  if (samples < 0 || samples > 16) return fail("samples must be within 0..16");
   return true;
 }
 
@@ -223,10 +225,11 @@ struct Renderer::Impl {
   std::vector<std::uint32_t> indices;  // the head's drawn triangles
   int indices_textured = -1;           // the texture state `indices` were made for
   GLuint texture = 0, background_texture = 0, atlas = 0;
-  GLuint fbo = 0, fbo_colour = 0, fbo_depth = 0;  // multisampled, when samples > 1
+  GLuint fbo = 0, fbo_colour = 0, fbo_depth = 0;  // multisampled, when anti-aliased
   bool textured = false;
   std::vector<Eigen::Vector2d> uvs;       // top-down, per control vertex (photo)
   std::vector<Eigen::Vector2d> head_uvs;  // the photo's, per head vertex
+  std::vector<bool> atlas_vertex;         // the face's and eyeballs': coloured by the atlas
   std::vector<VertexRecord> records;
   std::vector<float> lines, points;
   std::vector<std::array<int, 2>> edges;
@@ -241,7 +244,8 @@ struct Renderer::Impl {
   }
   void create_context(const RenderOptions& o);
   void create_buffers();
-  void create_multisampling(const RenderOptions& o);
+  void create_offscreen(const RenderOptions& o);
+  void resolve(const RenderOptions& o);
   void set_camera(const RenderOptions& o);
   void head_records(const Vertices& shape);
   void control_records(const Vertices& shape);
@@ -312,12 +316,14 @@ void Renderer::Impl::create_buffers() {
 }
 
 // Anti-aliasing: the frame is drawn into a multisampled framebuffer and resolved into
-// OSMesa's buffer at the end (llvmpipe samples up to GL_MAX_SAMPLES, 4 on Mesa 22).
-void Renderer::Impl::create_multisampling(const RenderOptions& o) {
+// OSMesa's buffer at the end (llvmpipe samples up to GL_MAX_SAMPLES, 4 on Mesa 22). A
+// post-pass filter (FXAA) was tried instead: its nine texture reads a pixel cost llvmpipe
+// more than the four samples do.
+void Renderer::Impl::create_offscreen(const RenderOptions& o) {
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  const int samples = std::min(o.samples, static_cast<int>(max_samples));
-  if (samples <= 1) return;
+  if (!o.antialias || max_samples < 2) return;
+  const int samples = std::min(4, static_cast<int>(max_samples));
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glGenRenderbuffers(1, &fbo_colour);
@@ -330,10 +336,18 @@ void Renderer::Impl::create_multisampling(const RenderOptions& o) {
                                    o.height);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, fbo_depth);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glDeleteFramebuffers(1, &fbo);
-    fbo = 0;
+    fbo = 0;  // drawn directly, without anti-aliasing
   }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void Renderer::Impl::resolve(const RenderOptions& o) {
+  if (!fbo) return;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, o.width, o.height, 0, 0, o.width, o.height, GL_COLOR_BUFFER_BIT,
+                    GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -397,10 +411,16 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   Impl& s = *impl_;
   s.model = model;
   s.use_head = options_.head;
-  if (s.use_head) s.head = build_head(model);
+  if (s.use_head) {
+    s.head = build_head(model);
+    s.atlas_vertex.assign(s.head.vertex_count(), false);
+    for (int v = 0; v < s.head.face_vertices; ++v) s.atlas_vertex[v] = true;
+    for (const HeadMesh::Eye& e : s.head.eyes)
+      for (int v : e.vertices) s.atlas_vertex[v] = true;
+  }
   s.create_context(options_);
   s.create_buffers();
-  s.create_multisampling(options_);
+  s.create_offscreen(options_);
   if (s.use_head) {
     constexpr int kAtlasPx = 512;  // ≈ 190 texels per eye distance: finer than a 512² frame
     const std::vector<std::uint8_t> rgb = head_skin_atlas(model, s.head, kAtlasPx);
@@ -493,7 +513,7 @@ void Renderer::Impl::head_records(const Vertices& control) {
     const Eigen::Vector2d& uv = photo ? head_uvs[v] : head.atlas_uvs[v];
     r.uv[0] = static_cast<float>(uv.x());
     r.uv[1] = static_cast<float>(uv.y());
-    r.material = photo ? 0.f : 1.f;
+    r.material = photo ? 0.f : atlas_vertex[v] ? 1.f : 2.f;
     records.push_back(r);
   }
   if (indices_textured != static_cast<int>(textured)) {
@@ -527,7 +547,7 @@ void Renderer::Impl::control_records(const Vertices& shape) {
   };
   for (std::size_t t = 0; t < model.triangles.size(); ++t) {
     const Region region = model.regions.empty() ? Region::Skin : model.regions[t];
-    const float material = region == Region::Eye ? 3.f : region == Region::Lip ? 5.f : 2.f;
+    const float material = region == Region::Eye ? 4.f : region == Region::Lip ? 6.f : 3.f;
     for (int v : model.triangles[t]) push(v, material);
   }
   // Mouth interior: a fan over the inner-lip contour, set back behind the lips.
@@ -544,9 +564,9 @@ void Renderer::Impl::control_records(const Vertices& shape) {
     const int a = loop[i], b = loop[(i + 1) % loop.size()];
     const Eigen::Vector3d pa = shape.row(a).transpose() + 0.5 * back;
     const Eigen::Vector3d pb = shape.row(b).transpose() + 0.5 * back;
-    push(a, 4, &centre_back);
-    push(a, 4, &pa);
-    push(b, 4, &pb);
+    push(a, 5, &centre_back);
+    push(a, 5, &pa);
+    push(b, 5, &pb);
   }
 }
 
@@ -665,13 +685,7 @@ cv::Mat Renderer::render(const Vertices& shape) {
   s.draw_background(options_);
   s.draw_face(options_, shape);
   s.draw_overlays(options_, shape);
-  if (s.fbo) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, s.fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBlitFramebuffer(0, 0, options_.width, options_.height, 0, 0, options_.width, options_.height,
-                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  }
+  s.resolve(options_);
   glFinish();
   const cv::Mat rgba(options_.height, options_.width, CV_8UC4, s.buffer.data());
   cv::Mat bgr;

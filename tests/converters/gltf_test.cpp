@@ -120,7 +120,7 @@ TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
   const HeadMesh head = build_head(model);
   ASSERT_EQ(m.neutral.rows(), head.neutral.rows());
   EXPECT_EQ(m.colours.size(), static_cast<std::size_t>(head.vertex_count()));
-  EXPECT_GT(m.triangles.size(), 8000u);
+  EXPECT_GT(m.triangles.size(), 3500u);
   // The eye's target turns the left eyeball, and only it.
   const auto eye = std::find(m.target_names.begin(), m.target_names.end(), "yaw_l_eyeball_pos");
   ASSERT_NE(eye, m.target_names.end());

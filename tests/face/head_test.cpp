@@ -40,8 +40,8 @@ TEST(Head, KeepsEveryControlVertexAndIsClosedAndFine) {
         break;
       }
   EXPECT_EQ(found, m.vertex_count());
-  // 250 control triangles become 16 × 250 in the face; the skull, eyes and mouth add more.
-  EXPECT_GE(h.triangles.size(), 16 * m.triangles.size() + 2000);
+  // 250 control triangles become 4 × 250 in the face; the skull, eyes and mouth add more.
+  EXPECT_GE(h.triangles.size(), 4 * m.triangles.size() + 2500);
   EXPECT_EQ(h.neutral.rows(), static_cast<Eigen::Index>(h.colours.size()));
   // Closed: the skull reaches behind the face by about three eye distances.
   EXPECT_LT(h.neutral.col(2).minCoeff(), m.vertices.col(2).minCoeff() - 1.5);

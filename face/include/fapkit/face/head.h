@@ -57,7 +57,7 @@ inline bool drawn_with(HeadPart p, bool photo) {
 }
 
 struct HeadOptions {
-  int subdivisions = 2;     // butterfly steps: each multiplies the face's triangles by 4
+  int subdivisions = 1;     // butterfly steps: each multiplies the face's triangles by 4
   bool closed_head = true;  // skull, ears and neck (when the outline allows)
 };
 

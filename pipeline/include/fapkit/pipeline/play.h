@@ -20,7 +20,7 @@ struct PlayOptions {
   double fps = 0;  // output frame rate; 0: the stream's (animations play at their own)
   bool perspective = false, wireframe = false, fdp_points = false;
   bool control_mesh = false;  // the control mesh as it is instead of the full head
-  int samples = 4;            // multisampling (anti-aliasing); 0: none
+  bool antialias = true;       // 4x multisampling
   bool animation_units = false;  // the model's own units (Candide-3) instead of the deformation
   bool values_x20 = false;
   std::string contact_sheet;  // also a contact sheet PNG of every `every`-th frame

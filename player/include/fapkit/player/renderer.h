@@ -32,7 +32,7 @@ struct RenderOptions {
   // mouth. False: the control mesh as it is, flat-shaded per region (what `synth` renders
   // its ground truth with, the paper's look).
   bool head = true;
-  int samples = 4;  // multisampling (anti-aliasing); 0 or 1: none
+  bool antialias = true;  // 4 samples a pixel (about 2.5x the frame time on llvmpipe)
   // Framing: the part of model space shown, centre and half-height (model units).
   // Zero half-height: framed from the model's neutral bounding box with a margin.
   std::array<double, 2> view_center{0, 0};
