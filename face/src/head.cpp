@@ -146,6 +146,10 @@ struct Builder {
     uvs.push_back(uv);
     return static_cast<int>(rows.size()) - 1;
   }
+  // A vertex where `v` is (and moving as it does), with a look of its own.
+  int twin(int v, std::array<float, 3> colour, Eigen::Vector2d uv) {
+    return add(Row(rows[v]), offsets[v], colour, uv);
+  }
   // A vertex fixed to the skull.
   int rigid(const Eigen::Vector3d& p, std::array<float, 3> colour, Eigen::Vector2d uv) {
     return follow(p, {}, colour, uv);
@@ -197,20 +201,84 @@ const std::array<float, 3> kSkin{0.86f, 0.67f, 0.55f}, kHair{0.23f, 0.15f, 0.10f
     kWhite{1, 1, 1};
 const Eigen::Vector2d kWhiteUv(kAtlasFaceWidth + kAtlasStrip / 2, kAtlasStrip * 1.5);
 
-// The face: the control mesh refined, eye openings as their own patches.
+// Turns triangles so that every edge two of them share runs opposite ways (a walk over
+// the mesh from each triangle's neighbours), then the whole so that most face the front:
+// Candide-3's own winding is mixed.
+void orient(std::vector<Triangle>& tris, const Vertices& v) {
+  std::map<std::pair<int, int>, std::vector<int>> by_edge;
+  for (int t = 0; t < static_cast<int>(tris.size()); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = tris[t][k], b = tris[t][(k + 1) % 3];
+      by_edge[{std::min(a, b), std::max(a, b)}].push_back(t);
+    }
+  auto runs = [&](const Triangle& t, int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == a && t[(k + 1) % 3] == b) return true;
+    return false;
+  };
+  std::vector<bool> done(tris.size(), false);
+  for (std::size_t seed = 0; seed < tris.size(); ++seed) {
+    if (done[seed]) continue;
+    std::vector<int> stack{static_cast<int>(seed)}, component;
+    done[seed] = true;
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      component.push_back(t);
+      for (int k = 0; k < 3; ++k) {
+        const int a = tris[t][k], b = tris[t][(k + 1) % 3];
+        for (int u : by_edge[{std::min(a, b), std::max(a, b)}]) {
+          if (done[u]) continue;
+          if (runs(tris[u], a, b)) std::swap(tris[u][1], tris[u][2]);
+          done[u] = true;
+          stack.push_back(u);
+        }
+      }
+    }
+    double facing = 0;
+    for (int t : component) {
+      const Eigen::Vector3d a = v.row(tris[t][0]), b = v.row(tris[t][1]), c = v.row(tris[t][2]);
+      facing += (b - a).cross(c - a).z();
+    }
+    if (facing < 0)
+      for (int t : component) std::swap(tris[t][1], tris[t][2]);
+  }
+}
+
+// Whether (x, y) is inside the polygon of `loop`'s vertices.
+bool inside_loop(const Vertices& v, const std::vector<int>& loop, double x, double y) {
+  bool in = false;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+    const double xi = v(loop[i], 0), yi = v(loop[i], 1), xj = v(loop[j], 0), yj = v(loop[j], 1);
+    if ((yi > y) != (yj > y) && x < xi + (y - yi) * (xj - xi) / (yj - yi)) in = !in;
+  }
+  return in;
+}
+
+// The face: the control mesh refined, eye openings as their own patches (a model without
+// regions, as Candide-3, has its eye triangles found inside its eye loops).
 void add_face(Builder& b, int subdivisions) {
   const FaceModel& m = b.model;
+  auto region = [&](std::size_t t) {
+    if (!m.regions.empty()) return m.regions[t];
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int v : m.triangles[t]) c += m.vertices.row(v).transpose() / 3;
+    for (const auto& loop : m.eye_loops)
+      if (loop.size() >= 3 && inside_loop(m.vertices, loop, c.x(), c.y())) return Region::Eye;
+    return Region::Skin;
+  };
   for (bool eyes : {false, true}) {
     std::vector<Triangle> tris;
     std::vector<HeadPart> parts;
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-      const Region r = m.regions.empty() ? Region::Skin : m.regions[t];
+      const Region r = region(t);
       if ((r == Region::Eye) != eyes) continue;
       tris.push_back(m.triangles[t]);
       parts.push_back(eyes               ? HeadPart::EyeOpening
                       : r == Region::Lip ? HeadPart::Lip
                                          : HeadPart::Skin);
     }
+    orient(tris, m.vertices);
     // Local numbering: the patch's control vertices first, in control order.
     std::map<int, int> local;
     std::vector<Row> rows;
@@ -260,8 +328,10 @@ Vertices HeadMesh::shape(const Vertices& control) const {
     local.row(i) = (control.row(i) - t.transpose()) * r;
   Vertices out = from_control * local + offset;
   for (const Eye& e : eyes) {
-    if (e.pupil < 0 || gaze_radius <= 0) continue;
-    const Eigen::Vector3d shift = local.row(e.pupil).transpose() - e.pupil_neutral;
+    if (e.pupil.empty() || gaze_radius <= 0) continue;
+    Eigen::Vector3d at = Eigen::Vector3d::Zero();
+    for (int v : e.pupil) at += local.row(v).transpose();
+    const Eigen::Vector3d shift = at / static_cast<double>(e.pupil.size()) - e.pupil_neutral;
     const Eigen::Matrix3d turn =
         (Eigen::AngleAxisd(shift.x() / gaze_radius, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(-shift.y() / gaze_radius, Eigen::Vector3d::UnitX()))
@@ -391,7 +461,9 @@ void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {
     outward[i] = (p2 - p0).cross(normal).normalized();
   }
   std::vector<std::vector<int>> ring(kSkullRings);
-  ring[0] = outline;
+  // Ring 0 is the outline again, as vertices of the skull's own look (its triangles would
+  // otherwise blend the face's atlas texels into the skull's colour).
+  for (int v : outline) ring[0].push_back(b.twin(v, kSkin, kWhiteUv));
   for (int j = 1; j < kSkullRings; ++j) {
     const double t = static_cast<double>(j) / kSkullRings;
     const double follow = std::pow(1 - std::min(1.0, t / kJoin), 2);
@@ -403,7 +475,8 @@ void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {
         const Eigen::Vector3d end_tangent =
             (path(q, kJoin + 1e-4) - path(q, kJoin - 1e-4)) / 2e-4 * kJoin;
         const double len = (end - q).norm(), h = t / kJoin;
-        p = (2 * h * h * h - 3 * h * h + 1) * q + (h * h * h - 2 * h * h + h) * len * outward[i] +
+        p = (2 * h * h * h - 3 * h * h + 1) * q +
+            (h * h * h - 2 * h * h + h) * 0.5 * len * outward[i] +
             (-2 * h * h * h + 3 * h * h) * end + (h * h * h - h * h) * end_tangent;
       }
       ring[j].push_back(b.follow(p, scaled(b.rows[outline[i]], follow), hair(p, t), kWhiteUv));
@@ -451,9 +524,9 @@ std::vector<HeadMesh::Eye> add_eyes(Builder& b, const Frame& f,
                                     double iris_radius, double& fraction) {
   std::vector<HeadMesh::Eye> eyes;
   for (const char* name : {"3.5", "3.6"}) {
-    const int pupil = b.control_vertex(name);
-    if (pupil < 0) continue;
-    const Eigen::Vector3d p = b.model.vertices.row(pupil).transpose();
+    const auto it = b.model.fdp.find(name);
+    if (it == b.model.fdp.end() || it->second.empty()) continue;
+    const Eigen::Vector3d p = *b.model.fdp_position(name);
     const std::vector<int>* opening = nullptr;
     for (const auto& l : loops)
       if ((loop_centre(b, l) - p).head<2>().norm() < 0.25 * f.s) opening = &l;
@@ -463,7 +536,7 @@ std::vector<HeadMesh::Eye> add_eyes(Builder& b, const Frame& f,
     HeadMesh::Eye e;
     e.radius = std::max(gaze_radius, 1.1 * reach);
     e.centre = p - Eigen::Vector3d(0, 0, e.radius);
-    e.pupil = pupil;
+    e.pupil = it->second;
     e.pupil_neutral = p;
     fraction = iris_radius / e.radius;
     const int first = static_cast<int>(b.rows.size());
@@ -486,10 +559,13 @@ std::vector<HeadMesh::Eye> add_eyes(Builder& b, const Frame& f,
       const Eigen::Vector3d on = e.centre + 0.98 * e.radius * (q - e.centre).normalized();
       rim.push_back(b.follow(on, b.rows[v], mix(kSkin, {0.80f, 0.50f, 0.48f}, 0.5), kWhiteUv));
     }
+    const auto lid = mix(kSkin, {0.80f, 0.50f, 0.48f}, 0.2);
+    std::vector<int> edge;
+    for (int v : *opening) edge.push_back(b.twin(v, lid, kWhiteUv));
     for (int i = 0; i < n; ++i) {
       const int i1 = (i + 1) % n;
-      b.triangle((*opening)[i1], (*opening)[i], rim[i], HeadPart::Skin);
-      b.triangle((*opening)[i1], rim[i], rim[i1], HeadPart::Skin);
+      b.triangle(edge[i1], edge[i], rim[i], HeadPart::Skin);
+      b.triangle(edge[i1], rim[i], rim[i1], HeadPart::Skin);
     }
     eyes.push_back(std::move(e));
   }

@@ -128,7 +128,7 @@ TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
   for (const HeadMesh::Eye& e : head.eyes) {
     double moved = 0;
     for (int v : e.vertices) moved = std::max(moved, t.row(v).norm());
-    const bool left = e.pupil == model.fdp.at("3.5")[0];
+    const bool left = e.pupil == model.fdp.at("3.5");
     if (left) EXPECT_GT(moved, 0.5 * e.radius * std::sin(0.27));
     if (!left) EXPECT_EQ(moved, 0);
   }

@@ -100,7 +100,7 @@ TEST(Head, EyeballsTurnAboutTheirCentres) {
       moved = std::max(moved, (s.row(v) - h.neutral.row(v)).norm());
     }
     EXPECT_LT(off, 1e-9) << "still a sphere about its centre";
-    const bool left = e.pupil == m.fdp.at("3.5")[0];
+    const bool left = e.pupil == m.fdp.at("3.5");
     if (left) {
       // 30000 AU = 0.3 rad: the front of the eye moves by about r·sin(0.3).
       EXPECT_GT(moved, 0.9 * e.radius * std::sin(0.3));

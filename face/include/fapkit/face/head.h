@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -77,13 +78,13 @@ struct HeadMesh {
   std::vector<Eigen::Vector2d> atlas_uvs;
   int face_vertices = 0;  // the first ones: the refined face (skin, lips, eye openings)
 
-  // The eyeballs: their vertices, centre and radius in the neutral, the control vertex
-  // of the pupil that turns them.
+  // The eyeballs: their vertices, centre and radius in the neutral, the control vertices
+  // of the pupil (its FDP point) that turn them.
   struct Eye {
     std::vector<int> vertices;
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     double radius = 0;
-    int pupil = -1;
+    std::vector<int> pupil;
     Eigen::Vector3d pupil_neutral = Eigen::Vector3d::Zero();
   };
   std::vector<Eye> eyes;
@@ -118,8 +119,9 @@ inline constexpr double kAtlasStrip = 1 - kAtlasFaceWidth;  // the strip's width
 inline constexpr double kAtlasPad = 0.03;  // around the face, painted too (filtering reaches it)
 // A model UV (v up, [0, 1]²) → the atlas (v down).
 inline Eigen::Vector2d atlas_face_uv(const Eigen::Vector2d& uv) {
-  return {kAtlasPad + (kAtlasFaceWidth - 2 * kAtlasPad) * uv.x(),
-          kAtlasPad + (1 - 2 * kAtlasPad) * (1 - uv.y())};
+  const double u = std::clamp(uv.x(), 0.0, 1.0), v = std::clamp(uv.y(), 0.0, 1.0);
+  return {kAtlasPad + (kAtlasFaceWidth - 2 * kAtlasPad) * u,
+          kAtlasPad + (1 - 2 * kAtlasPad) * (1 - v)};
 }
 
 }  // namespace fapkit
