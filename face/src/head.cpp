@@ -601,14 +601,14 @@ void add_mouth(Builder& b, const Frame& f) {
   auto arch = [&](double a, double y, double back) {
     return Eigen::Vector3d(mc.x() + a * w, y, z_lip - (0.09 + back) * s - 0.30 * s * a * a);
   };
-  const int per_row = 12;
+  const int per_row = 10;
   for (int row = 0; row < 2; ++row) {
     const double y0 = row == 0 ? mc.y() + 0.11 * s : mc.y() + 0.015 * s;
     const double y1 = row == 0 ? mc.y() - 0.035 * s : mc.y() - 0.12 * s;
     const double back = row == 0 ? 0.0 : 0.035;
     for (int k = 0; k < per_row; ++k) {
       const double a0 = -1 + 2.0 * k / per_row, a1 = -1 + 2.0 * (k + 1) / per_row;
-      const double g = 0.06 * (a1 - a0), b0 = a0 + g, b1 = a1 - g;
+      const double g = 0.025 * (a1 - a0), b0 = a0 + g, b1 = a1 - g;
       const std::array<Eigen::Vector3d, 4> front{arch(b0, y0, back), arch(b1, y0, back),
                                                  arch(b1, y1, back), arch(b0, y1, back)};
       const auto gum = mix(kTeeth, {0.80f, 0.72f, 0.60f}, 0.5);
