@@ -8,6 +8,8 @@ packages=(
   libopencv-dev opencv-data libeigen3-dev libtinygltf-dev libglm-dev
   libosmesa6-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libstb-dev libpng-dev libdlib-dev libdlib-data
+  # Blender: a real glTF client the tests import exports with (headless, 1.4 s a file).
+  blender python3-numpy
 
 )
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <nlohmann/json.hpp>
 
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
@@ -47,6 +48,24 @@ std::string check_with_clients(const fs::path& file, int targets, int channels, 
     if (out.starts_with("skip:")) GTEST_SKIP() << out;                        \
     EXPECT_EQ(rc, 0) << out;                                                  \
   } while (0)
+
+// Imports `file` into Blender (tests/converters/check_gltf_blender.py) and returns its
+// summary line (JSON), or "skip: …" without Blender.
+std::string blender_reads(const fs::path& file) {
+  if (std::system("blender --version > /dev/null 2>&1") != 0)
+    return "skip: blender is not installed (scripts/install-deps.sh installs it)";
+  const std::string cmd = "blender -b --factory-startup --python " +
+                          (test::source_dir() / "tests/converters/check_gltf_blender.py").string() +
+                          " -- " + file.string() + " 2>&1";
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  ::pclose(p);
+  const std::size_t at = out.find("FAPKIT ");
+  return at == std::string::npos ? out : out.substr(at + 7, out.find('\n', at) - at - 7);
+}
 
 class GltfTest : public ::testing::Test {
  protected:
@@ -135,6 +154,16 @@ TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
   const GltfSummary g = write_gltf(dir_ / "head.glb", m);
   EXPECT_EQ(g.vertices, head.vertex_count());
   EXPECT_CLIENTS_ACCEPT(dir_ / "head.glb", g.targets, 2);
+  const std::string blender = blender_reads(dir_ / "head.glb");
+  if (blender.starts_with("skip:")) GTEST_SKIP() << blender;
+  const nlohmann::json b = nlohmann::json::parse(blender, nullptr, false);
+  ASSERT_TRUE(b.is_object()) << blender;
+  EXPECT_EQ(b["meshes"], 1);
+  EXPECT_EQ(b["polygons"], g.triangles);
+  EXPECT_EQ(b["shape_keys"], g.targets + 1);  // and the basis
+  EXPECT_EQ(b["colour_attributes"], 1);
+  EXPECT_EQ(b["materials"], 1);
+  EXPECT_GE(b["actions"], 1);
 }
 
 // A stream that only turns the head (FAPs 48–50) still exports its rotation channel.
