@@ -492,8 +492,12 @@ void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {
   const int pole = b.rigid(pole_at, hair(pole_at, 1), kWhiteUv);
   for (int i = 0; i < n; ++i)
     b.triangle(ring[kSkullRings - 1][(i + 1) % n], ring[kSkullRings - 1][i], pole, HeadPart::Scalp);
+}
 
-  // Ears: flattened ellipsoids on the skull's sides, from the eyes' level to the nose's.
+// Ears: flattened ellipsoids on the skull's sides, from the eyes' level to the nose's; the
+// neck: an open elliptic cylinder from inside the skull down.
+void add_ears_and_neck(Builder& b, const Frame& f) {
+  const Eigen::Vector3d back(0, 0, -1), c = f.skull_centre;
   const double ye = f.pupils.y() - 0.30 * f.s, ze = c.z() - 0.55 * f.s;
   const Eigen::Vector3d rad = f.radii(-back);
   const double xs =
@@ -506,7 +510,6 @@ void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {
         mix(kSkin, {0.85f, 0.55f, 0.50f}, 0.3), [](const Eigen::Vector3d&) { return Row{}; },
         [](const Eigen::Vector3d&) { return kWhiteUv; });
   }
-  // The neck: an open elliptic cylinder from inside the skull down.
   const double top = c.y() - 1.0 * f.s, zc = c.z() - 0.75 * f.s;
   b.grid(4, 24, true, HeadPart::Scalp, [&](int i, int j) {
     const double ph = 2 * M_PI * j / 24;
@@ -667,7 +670,10 @@ HeadMesh build_head(const FaceModel& model, const HeadOptions& o) {
       return loop_extent(b, x) < loop_extent(b, y);
     });
     // Only an outline around both eyes and the mouth is the face's edge.
-    if (loop_extent(b, *outline) > 2.5 * f.s) add_skull(b, f, *outline);
+    if (loop_extent(b, *outline) > 2.5 * f.s) {
+      add_skull(b, f, *outline);
+      add_ears_and_neck(b, f);
+    }
   }
   h.gaze_radius = model.eyeball_radius > 0 ? model.eyeball_radius : 0.19 * f.s;
   h.eyes = add_eyes(b, f, loops, h.gaze_radius, 0.5 * fapu.irisd0 * 1.15, h.iris_fraction);

@@ -35,106 +35,123 @@ const Rgb kSkinBase{0.86, 0.67, 0.55}, kBlush{0.85, 0.52, 0.48}, kLipColour{0.70
     kBrow{0.22, 0.14, 0.10}, kSclera{0.95, 0.93, 0.90}, kIris{0.30, 0.20, 0.12},
     kPupil{0.03, 0.03, 0.03};
 
-}  // namespace
-
-std::vector<std::uint8_t> head_skin_atlas(const FaceModel& m, const HeadMesh& head, int size) {
-  size = std::clamp(size, 64, 4096);
-  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(size) * size * 3, 255);
-  // The model's frontal (x, y) → its UV (v up): an affine fit over the vertices.
-  Eigen::MatrixXd a(m.vertex_count(), 3), uv(m.vertex_count(), 2);
-  for (int v = 0; v < m.vertex_count(); ++v) {
-    a.row(v) << m.vertices(v, 0), m.vertices(v, 1), 1;
-    uv.row(v) = m.uvs.empty() ? Eigen::RowVector2d(0, 0) : Eigen::RowVector2d(m.uvs[v].transpose());
+// The model's frontal (x, y) from a UV (v up): the inverse of an affine fit over the
+// vertices (the built-in face's and Candide-3's UVs are frontal projections).
+struct UvToXy {
+  Eigen::Matrix2d to_xy = Eigen::Matrix2d::Identity();
+  Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+  explicit UvToXy(const FaceModel& m) {
+    if (m.uvs.empty()) return;
+    Eigen::MatrixXd a(m.vertex_count(), 3), uv(m.vertex_count(), 2);
+    for (int v = 0; v < m.vertex_count(); ++v) {
+      a.row(v) << m.vertices(v, 0), m.vertices(v, 1), 1;
+      uv.row(v) = m.uvs[v].transpose();
+    }
+    const Eigen::MatrixXd to_uv = a.colPivHouseholderQr().solve(uv);  // 3 × 2
+    const Eigen::Matrix2d lin = to_uv.topRows<2>().transpose();
+    if (std::abs(lin.determinant()) < 1e-12) return;
+    to_xy = lin.inverse();
+    shift = to_uv.row(2).transpose();
   }
-  const Eigen::MatrixXd to_uv = a.colPivHouseholderQr().solve(uv);  // 3 × 2
-  Eigen::Matrix2d lin = to_uv.topRows<2>().transpose();
-  const Eigen::Vector2d shift = to_uv.row(2).transpose();
-  if (std::abs(lin.determinant()) < 1e-12) lin = Eigen::Matrix2d::Identity();
-  const Eigen::Matrix2d to_xy = lin.inverse();
+  Eigen::Vector2d operator()(const Eigen::Vector2d& uv) const { return to_xy * (uv - shift); }
+};
+
+// Distance (x, y) from the model's lip triangles: 0 inside, and far (1e9) beyond a margin.
+struct Lips {
+  std::vector<std::array<Eigen::Vector2d, 3>> tris;
+  Eigen::Vector2d lo{1e300, 1e300}, hi{-1e300, -1e300};
+  double margin = 0;
+  Lips(const FaceModel& m, double s) : margin(0.05 * s) {
+    for (std::size_t t = 0; t < m.triangles.size(); ++t)
+      if (!m.regions.empty() && m.regions[t] == Region::Lip) {
+        std::array<Eigen::Vector2d, 3> tri;
+        for (int k = 0; k < 3; ++k) {
+          tri[k] = m.vertices.row(m.triangles[t][k]).head<2>().transpose();
+          lo = lo.cwiseMin(tri[k]);
+          hi = hi.cwiseMax(tri[k]);
+        }
+        tris.push_back(tri);
+      }
+  }
+  double distance(const Eigen::Vector2d& p) const {
+    double best = 1e9;
+    if (tris.empty() || (p - lo).minCoeff() < -margin || (hi - p).minCoeff() < -margin) return best;
+    for (const auto& tri : tris) {
+      double lo_cross = 1e300, hi_cross = -1e300, d = 1e9, along;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2d e = tri[(k + 1) % 3] - tri[k], q = p - tri[k];
+        const double cross = e.x() * q.y() - e.y() * q.x();
+        lo_cross = std::min(lo_cross, cross);
+        hi_cross = std::max(hi_cross, cross);
+        d = std::min(d, segment_distance(p, tri[k], tri[(k + 1) % 3], along));
+      }
+      if (lo_cross >= 0 || hi_cross <= 0) return 0.0;  // inside, either winding
+      best = std::min(best, d);
+    }
+    return best;
+  }
+};
+
+// How much brow covers (x, y): brows run through their inner, middle and outer FDP points,
+// tapering from 0.045 to 0.022 eye distances, with hair strokes across.
+double brow_cover(const Eigen::Vector2d& p, const Eigen::Vector2d (&br)[3], double s) {
+  const Eigen::Vector2d lo = br[0].cwiseMin(br[1]).cwiseMin(br[2]),
+                        hi = br[0].cwiseMax(br[1]).cwiseMax(br[2]);
+  if ((p - lo).minCoeff() < -0.06 * s || (hi - p).minCoeff() < -0.06 * s) return 0;
+  double best = 1e9, where = 0;
+  for (int k = 0; k < 2; ++k) {
+    double along;
+    const double d = segment_distance(p, br[k], br[k + 1], along);
+    if (d < best) best = d, where = (k + along) / 2;
+  }
+  const double half = (0.045 - 0.023 * where) * s;
+  const double strokes = 0.85 + 0.15 * noise(60 * p.x() / s, 9 * p.y() / s);
+  return 0.85 * strokes * (1 - smooth(0.35 * half, 1.1 * half, best));
+}
+
+void put(std::vector<std::uint8_t>& rgb, int size, int x, int y, Rgb c) {
+  std::uint8_t* px = &rgb[(static_cast<std::size_t>(y) * size + x) * 3];
+  px[0] = static_cast<std::uint8_t>(std::clamp(c.r, 0.0, 1.0) * 255 + 0.5);
+  px[1] = static_cast<std::uint8_t>(std::clamp(c.g, 0.0, 1.0) * 255 + 0.5);
+  px[2] = static_cast<std::uint8_t>(std::clamp(c.b, 0.0, 1.0) * 255 + 0.5);
+}
+
+// The face area: skin with a little colour variation, cheeks, lips, brows.
+void paint_face(const FaceModel& m, std::vector<std::uint8_t>& rgb, int size) {
   const double s = m.fapu().es0;
+  const UvToXy xy(m);
+  const Lips lips(m, s);
   auto at = [&](const char* p) -> Eigen::Vector2d {
     auto q = m.fdp_position(p);
     return q ? Eigen::Vector2d(q->head<2>()) : Eigen::Vector2d(1e9, 1e9);
   };
-  // Brows: inner, middle, outer point each side, thick at the inner end.
   const Eigen::Vector2d brows[2][3] = {{at("4.1"), at("4.3"), at("4.5")},
                                        {at("4.2"), at("4.4"), at("4.6")}};
   const Eigen::Vector2d cheeks[2] = {at("5.1"), at("5.2")};
-  // Lips: the model's lip triangles, as a coverage test in (x, y).
-  std::vector<std::array<Eigen::Vector2d, 3>> lips;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    if (!m.regions.empty() && m.regions[t] == Region::Lip)
-      lips.push_back({m.vertices.row(m.triangles[t][0]).head<2>().transpose(),
-                      m.vertices.row(m.triangles[t][1]).head<2>().transpose(),
-                      m.vertices.row(m.triangles[t][2]).head<2>().transpose()});
-  Eigen::Vector2d lip_lo(1e300, 1e300), lip_hi = -lip_lo;
-  for (const auto& tri : lips)
-    for (const auto& q : tri) lip_lo = lip_lo.cwiseMin(q), lip_hi = lip_hi.cwiseMax(q);
-  auto lip_distance = [&](const Eigen::Vector2d& p) {
-    double best = 1e9;
-    if ((p - lip_lo).minCoeff() < -0.05 * s || (lip_hi - p).minCoeff() < -0.05 * s) return best;
-    for (const auto& tri : lips) {
-      double lo = 1e300, hi = -1e300;  // either winding
-      for (int k = 0; k < 3; ++k) {
-        const Eigen::Vector2d e = tri[(k + 1) % 3] - tri[k], q = p - tri[k];
-        const double cross = e.x() * q.y() - e.y() * q.x();
-        lo = std::min(lo, cross);
-        hi = std::max(hi, cross);
-      }
-      double along;
-      double d = 1e9;
-      for (int k = 0; k < 3; ++k)
-        d = std::min(d, segment_distance(p, tri[k], tri[(k + 1) % 3], along));
-      if (lo >= 0 || hi <= 0) return 0.0;  // inside
-      best = std::min(best, d);
-    }
-    return best;
-  };
-  auto put = [&](int x, int y, Rgb c) {
-    std::uint8_t* px = &rgb[(static_cast<std::size_t>(y) * size + x) * 3];
-    px[0] = static_cast<std::uint8_t>(std::clamp(c.r, 0.0, 1.0) * 255 + 0.5);
-    px[1] = static_cast<std::uint8_t>(std::clamp(c.g, 0.0, 1.0) * 255 + 0.5);
-    px[2] = static_cast<std::uint8_t>(std::clamp(c.b, 0.0, 1.0) * 255 + 0.5);
-  };
   const int face_w = static_cast<int>(kAtlasFaceWidth * size);
   for (int y = 0; y < size; ++y)
     for (int x = 0; x < face_w; ++x) {
-      const Eigen::Vector2d uvp(((x + 0.5) / size - kAtlasPad) / (kAtlasFaceWidth - 2 * kAtlasPad),
-                                1 - ((y + 0.5) / size - kAtlasPad) / (1 - 2 * kAtlasPad));
-      const Eigen::Vector2d p = to_xy * (uvp - shift);
-      const Eigen::Vector2d q = p / s;
-      Rgb c = kSkinBase;
-      const double n = noise(4 * q.x(), 4 * q.y());
-      c = {c.r * (1 + 0.02 * n), c.g * (1 + 0.03 * n), c.b * (1 + 0.035 * n)};
+      const Eigen::Vector2d p =
+          xy({((x + 0.5) / size - kAtlasPad) / (kAtlasFaceWidth - 2 * kAtlasPad),
+              1 - ((y + 0.5) / size - kAtlasPad) / (1 - 2 * kAtlasPad)});
+      const double n = noise(4 * p.x() / s, 4 * p.y() / s);
+      Rgb c{kSkinBase.r * (1 + 0.02 * n), kSkinBase.g * (1 + 0.03 * n),
+            kSkinBase.b * (1 + 0.035 * n)};
       for (const auto& ch : cheeks)
         c = lerp(c, kBlush, 0.35 * std::exp(-(p - ch).squaredNorm() / std::pow(0.22 * s, 2)));
-      // Lips, with a soft edge.
-      if (!lips.empty())
-        c = lerp(c, kLipColour, 1 - smooth(-0.012 * s, 0.012 * s, lip_distance(p)));
-      // Brows: distance to the two segments, a taper from 0.045 to 0.022 eye distances, hair
-      // strokes across.
-      for (const auto& br : brows) {
-        const Eigen::Vector2d lo = br[0].cwiseMin(br[1]).cwiseMin(br[2]),
-                              hi = br[0].cwiseMax(br[1]).cwiseMax(br[2]);
-        if ((p - lo).minCoeff() < -0.06 * s || (hi - p).minCoeff() < -0.06 * s) continue;
-        double best = 1e9, where = 0;
-        for (int k = 0; k < 2; ++k) {
-          double along;
-          const double d = segment_distance(p, br[k], br[k + 1], along);
-          if (d < best) best = d, where = (k + along) / 2;
-        }
-        const double half = (0.045 - 0.023 * where) * s;
-        const double strokes = 0.85 + 0.15 * noise(60 * p.x() / s, 9 * p.y() / s);
-        c = lerp(c, kBrow, 0.85 * strokes * (1 - smooth(0.35 * half, 1.1 * half, best)));
-      }
-      put(x, y, c);
+      c = lerp(c, kLipColour, 1 - smooth(0.0, 0.02 * s, lips.distance(p)));
+      for (const auto& br : brows) c = lerp(c, kBrow, brow_cover(p, br, s));
+      put(rgb, size, x, y, c);
     }
-  // The iris square at the strip's top: sclera, a brown iris with a dark limbus, pupil.
-  const int side = size - face_w;
+}
+
+// The iris square at the strip's top: sclera, a brown iris with a dark limbus, the pupil.
+void paint_iris(double iris, std::vector<std::uint8_t>& rgb, int size) {
+  const int face_w = static_cast<int>(kAtlasFaceWidth * size), side = size - face_w;
   for (int y = 0; y < side; ++y)
     for (int x = 0; x < side; ++x) {
       const double dx = (x + 0.5) / side * 2 - 1, dy = (y + 0.5) / side * 2 - 1;
-      const double r = std::hypot(dx, dy) / 0.95, iris = head.iris_fraction;
+      const double r = std::hypot(dx, dy) / 0.95;
       Rgb c = kSclera;
       if (iris > 0 && r < iris) {
         const double streak = 0.85 + 0.15 * std::sin(40 * std::atan2(dy, dx));
@@ -144,8 +161,17 @@ std::vector<std::uint8_t> head_skin_atlas(const FaceModel& m, const HeadMesh& he
       } else if (iris > 0) {
         c = lerp(c, {0.92, 0.80, 0.78}, 0.4 * smooth(0.6, 1.0, r));
       }
-      put(face_w + x, y, c);
+      put(rgb, size, face_w + x, y, c);
     }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> head_skin_atlas(const FaceModel& m, const HeadMesh& head, int size) {
+  size = std::clamp(size, 64, 4096);
+  std::vector<std::uint8_t> rgb(static_cast<std::size_t>(size) * size * 3, 255);
+  paint_face(m, rgb, size);
+  paint_iris(head.iris_fraction, rgb, size);
   return rgb;
 }
 
