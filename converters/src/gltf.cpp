@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -102,18 +103,25 @@ MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Verti
   return a;
 }
 
-MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model) {
+MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model, bool photo) {
   const HeadMesh head = build_head(model);
   constexpr int kAtlasPx = 1024;
   MorphAnimation a = control;
   a.neutral = head.shape(control.neutral);
   a.triangles.clear();
   for (std::size_t t = 0; t < head.triangles.size(); ++t)
-    if (drawn_with(head.parts[t], false)) a.triangles.push_back(head.triangles[t]);
-  a.uv_top_down = head.atlas_uvs;
+    if (drawn_with(head.parts[t], photo)) {
+      a.triangles.push_back(head.triangles[t]);
+      if (photo) a.photo_triangles.push_back(photo_part(head.parts[t]));
+    }
   a.colours = head.colours;
-  a.atlas_rgb = head_skin_atlas(model, head, kAtlasPx);
-  a.atlas_px = kAtlasPx;
+  if (photo && static_cast<int>(control.uv_top_down.size()) == model.vertex_count()) {
+    a.uv_top_down = head.carry_uvs(control.uv_top_down);
+  } else {
+    a.uv_top_down = head.atlas_uvs;
+    a.atlas_rgb = head_skin_atlas(model, head, kAtlasPx);
+    a.atlas_px = kAtlasPx;
+  }
   for (std::size_t t = 0; t < control.targets.size(); ++t)
     a.targets[t] = head.shape(control.neutral + control.targets[t]) - a.neutral;
   return a;
@@ -189,6 +197,24 @@ int add_floats(tinygltf::Model& g, const std::vector<float>& v, int type, std::s
                       type, count, std::move(min), std::move(max));
 }
 
+// The indices of the triangles that take the photo (`photo`) or the others.
+int add_indices(tinygltf::Model& g, const MorphAnimation& a, bool photo) {
+  std::vector<std::uint32_t> idx;
+  std::uint32_t top = 0;
+  for (std::size_t t = 0; t < a.triangles.size(); ++t) {
+    if (!a.photo_triangles.empty() && a.photo_triangles[t] != photo) continue;
+    for (int v : a.triangles[t]) {
+      idx.push_back(static_cast<std::uint32_t>(v));
+      top = std::max(top, idx.back());
+    }
+  }
+  if (idx.empty()) return -1;
+  return add_accessor(
+      g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(),
+      {static_cast<double>(*std::min_element(idx.begin(), idx.end()))}, {static_cast<double>(top)});
+}
+
 // The base mesh: positions relative to the pivot (the pivot node carries it back) in
 // metres, smooth normals, UVs, triangles.
 tinygltf::Primitive base_mesh(tinygltf::Model& g, const MorphAnimation& a, double k) {
@@ -221,14 +247,7 @@ tinygltf::Primitive base_mesh(tinygltf::Model& g, const MorphAnimation& a, doubl
     prim.attributes["COLOR_0"] =
         add_floats(g, rgb, TINYGLTF_TYPE_VEC3, n, {}, {}, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
-  std::vector<std::uint32_t> idx;
-  for (const Triangle& t : a.triangles)
-    idx.insert(idx.end(), {static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
-                           static_cast<std::uint32_t>(t[2])});
-  prim.indices =
-      add_accessor(g, add_view(g, idx.data(), idx.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size(), {0},
-                   {static_cast<double>(n - 1)});
+  prim.indices = add_indices(g, a, true);
   return prim;
 }
 
@@ -418,6 +437,20 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   tinygltf::Mesh mesh;
   mesh.name = a.name;
   mesh.primitives.push_back(prim);
+  // The head's parts that do not take the photo: the same vertices, their own triangles
+  // and a material coloured by COLOR_0.
+  if (!o.texture.empty() && !a.photo_triangles.empty()) {
+    tinygltf::Primitive rest = prim;
+    rest.indices = add_indices(g, a, false);
+    if (rest.indices >= 0) {
+      tinygltf::Material plain = material(g, "", false, MorphAnimation{});
+      plain.name = "mouth";
+      plain.pbrMetallicRoughness.baseColorFactor = {1, 1, 1, 1};
+      g.materials.push_back(plain);
+      rest.material = 1;
+      mesh.primitives.push_back(rest);
+    }
+  }
   if (!a.targets.empty()) {
     mesh.weights.assign(a.targets.size(), 0.0);
     tinygltf::Value::Array names;

@@ -339,7 +339,8 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
     play_shapes(shapes_y_up, renderer, *video, {});
     GltfOptions go;
     go.texture = t.face.image;
-    write_gltf(dir / (e + ".glb"), fap_morph_animation(animator, &stream), go);
+    write_gltf(dir / (e + ".glb"), with_head(fap_morph_animation(animator, &stream), t.model, true),
+               go);
     run.summary.videos.push_back(dir / (e + ".mp4"));
     run.summary.glbs.push_back(dir / (e + ".glb"));
     run.summary.faps.push_back(r.fap);

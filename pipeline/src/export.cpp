@@ -24,7 +24,8 @@ MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf) {
   if (gltf.texture.empty() && std::filesystem::exists(f.image)) gltf.texture = f.image;
   std::vector<Vertices> shapes_y_up;
   for (const Vertices& v : an.frames) shapes_y_up.push_back(pixels_to_up(v));
-  return frame_morph_animation(m, shapes_y_up, an.fps);
+  const MorphAnimation a = frame_morph_animation(m, shapes_y_up, an.fps);
+  return o.control_mesh ? a : with_head(a, m, !gltf.texture.empty());
 }
 
 // The model, or a fitted face's (with its photo as the texture unless one is given).
@@ -48,7 +49,7 @@ MorphAnimation fap_morphs(const ExportOptions& o, const GltfOptions& gltf,
     const FapStream s = read_fap_any(fap, read);
     a = fap_morph_animation(animator, &s, o.all_targets);
   }
-  return o.control_mesh || !gltf.texture.empty() ? a : with_head(a, animator.model());
+  return o.control_mesh ? a : with_head(a, animator.model(), !gltf.texture.empty());
 }
 
 // Many streams on one model, `jobs` at a time; a bad input is reported and leaves nothing.

@@ -166,6 +166,36 @@ TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
   EXPECT_GE(b["actions"], 1);
 }
 
+// With a photo: the refined face takes it, the teeth, tongue and cavity are a second
+// primitive coloured by their vertices; the skull and eyeballs stay out (the photo has them).
+TEST_F(GltfTest, AFittedFacesHeadKeepsItsPhotoAndGainsTheMouth) {
+  const FaceModel& model = builtin_face();
+  const FaceAnimator a(model);
+  const FapStream s = smile_with_nod(10);
+  const MorphAnimation m = with_head(fap_morph_animation(a, &s), model, true);
+  const HeadMesh head = build_head(model);
+  ASSERT_EQ(m.photo_triangles.size(), m.triangles.size());
+  const auto photo = std::count(m.photo_triangles.begin(), m.photo_triangles.end(), true);
+  std::size_t mouth = 0, drawn = 0;
+  for (HeadPart p : head.parts) {
+    mouth += p == HeadPart::Teeth || p == HeadPart::Tongue || p == HeadPart::Mouth;
+    drawn += drawn_with(p, true);
+  }
+  EXPECT_EQ(m.triangles.size(), drawn);
+  EXPECT_GE(m.triangles.size() - static_cast<std::size_t>(photo), mouth);
+  GltfOptions o;
+  o.texture = (test::source_dir() / "tests" / "golden" / "builtin_neutral_128.png").string();
+  const GltfSummary g = write_gltf(dir_ / "photo.glb", m, o);
+  // three.js makes one mesh per primitive, so the weights channel becomes two tracks.
+  EXPECT_CLIENTS_ACCEPT(dir_ / "photo.glb", g.targets, 3);
+  const std::string blender = blender_reads(dir_ / "photo.glb");
+  if (blender.starts_with("skip:")) GTEST_SKIP() << blender;
+  const nlohmann::json b = nlohmann::json::parse(blender, nullptr, false);
+  ASSERT_TRUE(b.is_object()) << blender;
+  EXPECT_EQ(b["polygons"], g.triangles);
+  EXPECT_EQ(b["materials"], 2) << "the photo and the mouth's vertex colours";
+}
+
 // A stream that only turns the head (FAPs 48–50) still exports its rotation channel.
 TEST_F(GltfTest, AHeadRotationAloneIsExported) {
   const FaceAnimator a(builtin_face());

@@ -10,6 +10,7 @@
 #include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
@@ -115,10 +116,13 @@ TEST_F(PipelineVerbs, FitTrackEncodeApplyClonePlayExport) {
   ex.face = fit.output;
   ex.output = (dir_ / "joy.glb").string();
   const pipeline::ExportSummary x = pipeline::run_export(ex);
-  EXPECT_EQ(x.gltf.vertices, model.vertex_count());
+  EXPECT_EQ(x.gltf.vertices, build_head(model).vertex_count()) << "the full head";
   EXPECT_EQ(x.gltf.frames, 12);
   EXPECT_GT(x.gltf.targets, 0);
   EXPECT_EQ(fs::file_size(ex.output), x.gltf.bytes);
+  ex.control_mesh = true;
+  ex.output = (dir_ / "joy_control.glb").string();
+  EXPECT_EQ(pipeline::run_export(ex).gltf.vertices, model.vertex_count());
 }
 
 TEST_F(PipelineVerbs, FapFilesOneAndMany) {

@@ -44,6 +44,9 @@ struct MorphAnimation {
   std::vector<std::array<float, 3>> colours;
   std::vector<std::uint8_t> atlas_rgb;
   int atlas_px = 0;
+  // Per triangle, whether it takes the photo texture (empty: all do); the others are
+  // written as a second primitive, coloured by COLOR_0 alone.
+  std::vector<bool> photo_triangles;
 };
 
 // From a FAP stream on an animator's model (stream null: the static model, no animation).
@@ -54,10 +57,12 @@ MorphAnimation frame_morph_animation(const FaceModel& model, const std::vector<V
                                      double fps);
 
 // The same animation on the full head built around its model (fapkit/face/head.h), as the
-// player draws it without a photo: skull, eyes, teeth, tongue, the refined face. Each
-// target becomes the head's displacement at that target (the eyeballs' turn included),
-// the UVs the head's atlas, embedded as the texture.
-MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model);
+// player draws it. Each target becomes the head's displacement at that target (the
+// eyeballs' turn included). Without a photo: skull, eyes, teeth, tongue and the refined
+// face, the UVs the head's atlas, embedded as the texture. With one (`photo`): the
+// refined face keeps the photo (the control UVs carried over), and the teeth, tongue
+// and cavity are a second primitive coloured by their vertices.
+MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model, bool photo = false);
 
 struct GltfOptions {
   bool bake = false;         // one keyframe per frame
