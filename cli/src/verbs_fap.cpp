@@ -118,16 +118,18 @@ std::string conversion_line(const pipeline::Conversion& c) {
   return line + ")";
 }
 
+// What convert's flags fill: the options and the files (inputs, then the output).
+struct ConvertArgs {
+  pipeline::ConvertOptions o;
+  std::vector<std::string> files;
+};
+
 void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
   auto* cmd = app.add_subcommand(
       "convert",
       "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1), to "
       "ARKit weights, and from and to OpenFace action units");
-  struct Args {
-    pipeline::ConvertOptions o;
-    std::vector<std::string> files;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<ConvertArgs>();
   cmd->add_flag("--arkit", a->o.arkit, "write ARKit-52 blendshape weights (CSV) instead of FAPs");
   cmd->add_flag("--from-au", a->o.from_au,
                 "read OpenFace action-unit intensities (CSV with AU01_r ...) and write FAPs");
