@@ -103,24 +103,36 @@ MorphAnimation frame_morph_animation(const FaceModel& m, const std::vector<Verti
   return a;
 }
 
-MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model, bool photo) {
-  const HeadMesh head = build_head(model);
+GltfHead gltf_head(const FaceModel& model, bool photo) {
   constexpr int kAtlasPx = 1024;
+  GltfHead h;
+  h.mesh = build_head(model);
+  h.photo = photo;
+  if (!photo) {
+    h.atlas_rgb = head_skin_atlas(model, h.mesh, kAtlasPx);
+    h.atlas_px = kAtlasPx;
+  }
+  return h;
+}
+
+MorphAnimation with_head(const MorphAnimation& control, const GltfHead& h) {
+  const HeadMesh& head = h.mesh;
   MorphAnimation a = control;
   a.neutral = head.shape(control.neutral);
   a.triangles.clear();
   for (std::size_t t = 0; t < head.triangles.size(); ++t)
-    if (drawn_with(head.parts[t], photo)) {
+    if (drawn_with(head.parts[t], h.photo)) {
       a.triangles.push_back(head.triangles[t]);
-      if (photo) a.photo_triangles.push_back(photo_part(head.parts[t]));
+      if (h.photo) a.photo_triangles.push_back(photo_part(head.parts[t]));
     }
   a.colours = head.colours;
-  if (photo && static_cast<int>(control.uv_top_down.size()) == model.vertex_count()) {
-    a.uv_top_down = head.carry_uvs(control.uv_top_down);
+  if (h.photo) {
+    a.uv_top_down = control.uv_top_down.empty() ? std::vector<Eigen::Vector2d>{}
+                                                : head.carry_uvs(control.uv_top_down);
   } else {
     a.uv_top_down = head.atlas_uvs;
-    a.atlas_rgb = head_skin_atlas(model, head, kAtlasPx);
-    a.atlas_px = kAtlasPx;
+    a.atlas_rgb = h.atlas_rgb;
+    a.atlas_px = h.atlas_px;
   }
   for (std::size_t t = 0; t < control.targets.size(); ++t)
     a.targets[t] = head.shape(control.neutral + control.targets[t]) - a.neutral;

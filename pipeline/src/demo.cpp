@@ -319,6 +319,7 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
   renderer.set_texture(t.photo, t.face.photo_uvs());
   renderer.set_background(t.photo);
   const FaceAnimator animator(t.model);
+  const GltfHead head = gltf_head(t.model, true);  // the photo's face, and the mouth
   constexpr int kSheetThumbnails = 12, kSheetColumns = 6, kThumbnailWidthPx = 160;
   int done = 0;
   const int total = static_cast<int>(run.analysis.expressions.size());
@@ -339,8 +340,7 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
     play_shapes(shapes_y_up, renderer, *video, {});
     GltfOptions go;
     go.texture = t.face.image;
-    write_gltf(dir / (e + ".glb"), with_head(fap_morph_animation(animator, &stream), t.model, true),
-               go);
+    write_gltf(dir / (e + ".glb"), with_head(fap_morph_animation(animator, &stream), head), go);
     run.summary.videos.push_back(dir / (e + ".mp4"));
     run.summary.glbs.push_back(dir / (e + ".glb"));
     run.summary.faps.push_back(r.fap);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/converters/fap_table_io.h"
@@ -25,7 +26,7 @@ MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf) {
   std::vector<Vertices> shapes_y_up;
   for (const Vertices& v : an.frames) shapes_y_up.push_back(pixels_to_up(v));
   const MorphAnimation a = frame_morph_animation(m, shapes_y_up, an.fps);
-  return o.control_mesh ? a : with_head(a, m, !gltf.texture.empty());
+  return o.control_mesh ? a : with_head(a, gltf_head(m, !gltf.texture.empty()));
 }
 
 // The model, or a fitted face's (with its photo as the texture unless one is given).
@@ -36,9 +37,9 @@ FaceModel export_model(const ExportOptions& o, GltfOptions& gltf) {
   return f.as_model(load_face_model(f.model, o.model.fdp_map));
 }
 
-// The FAP directions as targets and a stream's weights (none: the targets alone).
-// Without a photo, on the full head (unless the control mesh is asked for).
-MorphAnimation fap_morphs(const ExportOptions& o, const GltfOptions& gltf,
+// The FAP directions as targets and a stream's weights (none: the targets alone), on
+// `head` (none: the control mesh).
+MorphAnimation fap_morphs(const ExportOptions& o, const GltfHead* head,
                           const FaceAnimator& animator, const std::string& fap) {
   MorphAnimation a;
   if (fap.empty()) {
@@ -49,7 +50,14 @@ MorphAnimation fap_morphs(const ExportOptions& o, const GltfOptions& gltf,
     const FapStream s = read_fap_any(fap, read);
     a = fap_morph_animation(animator, &s, o.all_targets);
   }
-  return o.control_mesh ? a : with_head(a, animator.model(), !gltf.texture.empty());
+  return head ? with_head(a, *head) : a;
+}
+
+// The head the model's exports go on, once for all of them: none with --control-mesh.
+std::optional<GltfHead> export_head(const ExportOptions& o, const GltfOptions& gltf,
+                                    const FaceModel& m) {
+  if (o.control_mesh) return std::nullopt;
+  return gltf_head(m, !gltf.texture.empty());
 }
 
 // Many streams on one model, `jobs` at a time; a bad input is reported and leaves nothing.
@@ -64,6 +72,7 @@ void export_many(const ExportOptions& o, ExportSummary& summary) {
   GltfOptions gltf = o.gltf;
   const FaceModel m = export_model(o, gltf);
   const FaceAnimator animator(m);
+  const std::optional<GltfHead> head = export_head(o, gltf, m);
   summary.files.resize(inputs.size());
   parallel_for(
       static_cast<int>(inputs.size()),
@@ -73,7 +82,8 @@ void export_many(const ExportOptions& o, ExportSummary& summary) {
           f.input = inputs[i];
           f.output = outputs[i];
           try {
-            f.gltf = write_gltf(outputs[i], fap_morphs(o, gltf, animator, inputs[i]), gltf);
+            f.gltf = write_gltf(outputs[i],
+                                fap_morphs(o, head ? &*head : nullptr, animator, inputs[i]), gltf);
           } catch (const std::exception& x) {
             f.error = x.what();
           }
@@ -96,7 +106,9 @@ ExportSummary run_export(const ExportOptions& o, const Progress&) {
   } else {
     GltfOptions gltf = o.gltf;
     const FaceModel m = export_model(o, gltf);
-    s.gltf = write_gltf(o.output, fap_morphs(o, gltf, FaceAnimator(m), o.fap), gltf);
+    const std::optional<GltfHead> head = export_head(o, gltf, m);
+    s.gltf =
+        write_gltf(o.output, fap_morphs(o, head ? &*head : nullptr, FaceAnimator(m), o.fap), gltf);
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

@@ -135,7 +135,7 @@ TEST_F(GltfTest, TheFullHeadIsExportedWithItsLook) {
   for (std::size_t i = 0; i < s.frames.size(); ++i)
     s.frames[i].set(23, 3000.f * static_cast<float>(i));  // the left eye turns
   const MorphAnimation control = fap_morph_animation(a, &s);
-  const MorphAnimation m = with_head(control, model);
+  const MorphAnimation m = with_head(control, gltf_head(model, false));
   const HeadMesh head = build_head(model);
   ASSERT_EQ(m.neutral.rows(), head.neutral.rows());
   EXPECT_EQ(m.colours.size(), static_cast<std::size_t>(head.vertex_count()));
@@ -172,7 +172,7 @@ TEST_F(GltfTest, AFittedFacesHeadKeepsItsPhotoAndGainsTheMouth) {
   const FaceModel& model = builtin_face();
   const FaceAnimator a(model);
   const FapStream s = smile_with_nod(10);
-  const MorphAnimation m = with_head(fap_morph_animation(a, &s), model, true);
+  const MorphAnimation m = with_head(fap_morph_animation(a, &s), gltf_head(model, true));
   const HeadMesh head = build_head(model);
   ASSERT_EQ(m.photo_triangles.size(), m.triangles.size());
   const auto photo = std::count(m.photo_triangles.begin(), m.photo_triangles.end(), true);

@@ -56,13 +56,22 @@ MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream
 MorphAnimation frame_morph_animation(const FaceModel& model, const std::vector<Vertices>& frames,
                                      double fps);
 
-// The same animation on the full head built around its model (fapkit/face/head.h), as the
-// player draws it. Each target becomes the head's displacement at that target (the
-// eyeballs' turn included). Without a photo: skull, eyes, teeth, tongue and the refined
-// face, the UVs the head's atlas, embedded as the texture. With one (`photo`): the
-// refined face keeps the photo (the control UVs carried over), and the teeth, tongue
-// and cavity are a second primitive coloured by their vertices.
-MorphAnimation with_head(const MorphAnimation& control, const FaceModel& model, bool photo = false);
+// The full head of a model as glTF writes it (fapkit/face/head.h), made once for any
+// number of streams: with `photo`, the refined face keeps the photo (the control UVs
+// carried over) and the teeth, tongue and cavity are a second primitive coloured by their
+// vertices; without, skull, eyes and all, the UVs the head's atlas, painted here and
+// embedded as the texture.
+struct GltfHead {
+  HeadMesh mesh;
+  bool photo = false;
+  std::vector<std::uint8_t> atlas_rgb;  // without a photo: atlas_px², RGB
+  int atlas_px = 0;
+};
+GltfHead gltf_head(const FaceModel& model, bool photo);
+
+// The same animation on that head: each target becomes the head's displacement at that
+// target (the eyeballs' turn included).
+MorphAnimation with_head(const MorphAnimation& control, const GltfHead& head);
 
 struct GltfOptions {
   bool bake = false;         // one keyframe per frame
