@@ -465,11 +465,6 @@ Eigen::Vector2d Renderer::project(const Eigen::Vector3d& p) const {
   return {(x + 1) / 2 * options_.width, (1 - y) / 2 * options_.height};
 }
 
-int Renderer::head_vertices() const { return impl_->use_head ? impl_->head.vertex_count() : 0; }
-int Renderer::head_triangles() const {
-  return impl_->use_head ? static_cast<int>(impl_->head.triangles.size()) : 0;
-}
-
 void Renderer::set_texture(const cv::Mat& bgr, const std::vector<Eigen::Vector2d>& uv_top_down) {
   Impl& s = *impl_;
   s.make_current(options_.width, options_.height);

@@ -68,9 +68,6 @@ class Renderer {
   Eigen::Vector2d project(const Eigen::Vector3d& point) const;
 
   const RenderOptions& options() const { return options_; }
-  // The drawn head's size (0 without RenderOptions::head).
-  int head_vertices() const;
-  int head_triangles() const;
   std::string gl_renderer() const;
 
  private:
