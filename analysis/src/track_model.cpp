@@ -149,9 +149,10 @@ struct ModelTracker::Impl {
   void build_samples(const Level (&levels)[kLevels], const FaceModel& model) {
     for (int l = 0; l < kLevels; ++l) {
       const double s = 1.0 / (1 << l);
-      const int step = o.sample_step;
       for (std::size_t t = 0; t < model.triangles.size(); ++t) {
         if (!model.regions.empty() && model.regions[t] == Region::Eye) continue;
+        // The lips along the slit move most and are smallest: every pixel of them.
+        const int step = o.sample_step;
         const Triangle& tri = model.triangles[t];
         const Eigen::Vector2d a = s * neutral.row(tri[0]).transpose(),
                               b = s * neutral.row(tri[1]).transpose(),
@@ -205,6 +206,58 @@ struct ModelTracker::Impl {
   int outer_top = -1, outer_bottom = -1;      // 8.1, 8.2
   std::vector<LipTarget> lip_targets;
   std::vector<std::pair<int, Eigen::Vector2d>> anchors;  // this frame's landmark targets
+
+  // The mouth is a slit: its two lips meet along the inner-lip line, so pressing them
+  // (FAPs 4, 5 past contact) slides one over the other, and where they overlap the camera
+  // sees only one of them. Samples there would compare each lip with whichever is in front
+  // and pull the lips apart again, so each iteration drops the samples of a slit triangle
+  // that lie inside another slit triangle.
+  std::vector<Triangle> slit;  // triangles with an inner-lip vertex (2.2–2.9)
+  std::vector<int> slit_of;    // per model triangle: its index in `slit`, or −1
+  void find_slit(const FaceModel& model) {
+    std::vector<char> inner(static_cast<std::size_t>(n), 0);
+    for (const char* name : {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9"}) {
+      const auto it = model.fdp.find(name);
+      if (it != model.fdp.end())
+        for (const int v : it->second) inner[static_cast<std::size_t>(v)] = 1;
+    }
+    slit_of.assign(model.triangles.size(), -1);
+    for (std::size_t t = 0; t < model.triangles.size(); ++t) {
+      const Triangle& tri = model.triangles[t];
+      if (!model.regions.empty() && model.regions[t] == Region::Eye) continue;
+      if (inner[tri[0]] || inner[tri[1]] || inner[tri[2]]) {
+        slit_of[t] = static_cast<int>(slit.size());
+        slit.push_back(tri);
+      }
+    }
+  }
+  // Marks invalid the samples of slit triangles that the shape `P` folds under another.
+  void hide_overlapped(const std::vector<Sample>& S, const Points2& P,
+                       std::vector<char>& valid) const {
+    for (std::size_t j = 0; j < S.size(); ++j) {
+      const Sample& q = S[j];
+      const int own = slit_of[static_cast<std::size_t>(q.tri)];
+      if (!valid[j] || own < 0) continue;
+      double x = 0, y = 0;
+      for (int i = 0; i < 3; ++i) x += q.b[i] * P(q.v[i], 0), y += q.b[i] * P(q.v[i], 1);
+      for (std::size_t u = 0; u < slit.size(); ++u) {
+        if (static_cast<int>(u) == own) continue;
+        const Triangle& t = slit[u];
+        const double ax = P(t[0], 0), ay = P(t[0], 1);
+        const double ux = P(t[1], 0) - ax, uy = P(t[1], 1) - ay;
+        const double vx = P(t[2], 0) - ax, vy = P(t[2], 1) - ay;
+        const double det = ux * vy - uy * vx;
+        if (std::abs(det) < 1e-9) continue;
+        const double w1 = ((x - ax) * vy - (y - ay) * vx) / det;
+        const double w2 = (ux * (y - ay) - uy * (x - ax)) / det;
+        constexpr double kInside = 1e-3;  // on a shared edge is not inside
+        if (w1 > kInside && w2 > kInside && 1 - w1 - w2 > kInside) {
+          valid[j] = 0;
+          break;
+        }
+      }
+    }
+  }
 
   void find_lip_pairs(const FaceModel& model, const Level& neutral_level) {
     auto vertex = [&](const char* name) {
@@ -297,6 +350,7 @@ struct ModelTracker::Impl {
         gxv[j] = static_cast<float>(dx * s);
         gyv[j] = static_cast<float>(dy * s);
       }
+      hide_overlapped(S, P, valid);
       // Robust scale: MAD of the valid residuals.
       std::vector<double> a;
       a.reserve(S.size());
@@ -453,6 +507,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
   m.theta = Eigen::VectorXd::Zero(m.dims());
   Level levels[kLevels];
   make_levels(first_grey, region_of(m.neutral, first_grey.size(), 8), levels);
+  m.find_slit(model);
   m.build_samples(levels, model);
   m.find_lip_pairs(model, levels[0]);
   if (m.samples[0].size() < 100)

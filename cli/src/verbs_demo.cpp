@@ -15,14 +15,14 @@ void print_demo(const pipeline::DemoOptions& o, const pipeline::DemoSummary& s) 
   std::printf("%-9s %18s %8s %18s %8s\n", "round trip", "error (model)", "flipped", "error (KLT)",
               "flipped");
   for (const pipeline::DemoRoundTrip& r : s.round_trip)
-    std::printf("%-10s %17.0f%% %8d %17.0f%% %8d\n", r.expression.c_str(), 100 * r.error_model,
+    std::printf("%-10s %17.1f%% %8d %17.1f%% %8d\n", r.expression.c_str(), 100 * r.error_model,
                 r.flipped_model, 100 * r.error_klt, r.flipped_klt);
   const std::string guard = o.guard_model.filename().string();
   if (!s.guard_round_trip.empty())
     std::printf("guard (%s, tracked with the built-in model; truth encoded with %s):\n",
                 guard.c_str(), guard.c_str());
   for (const pipeline::GuardRoundTrip& r : s.guard_round_trip)
-    std::printf("%-10s %17.0f%% %8d %17.0f%% %8d\n", r.expression.c_str(), 100 * r.error_tracked,
+    std::printf("%-10s %17.1f%% %8d %17.1f%% %8d\n", r.expression.c_str(), 100 * r.error_tracked,
                 r.flipped_tracked, 100 * r.error_truth, r.flipped_truth);
   if (!s.motion.empty())
     std::printf(

@@ -21,7 +21,7 @@ void print_analysis(const pipeline::AnalyzeOptions& o, const pipeline::AnalyzeSu
   for (const pipeline::ExpressionResult& r : s.expressions)
     if (r.has_prototype)
       std::printf(
-          "%-9s against its prototype: mean |peak - prototype| / |prototype| %.0f %%, %d FAPs "
+          "%-9s against its prototype: mean |peak - prototype| / |prototype| %.1f %%, %d FAPs "
           "flipped\n",
           r.analysis.expression.c_str(), 100 * r.round_trip.mean_relative_error,
           r.round_trip.flipped);

@@ -89,7 +89,7 @@ struct Reports {
 
 void report_round_trip(const std::string& expression, const FapRoundTrip& r, Reports& out) {
   out.round_trip << "\n### " << expression << ": mean |peak − prototype| / |prototype| "
-                 << std::lround(100 * r.mean_relative_error) << " %, " << r.flipped
+                 << std::round(1000 * r.mean_relative_error) / 10 << " %, " << r.flipped
                  << " flipped\n\n| FAP | name | prototype | representative | error "
                     "|\n|---|---|---|---|---|\n";
   for (const FapComparison& c : r.faps)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <map>
+#include <mutex>
 #include <random>
 
 #include "demo_report.h"
@@ -17,6 +18,7 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/file_io.h"
+#include "fapkit/fap/parallel.h"
 #include "fapkit/pipeline/analyze.h"
 #include "fapkit/pipeline/synth.h"
 #include "fapkit/player/play.h"
@@ -170,30 +172,56 @@ void fit_and_track_stage(DemoRun& run) {
   Dataset d = read_dataset(dir / "manifest.json");
   Dataset d_klt = d;
   const FaceModel& base = builtin_face();
-  TrackerScores model, klt;
   fapkit::TrackOptions klt_options;
   klt_options.method = TrackMethod::Klt;
-  int tracked_frames = 0;
-  for (std::size_t i = 0; i < d.items.size(); ++i) {
-    const fs::path seq = d.root / d.items[i].id;
-    const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
-    const FittedFace face = fit_sequence(seq, truth, base, base, run.population, run.click_rng);
-    for (const bool model_based : {true, false}) {
-      fapkit::TrackSummary ts;
-      const std::string name = model_based ? "track.json" : "track_klt.json";
-      const DynamicModel tracked =
-          track_sequence(seq, d.items[i], base, face,
-                         model_based ? fapkit::TrackOptions{} : klt_options, name, &ts);
-      (model_based ? d : d_klt).items[i].track = d.items[i].id + "/" + name;
-      TrackerScores& scores = model_based ? model : klt;
-      scores.error.push_back(tracking_error(tracked, truth));
-      for (const PointMotion& p : followed_motion(tracked, truth, base))
-        scores.followed[p.fdp].push_back(p.followed);
-      scores.seconds += ts.track_seconds;
-      if (model_based) tracked_frames += ts.frames - 1;
+  // The fits first, in order (the clicks' noise is one random sequence), then the tracks
+  // spread over the cores.
+  const int n = static_cast<int>(d.items.size());
+  std::vector<DynamicModel> truths;
+  std::vector<FittedFace> faces;
+  for (const DatasetItem& item : d.items) {
+    truths.push_back(read_dynamic_model_file(d.root / item.id / "truth.json"));
+    faces.push_back(
+        fit_sequence(d.root / item.id, truths.back(), base, base, run.population, run.click_rng));
+  }
+  struct Tracked {
+    std::vector<double> error;
+    std::vector<PointMotion> followed;
+    double seconds = 0;
+    int frames = 0;
+  };
+  std::vector<Tracked> per[2];  // [0] model-based, [1] KLT + deformation
+  per[0].resize(d.items.size());
+  per[1].resize(d.items.size());
+  std::mutex progress_mutex;
+  int done = 0;
+  parallel_for(n, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      const fs::path seq = d.root / d.items[i].id;
+      for (const int m : {0, 1}) {
+        fapkit::TrackSummary ts;
+        const DynamicModel tracked = track_sequence(seq, d.items[i], base, faces[i],
+                                                    m == 0 ? fapkit::TrackOptions{} : klt_options,
+                                                    m == 0 ? "track.json" : "track_klt.json", &ts);
+        per[m][i] = {tracking_error(tracked, truths[i]), followed_motion(tracked, truths[i], base),
+                     ts.track_seconds, ts.frames - 1};
+      }
+      const std::lock_guard lock(progress_mutex);
+      if (run.progress) run.progress("fit + track", ++done, n);
     }
-    if (run.progress)
-      run.progress("fit + track", static_cast<int>(i) + 1, static_cast<int>(d.items.size()));
+  });
+  TrackerScores model, klt;
+  int tracked_frames = 0;
+  for (int i = 0; i < n; ++i) {
+    d.items[i].track = d.items[i].id + "/track.json";
+    d_klt.items[i].track = d.items[i].id + "/track_klt.json";
+    for (const int m : {0, 1}) {
+      TrackerScores& scores = m == 0 ? model : klt;
+      scores.error.push_back(per[m][i].error);
+      for (const PointMotion& p : per[m][i].followed) scores.followed[p.fdp].push_back(p.followed);
+      scores.seconds += per[m][i].seconds;
+    }
+    tracked_frames += per[0][i].frames;
   }
   write_dataset(dir / "manifest.json", d);
   write_dataset(dir / "manifest_klt.json", d_klt);

@@ -37,7 +37,7 @@ std::string format(const char* f, Args... args) {
 std::string round_trip_row(const std::string& expression, double error_a, int flipped_a,
                            double error_b, int flipped_b) {
   return format(
-      "<tr><td class=\"name\">%s</td><td>%.0f %%</td><td>%d</td><td>%.0f %%</td><td>%d</td></tr>\n",
+      "<tr><td class=\"name\">%s</td><td>%.1f %%</td><td>%d</td><td>%.1f %%</td><td>%d</td></tr>\n",
       expression.c_str(), 100 * error_a, flipped_a, 100 * error_b, flipped_b);
 }
 

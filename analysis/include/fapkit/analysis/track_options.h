@@ -37,7 +37,7 @@ struct TrackOptions {
   double anchor_weight = 0.5;    // × mean curvature per vertex coordinate
   double reinit_distance = 0.2;  // anchor points further off than this × inter-ocular: start again
   double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
-  double prior = 1e-3;           // weak pull of the FAP values towards 0 (× their own curvature)
+  double prior = 3e-4;           // weak pull of the FAP values towards 0 (× their own curvature)
   // KLT (+ deformation).
   bool deform = true;            // false: plain KLT, the paper's comparison baseline
   int window = 21;               // KLT window (pixels)

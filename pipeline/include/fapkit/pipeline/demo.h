@@ -26,7 +26,7 @@ namespace fapkit::pipeline {
 
 struct DemoOptions {
   std::filesystem::path out;
-  int persons = 10;
+  int persons = 20;  // the median of fewer misses the prototypes by up to 11 % on its own
   bool quick = false;  // 4 persons, 320×240, short sequences: about 10 s
   unsigned seed = 1;
   std::filesystem::path guard_model;  // empty: no guard population
