@@ -94,9 +94,11 @@ struct ModelTracker::Impl {
   int n = 0;        // vertices
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
-  std::vector<int> faps;     // FAP of each deformation column (0: yaw, −1: pitch)
-  std::vector<double> peak;  // its largest vertex displacement per FAP unit (pixels)
-  Eigen::MatrixXd fields;    // 2N × K pixel displacement per parameter unit
+  std::vector<int> faps;         // FAP of each deformation column (0: yaw, −1: pitch)
+  std::vector<double> peak;      // its largest vertex displacement per FAP unit (pixels)
+  Eigen::MatrixXd fields;        // 2N × K pixel displacement per parameter unit
+  Eigen::VectorXd depth;         // N: the neutral's depth (pixels, +z towards the camera)
+  Eigen::MatrixXd depth_fields;  // N × K: its change per parameter unit
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
   Eigen::VectorXd theta;                   // tx, ty, ρ, σ, a_1..a_K, g, b
@@ -209,9 +211,8 @@ struct ModelTracker::Impl {
 
   // The mouth is a slit: its two lips meet along the inner-lip line, so pressing them
   // (FAPs 4, 5 past contact) slides one over the other, and where they overlap the camera
-  // sees only one of them. Samples there would compare each lip with whichever is in front
-  // and pull the lips apart again, so each iteration drops the samples of a slit triangle
-  // that lie inside another slit triangle.
+  // sees only the one in front. Samples of the lip behind would compare it with the one in
+  // front and pull the lips apart again, so each iteration drops them.
   std::vector<Triangle> slit;  // triangles with an inner-lip vertex (2.2–2.9)
   std::vector<int> slit_of;    // per model triangle: its index in `slit`, or −1
   void find_slit(const FaceModel& model) {
@@ -231,32 +232,50 @@ struct ModelTracker::Impl {
       }
     }
   }
-  // Marks invalid the samples of slit triangles that the shape `P` folds under another.
-  void hide_overlapped(const std::vector<Sample>& S, const Points2& P,
-                       std::vector<char>& valid) const {
-    for (std::size_t j = 0; j < S.size(); ++j) {
-      const Sample& q = S[j];
-      const int own = slit_of[static_cast<std::size_t>(q.tri)];
-      if (!valid[j] || own < 0) continue;
-      double x = 0, y = 0;
-      for (int i = 0; i < 3; ++i) x += q.b[i] * P(q.v[i], 0), y += q.b[i] * P(q.v[i], 1);
-      for (std::size_t u = 0; u < slit.size(); ++u) {
-        if (static_cast<int>(u) == own) continue;
-        const Triangle& t = slit[u];
-        const double ax = P(t[0], 0), ay = P(t[0], 1);
-        const double ux = P(t[1], 0) - ax, uy = P(t[1], 1) - ay;
-        const double vx = P(t[2], 0) - ax, vy = P(t[2], 1) - ay;
-        const double det = ux * vy - uy * vx;
-        if (std::abs(det) < 1e-9) continue;
-        const double w1 = ((x - ax) * vy - (y - ay) * vx) / det;
-        const double w2 = (ux * (y - ay) - uy * (x - ax)) / det;
-        constexpr double kInside = 1e-3;  // on a shared edge is not inside
-        if (w1 > kInside && w2 > kInside && 1 - w1 - w2 > kInside) {
-          valid[j] = 0;
-          break;
-        }
+  // Whether the shape `P` (depths `z`) puts sample `q` of a slit triangle behind another
+  // slit triangle: inside it and further from the camera, as the camera saw it.
+  bool folded_under(const Sample& q, const Points2& P, const Eigen::VectorXd& z) const {
+    const int own = slit_of[static_cast<std::size_t>(q.tri)];
+    double x = 0, y = 0, d = 0;
+    for (int i = 0; i < 3; ++i)
+      x += q.b[i] * P(q.v[i], 0), y += q.b[i] * P(q.v[i], 1), d += q.b[i] * z(q.v[i]);
+    for (std::size_t u = 0; u < slit.size(); ++u) {
+      if (static_cast<int>(u) == own) continue;
+      const Triangle& t = slit[u];
+      const double ax = P(t[0], 0), ay = P(t[0], 1);
+      const double ux = P(t[1], 0) - ax, uy = P(t[1], 1) - ay;
+      const double vx = P(t[2], 0) - ax, vy = P(t[2], 1) - ay;
+      const double det = ux * vy - uy * vx;
+      if (std::abs(det) < 1e-9) continue;
+      const double w1 = ((x - ax) * vy - (y - ay) * vx) / det;
+      const double w2 = (ux * (y - ay) - uy * (x - ax)) / det;
+      constexpr double kInside = 1e-3;  // on a shared edge is not inside
+      const double w0 = 1 - w1 - w2;
+      if (w0 > kInside && w1 > kInside && w2 > kInside &&
+          w0 * z(t[0]) + w1 * z(t[1]) + w2 * z(t[2]) > d + 1e-3)
+        return true;
+    }
+    return false;
+  }
+  // Per level, the samples of slit triangles that the neutral leaves uncovered: those a
+  // later shape can fold under another lip. (A fit whose lips already overlap keeps the
+  // samples it saw there.)
+  std::vector<char> slit_clear[kLevels];
+  void find_slit_samples() {
+    for (int l = 0; l < kLevels; ++l) {
+      slit_clear[l].assign(samples[l].size(), 0);
+      for (std::size_t j = 0; j < samples[l].size(); ++j) {
+        const Sample& q = samples[l][j];
+        slit_clear[l][j] =
+            slit_of[static_cast<std::size_t>(q.tri)] >= 0 && !folded_under(q, neutral, depth);
       }
     }
+  }
+  // Marks invalid the samples the shape `P` folds behind the other lip.
+  void hide_overlapped(int l, const Points2& P, std::vector<char>& valid) const {
+    const Eigen::VectorXd z = depth + depth_fields * theta.segment(4, K);
+    for (std::size_t j = 0; j < samples[l].size(); ++j)
+      if (valid[j] && slit_clear[l][j] && folded_under(samples[l][j], P, z)) valid[j] = 0;
   }
 
   void find_lip_pairs(const FaceModel& model, const Level& neutral_level) {
@@ -350,7 +369,7 @@ struct ModelTracker::Impl {
         gxv[j] = static_cast<float>(dx * s);
         gyv[j] = static_cast<float>(dy * s);
       }
-      hide_overlapped(S, P, valid);
+      hide_overlapped(l, P, valid);
       // Robust scale: MAD of the valid residuals.
       std::vector<double> a;
       a.reserve(S.size());
@@ -473,7 +492,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
   // Deformation columns: the FAPs encode solves for, on this fitted face, in pixels.
   const FaceModel fitted = init.as_model(model);
   const FaceAnimator animator(fitted);
-  std::vector<Eigen::VectorXd> cols;
+  std::vector<Eigen::VectorXd> cols, depth_cols;
   for (const int fap : observable_faps(model)) {
     if (!animator.has_field(fap)) continue;
     const Vertices& f = animator.field(fap);  // y-up image frame, pixels per FAP unit
@@ -484,6 +503,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     m.faps.push_back(fap);
     m.peak.push_back(peak);
     cols.push_back(c / peak);
+    depth_cols.push_back(f.col(2) / peak);
   }
   // Small head rotations about the pivot: yaw moves x by the depth, pitch y.
   const Eigen::Vector3d pivot_up = animator.pivot();
@@ -500,15 +520,19 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     m.faps.push_back(tag);
     m.peak.push_back(peak);
     cols.push_back(col / peak);
+    depth_cols.push_back(Eigen::VectorXd::Zero(m.n));  // small turns keep the depth order
   }
   m.K = static_cast<int>(cols.size());
   m.fields.resize(2 * m.n, m.K);
-  for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k];
+  m.depth_fields.resize(m.n, m.K);
+  for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k], m.depth_fields.col(k) = depth_cols[k];
+  m.depth = init.positions.col(2);
   m.theta = Eigen::VectorXd::Zero(m.dims());
   Level levels[kLevels];
   make_levels(first_grey, region_of(m.neutral, first_grey.size(), 8), levels);
   m.find_slit(model);
   m.build_samples(levels, model);
+  m.find_slit_samples();
   m.find_lip_pairs(model, levels[0]);
   if (m.samples[0].size() < 100)
     throw Error("the fitted face covers too little textured image to track (" +

@@ -87,6 +87,37 @@ TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
   }
 }
 
+// Anger presses the lips together past contact (FAPs 4 and 5): one lip slides over the
+// other, and the tracker must not compare the lip behind with the one in front. From the
+// true fit: FAP 4 (the upper lip, behind) 41 of the truth's 57 (34 when the hidden samples
+// are kept: 40 % off), FAP 5 48 of 86 — a lower lip pressed up 3 px stretches a texture
+// of vertical furrows, which the image hardly shows.
+TEST(TrackPressedLips, FollowTheTruth) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("fapkit_lips_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  pipeline::SynthOptions o;
+  o.dir = dir.string();
+  o.persons = 1;
+  o.expressions = {"anger"};
+  o.outlier_share = 0;
+  o.min_frames = o.max_frames = 16;
+  pipeline::run_synth(o);
+  const fs::path seq = dir / "p00_anger";
+  const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
+  const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+  FrameSource frames((seq / "frames").string());
+  const DynamicModel model = track(frames, builtin_face(), init);
+  const FapStream from_track = encode_dynamic_model(model, builtin_face());
+  const FapStream from_truth = encode_dynamic_model(truth, builtin_face());
+  for (auto [fap, share] : {std::pair{4, 0.3}, std::pair{5, 0.5}}) {
+    const double want = from_truth.frames.back().get(fap), got = from_track.frames.back().get(fap);
+    EXPECT_GT(std::abs(want), 40) << "the lips press";
+    EXPECT_NEAR(got, want, share * std::abs(want)) << fap_info(fap).name;
+  }
+  fs::remove_all(dir);
+}
+
 // A patch over a fifth of the nodes for five frames: the robust weights keep the face,
 // and it is back within a pixel of the truth after the occlusion.
 TEST_F(TrackTest, RecoversFromAnOcclusion) {
