@@ -37,27 +37,31 @@ struct Sample {
   float t;     // template intensity
 };
 
-// Bilinear value and gradient of a float image at (x, y); false outside.
-inline bool sample_at(const cv::Mat& img, const cv::Mat& gx, const cv::Mat& gy, double x, double y,
-                      double& v, double& dx, double& dy) {
-  if (!(x >= 0 && y >= 0 && x < img.cols - 1 && y < img.rows - 1)) return false;
+// One pyramid level: the smoothed grey image and its gradients, interleaved (value, ∂x,
+// ∂y per pixel) so that a bilinear read touches four neighbouring triples.
+struct Level {
+  cv::Mat image;       // CV_32FC1, the smoothed grey (the lips' search reads it)
+  cv::Mat with_grad;   // CV_32FC3: value, ∂x, ∂y
+  cv::Point2d origin;  // where the region starts, in this level's pixels
+};
+
+// Bilinear value and gradient at (x, y) of the level; false outside.
+inline bool sample_at(const Level& lv, double x, double y, double& v, double& dx, double& dy) {
+  const cv::Mat& m = lv.with_grad;
+  if (!(x >= 0 && y >= 0 && x < m.cols - 1 && y < m.rows - 1)) return false;
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  auto lerp = [&](const cv::Mat& m) {
-    const float* r0 = m.ptr<float>(y0) + x0;
-    const float* r1 = m.ptr<float>(y0 + 1) + x0;
-    return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
-  };
-  v = lerp(img);
-  dx = lerp(gx);
-  dy = lerp(gy);
+  const float w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+  const float* r0 = m.ptr<float>(y0) + 3 * x0;
+  const float* r1 = m.ptr<float>(y0 + 1) + 3 * x0;
+  float out[3];
+  for (int c = 0; c < 3; ++c)
+    out[c] = w00 * r0[c] + w01 * r0[3 + c] + w10 * r1[c] + w11 * r1[3 + c];
+  v = out[0];
+  dx = out[1];
+  dy = out[2];
   return true;
 }
-
-struct Level {
-  cv::Mat image, gx, gy;  // smoothed grey, its gradients, over the region of interest
-  cv::Point2d origin;     // where the region starts, in this level's pixels
-};
 
 // The pyramid over `roi` (full-resolution pixels; its corner a multiple of 2^(levels−1)).
 void make_levels(const cv::Mat& grey8, cv::Rect roi, Level (&levels)[kLevels]) {
@@ -67,8 +71,10 @@ void make_levels(const cv::Mat& grey8, cv::Rect roi, Level (&levels)[kLevels]) {
   for (int l = 1; l < kLevels; ++l) cv::pyrDown(levels[l - 1].image, levels[l].image);
   for (int l = 0; l < kLevels; ++l) {
     Level& lv = levels[l];
-    cv::Scharr(lv.image, lv.gx, CV_32F, 1, 0, 1.0 / 32);
-    cv::Scharr(lv.image, lv.gy, CV_32F, 0, 1, 1.0 / 32);
+    cv::Mat gx, gy;
+    cv::Scharr(lv.image, gx, CV_32F, 1, 0, 1.0 / 32);
+    cv::Scharr(lv.image, gy, CV_32F, 0, 1, 1.0 / 32);
+    cv::merge(std::vector<cv::Mat>{lv.image, gx, gy}, lv.with_grad);
     lv.origin = {static_cast<double>(roi.x >> l), static_cast<double>(roi.y >> l)};
   }
 }
@@ -174,8 +180,7 @@ struct ModelTracker::Impl {
             if (w0 < 0 || w1 < 0 || w2 < 0) continue;
             double v = 0, dx = 0, dy = 0;
             const Level& lv = levels[l];
-            if (!sample_at(lv.image, lv.gx, lv.gy, x - lv.origin.x, y - lv.origin.y, v, dx, dy))
-              continue;
+            if (!sample_at(lv, x - lv.origin.x, y - lv.origin.y, v, dx, dy)) continue;
             if (std::hypot(dx, dy) < o.min_gradient) continue;  // flat: says nothing about motion
             samples[l].push_back(
                 {static_cast<int>(t),
@@ -295,8 +300,8 @@ struct ModelTracker::Impl {
       double lip = 0;
       int k = 0;
       for (double off : {-2.0, 2.0})
-        if (sample_at(neutral_level.image, neutral_level.gx, neutral_level.gy,
-                      x - neutral_level.origin.x, y + off - neutral_level.origin.y, v, dx, dy))
+        if (sample_at(neutral_level, x - neutral_level.origin.x, y + off - neutral_level.origin.y,
+                      v, dx, dy))
           lip += v, ++k;
       if (k == 0) continue;
       lip_pairs.push_back({a, b});
@@ -364,7 +369,7 @@ struct ModelTracker::Impl {
             s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) -
             lv.origin.y;
         double v = 0, dx = 0, dy = 0;
-        valid[j] = sample_at(lv.image, lv.gx, lv.gy, x, y, v, dx, dy);
+        valid[j] = sample_at(lv, x, y, v, dx, dy);
         res[j] = valid[j] ? v - (gain * q.t + bias) : 0;
         gxv[j] = static_cast<float>(dx * s);
         gyv[j] = static_cast<float>(dy * s);
@@ -440,14 +445,29 @@ struct ModelTracker::Impl {
       }
       rms = std::sqrt(r2 / std::max(wsum, 1.0));
       const Eigen::MatrixXd B = jacobian(theta);
-      // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric rows.
-      Eigen::MatrixXd HB = Eigen::MatrixXd::Zero(2 * n + 2, D);
+      // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric
+      // rows. Row-major, and each 2 × 2 block written out: a thousand tiny products a step
+      // cost more through the general matrix product than the arithmetic itself.
+      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+      const RowMajor Br = B;
+      RowMajor HBr = RowMajor::Zero(2 * n + 2, D);
+      auto add_block = [&](int to, int from) {
+        const double h00 = HP(2 * to, 2 * from), h01 = HP(2 * to, 2 * from + 1),
+                     h10 = HP(2 * to + 1, 2 * from), h11 = HP(2 * to + 1, 2 * from + 1);
+        const double* bx = Br.row(2 * from).data();
+        const double* by = Br.row(2 * from + 1).data();
+        double* ox = HBr.row(2 * to).data();
+        double* oy = HBr.row(2 * to + 1).data();
+        for (int c = 0; c < D; ++c) {
+          ox[c] += h00 * bx[c] + h01 * by[c];
+          oy[c] += h10 * bx[c] + h11 * by[c];
+        }
+      };
       for (const auto& [u, v] : blocks) {
-        HB.middleRows(2 * u, 2).noalias() += HP.block(2 * u, 2 * v, 2, 2) * B.middleRows(2 * v, 2);
-        if (u != v)
-          HB.middleRows(2 * v, 2).noalias() +=
-              HP.block(2 * v, 2 * u, 2, 2) * B.middleRows(2 * u, 2);
+        add_block(u, v);
+        if (u != v) add_block(v, u);
       }
+      Eigen::MatrixXd HB = HBr;
       HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
       HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
       Eigen::MatrixXd H = B.transpose() * HB;
