@@ -15,6 +15,7 @@
 // three vertices) and projected on the parameters: H = Bᵀ H_P B.
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -91,6 +92,31 @@ cv::Rect region_of(const Points2& shape, cv::Size image, int margin) {
   x1 = std::clamp(x1, x0, image.width);
   y1 = std::clamp(y1, y0, image.height);
   return {x0, y0, x1 - x0, y1 - y0};
+}
+
+// The median of |r| over the valid entries, to 1/16 grey level; infinity for fewer than 50.
+double median_abs(const std::vector<double>& r, const std::vector<char>& valid) {
+  constexpr int kPerLevel = 16, kBins = 64 * kPerLevel;  // up to 64 grey levels, then exact
+  std::array<int, kBins + 1> bins{};
+  int count = 0;
+  for (std::size_t j = 0; j < r.size(); ++j)
+    if (valid[j]) {
+      ++bins[std::min(kBins, static_cast<int>(std::abs(r[j]) * kPerLevel))];
+      ++count;
+    }
+  if (count < 50) return std::numeric_limits<double>::infinity();
+  const int half = count / 2;
+  int below = 0;
+  for (int b = 0; b < kBins; ++b) {
+    if (below + bins[b] > half)
+      return (b + (half - below + 0.5) / bins[b]) / kPerLevel;  // within the bin, linearly
+    below += bins[b];
+  }
+  std::vector<double> a;  // more than half beyond 64 grey levels: select exactly
+  for (std::size_t j = 0; j < r.size(); ++j)
+    if (valid[j]) a.push_back(std::abs(r[j]));
+  std::nth_element(a.begin(), a.begin() + half, a.end());
+  return a[static_cast<std::size_t>(half)];
 }
 
 }  // namespace
@@ -375,14 +401,11 @@ struct ModelTracker::Impl {
         gyv[j] = static_cast<float>(dy * s);
       }
       hide_overlapped(l, P, valid);
-      // Robust scale: MAD of the valid residuals.
-      std::vector<double> a;
-      a.reserve(S.size());
-      for (std::size_t j = 0; j < S.size(); ++j)
-        if (valid[j]) a.push_back(std::abs(res[j]));
-      if (a.size() < 50) return std::numeric_limits<double>::infinity();
-      std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), a.end());
-      const double sigma = std::max(1.4826 * a[a.size() / 2], 0.5);
+      // Robust scale: MAD of the valid residuals, from a histogram of 1/16 grey level
+      // (a selection over every sample, each iteration, cost a tenth of the frame).
+      const double sigma = std::max(1.4826 * median_abs(res, valid), 0.5);
+      if (!(sigma < std::numeric_limits<double>::infinity()))
+        return std::numeric_limits<double>::infinity();
       const double k = o.tukey_c * sigma;
       // Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by
       // triangle (8 × 8: its three vertices' x, y, then gain and bias).
