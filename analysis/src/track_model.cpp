@@ -1,10 +1,11 @@
 // The model-based tracker: analysis by synthesis over head pose + FAP values.
 //
-// The fitted face's shape in a frame is a linear model of its parameters,
-//   P_v = c + t + S (X_v − c + Σ_k a_k D_kv),   S = [[1 + ρ, −σ], [σ, 1 + ρ]],
-// with X the fitted neutral (pixels), c its centroid, t, ρ, σ a 2-D similarity and D_k
-// the pixel displacement fields of the FAPs encode can see (the FAP → vertex map is
-// linear: the morph targets) plus two small-angle head rotations (yaw, pitch). Each frame
+// The fitted face's shape in a frame is its 3-D neutral deformed by the FAPs and posed,
+//   P_v = c + t + (1 + ρ) Π R(roll, yaw, pitch) (X_v − c + Σ_k a_k D_kv),
+// with X the fitted neutral (pixels, its depth from the model), c its centroid, D_k the
+// displacement fields of the FAPs encode can see (the FAP → vertex map is linear: the
+// morph targets), R a rotation about c and Π the scaled orthographic camera: a head that
+// turns moves its nose, cheeks and eye corners each by its own depth. Each frame
 // is aligned with the neutral appearance — frame 0 seen through the mesh, pixels sampled
 // inside every non-eye triangle — by Gauss–Newton on
 //   Σ_j w_j (I(W_j(θ)) − (1 + g) T_j − b)²,   W_j = Σ_i β_ji P_i,
@@ -126,30 +127,53 @@ struct ModelTracker::Impl {
   int n = 0;        // vertices
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
-  std::vector<int> faps;         // FAP of each deformation column (0: yaw, −1: pitch)
+  std::vector<int> faps;         // FAP of each deformation column
   std::vector<double> peak;      // its largest vertex displacement per FAP unit (pixels)
-  Eigen::MatrixXd fields;        // 2N × K pixel displacement per parameter unit
+  Eigen::MatrixXd fields;        // 2N × K pixel displacement (x, y) per parameter unit
   Eigen::VectorXd depth;         // N: the neutral's depth (pixels, +z towards the camera)
   Eigen::MatrixXd depth_fields;  // N × K: its change per parameter unit
+  double center_z = 0;           // the neutral's mean depth: the rotation's centre
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
-  Eigen::VectorXd theta;                   // tx, ty, ρ, σ, a_1..a_K, g, b
+  Eigen::VectorXd theta;                   // tx, ty, ρ, roll, yaw, pitch, a_1..a_K, g, b
   Eigen::VectorXd previous;                // theta one frame earlier
   int K = 0;
   Eigen::MatrixXd HP;  // scratch: the vertex-space normal equations
   Eigen::VectorXd gP;
 
-  int dims() const { return 4 + K + 2; }
+  static constexpr int kPose = 6;  // tx, ty, ρ, roll, yaw, pitch
+  int dims() const { return kPose + K + 2; }
+
+  // R = R_z(roll) R_y(yaw) R_x(pitch), and its three partial derivatives.
+  static std::array<Eigen::Matrix3d, 4> rotation(double roll, double yaw, double pitch) {
+    const double cr = std::cos(roll), sr = std::sin(roll), cy = std::cos(yaw), sy = std::sin(yaw),
+                 cp = std::cos(pitch), sp = std::sin(pitch);
+    Eigen::Matrix3d Rz, Ry, Rx, dRz, dRy, dRx;
+    Rz << cr, -sr, 0, sr, cr, 0, 0, 0, 1;
+    Ry << cy, 0, sy, 0, 1, 0, -sy, 0, cy;
+    Rx << 1, 0, 0, 0, cp, -sp, 0, sp, cp;
+    dRz << -sr, -cr, 0, cr, -sr, 0, 0, 0, 0;
+    dRy << -sy, 0, cy, 0, 0, 0, -cy, 0, -sy;
+    dRx << 0, 0, 0, 0, -sp, -cp, 0, cp, -sp;
+    return {Rz * Ry * Rx, dRz * Ry * Rx, Rz * dRy * Rx, Rz * Ry * dRx};
+  }
+
+  // The deformed neutral about the centre, vertex v: X_v − c + Σ_k a_k D_kv.
+  Eigen::Vector3d deformed(int v, const Eigen::VectorXd& xy, const Eigen::VectorXd& z) const {
+    return {neutral(v, 0) - center.x() + xy(2 * v), neutral(v, 1) - center.y() + xy(2 * v + 1),
+            depth(v) - center_z + z(v)};
+  }
 
   Points2 shape(const Eigen::VectorXd& th) const {
-    const Eigen::VectorXd y = fields * th.segment(4, K);
-    const double p = 1 + th(2), q = th(3);
+    const Eigen::VectorXd xy = fields * th.segment(kPose, K),
+                          z = depth_fields * th.segment(kPose, K);
+    const Eigen::Matrix3d R = rotation(th(3), th(4), th(5))[0];
+    const double scale = 1 + th(2);
     Points2 out(n, 2);
     for (int v = 0; v < n; ++v) {
-      const double yx = neutral(v, 0) - center.x() + y(2 * v),
-                   yy = neutral(v, 1) - center.y() + y(2 * v + 1);
-      out(v, 0) = center.x() + th(0) + p * yx - q * yy;
-      out(v, 1) = center.y() + th(1) + q * yx + p * yy;
+      const Eigen::Vector3d p = R * deformed(v, xy, z);
+      out(v, 0) = center.x() + th(0) + scale * p.x();
+      out(v, 1) = center.y() + th(1) + scale * p.y();
     }
     return out;
   }
@@ -158,21 +182,29 @@ struct ModelTracker::Impl {
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& th) const {
     const int D = dims();
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * n + 2, D);
-    const Eigen::VectorXd y = fields * th.segment(4, K);
-    const double p = 1 + th(2), q = th(3);
+    const Eigen::VectorXd xy = fields * th.segment(kPose, K),
+                          z = depth_fields * th.segment(kPose, K);
+    const auto R = rotation(th(3), th(4), th(5));
+    const double scale = 1 + th(2);
+    // Each FAP's field seen through the pose: rows 2v, 2v + 1 of s Π R D_k.
+    Eigen::Matrix<double, 2, 3> SR = scale * R[0].topRows<2>();
     for (int v = 0; v < n; ++v) {
-      const double yx = neutral(v, 0) - center.x() + y(2 * v),
-                   yy = neutral(v, 1) - center.y() + y(2 * v + 1);
+      const Eigen::Vector3d u = deformed(v, xy, z);
+      const Eigen::Vector3d p = R[0] * u;
       B(2 * v, 0) = 1;
       B(2 * v + 1, 1) = 1;
-      B(2 * v, 2) = yx;
-      B(2 * v + 1, 2) = yy;
-      B(2 * v, 3) = -yy;
-      B(2 * v + 1, 3) = yx;
+      B(2 * v, 2) = p.x();
+      B(2 * v + 1, 2) = p.y();
+      for (int a = 0; a < 3; ++a) {
+        const Eigen::Vector3d d = scale * (R[1 + a] * u);
+        B(2 * v, 3 + a) = d.x();
+        B(2 * v + 1, 3 + a) = d.y();
+      }
       for (int k = 0; k < K; ++k) {
-        const double fx = fields(2 * v, k), fy = fields(2 * v + 1, k);
-        B(2 * v, 4 + k) = p * fx - q * fy;
-        B(2 * v + 1, 4 + k) = q * fx + p * fy;
+        const Eigen::Vector2d f =
+            SR * Eigen::Vector3d(fields(2 * v, k), fields(2 * v + 1, k), depth_fields(v, k));
+        B(2 * v, kPose + k) = f.x();
+        B(2 * v + 1, kPose + k) = f.y();
       }
     }
     B(2 * n, D - 2) = 1;
@@ -304,7 +336,7 @@ struct ModelTracker::Impl {
   }
   // Marks invalid the samples the shape `P` folds behind the other lip.
   void hide_overlapped(int l, const Points2& P, std::vector<char>& valid) const {
-    const Eigen::VectorXd z = depth + depth_fields * theta.segment(4, K);
+    const Eigen::VectorXd z = depth + depth_fields * theta.segment(kPose, K);
     for (std::size_t j = 0; j < samples[l].size(); ++j)
       if (valid[j] && slit_clear[l][j] && folded_under(samples[l][j], P, z)) valid[j] = 0;
   }
@@ -499,8 +531,8 @@ struct ModelTracker::Impl {
       // FAP under a flat patch, two FAPs that cancel where there are samples) goes back to
       // rest instead of running on at the last frame's speed; the rest it biases by about
       // `prior` of their value.
-      const double fap_curvature = H.diagonal().segment(4, K).mean();
-      for (int d = 4; d < 4 + K; ++d) {
+      const double fap_curvature = H.diagonal().segment(kPose, K).mean();
+      for (int d = kPose; d < kPose + K; ++d) {
         const double c = o.prior * H(d, d) + 1e-6 * fap_curvature;
         H(d, d) += c;
         grad(d) += c * theta(d);
@@ -511,10 +543,9 @@ struct ModelTracker::Impl {
       // Within the range the standard codes a FAP in (its I-frame range, FAPU), and
       // unidirectional FAPs do not go negative.
       for (int c = 0; c < K; ++c) {
-        if (faps[c] <= 0) continue;
         const FapInfo& f = fap_info(faps[c]);
         const double lo = f.bidirectional ? f.i_min * peak[c] : 0.0, hi = f.i_max * peak[c];
-        theta(4 + c) = std::clamp(theta(4 + c), lo, hi);
+        theta(kPose + c) = std::clamp(theta(kPose + c), lo, hi);
       }
       // Converged when no vertex moves by more than a hundredth of a pixel (at this level).
       const Eigen::VectorXd moved = B.topRows(2 * n) * step;
@@ -548,28 +579,12 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     cols.push_back(c / peak);
     depth_cols.push_back(f.col(2) / peak);
   }
-  // Small head rotations about the pivot: yaw moves x by the depth, pitch y.
-  const Eigen::Vector3d pivot_up = animator.pivot();
-  const double zc = pivot_up.z();
-  Eigen::VectorXd yaw(2 * m.n), pitch(2 * m.n);
-  for (int v = 0; v < m.n; ++v) {
-    const double dz = init.positions(v, 2) - zc;
-    yaw(2 * v) = dz, yaw(2 * v + 1) = 0;
-    pitch(2 * v) = 0, pitch(2 * v + 1) = dz;
-  }
-  for (auto [col, tag] : {std::pair{yaw, 0}, std::pair{pitch, -1}}) {
-    const double peak = col.cwiseAbs().maxCoeff();
-    if (!(peak > 0)) continue;
-    m.faps.push_back(tag);
-    m.peak.push_back(peak);
-    cols.push_back(col / peak);
-    depth_cols.push_back(Eigen::VectorXd::Zero(m.n));  // small turns keep the depth order
-  }
   m.K = static_cast<int>(cols.size());
   m.fields.resize(2 * m.n, m.K);
   m.depth_fields.resize(m.n, m.K);
   for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k], m.depth_fields.col(k) = depth_cols[k];
   m.depth = init.positions.col(2);
+  m.center_z = m.depth.mean();
   m.theta = Eigen::VectorXd::Zero(m.dims());
   Level levels[kLevels];
   make_levels(first_grey, region_of(m.neutral, first_grey.size(), 8), levels);
@@ -635,8 +650,10 @@ void ModelTracker::reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anc
     b(2 * i + 1) = y.y() - x.y();
   }
   const Eigen::Vector4d pose = A.colPivHouseholderQr().solve(b);
-  m.theta.head(4) = pose;
-  m.theta.segment(4, m.K).setZero();
+  // (1 + ρ, σ) = scale (cos roll, sin roll); the head faces the camera.
+  m.theta.head<Impl::kPose>() << pose(0), pose(1), std::hypot(1 + pose(2), pose(3)) - 1,
+      std::atan2(pose(3), 1 + pose(2)), 0, 0;
+  m.theta.segment(Impl::kPose, m.K).setZero();
   m.previous.resize(0);  // no speed to carry over
 }
 
