@@ -24,20 +24,24 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// One person performing one expression over `frames` frames, in a folder of its own per
+// process (ctest runs each test in its own process, in parallel).
+fs::path synth_one(const std::string& name, const std::string& expression, int frames) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  pipeline::SynthOptions o;
+  o.dir = dir.string();
+  o.persons = 1;
+  o.expressions = {expression};
+  o.outlier_share = 0;
+  o.min_frames = o.max_frames = frames;
+  pipeline::run_synth(o);
+  return dir;
+}
+
 class TrackTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    // One folder per process: ctest runs each test in its own process, in parallel.
-    dir_ = fs::temp_directory_path() / ("fapkit_track_test_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    pipeline::SynthOptions o;
-    o.dir = dir_.string();
-    o.persons = 1;
-    o.expressions = {"surprise"};
-    o.outlier_share = 0;
-    o.min_frames = o.max_frames = 24;
-    pipeline::run_synth(o);
-  }
+  static void SetUpTestSuite() { dir_ = synth_one("fapkit_track_test", "surprise", 24); }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
 };
@@ -93,16 +97,7 @@ TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
 // are kept: 40 % off), FAP 5 48 of 86 — a lower lip pressed up 3 px stretches a texture
 // of vertical furrows, which the image hardly shows.
 TEST(TrackPressedLips, FollowTheTruth) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("fapkit_lips_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  pipeline::SynthOptions o;
-  o.dir = dir.string();
-  o.persons = 1;
-  o.expressions = {"anger"};
-  o.outlier_share = 0;
-  o.min_frames = o.max_frames = 16;
-  pipeline::run_synth(o);
+  const fs::path dir = synth_one("fapkit_lips_test", "anger", 16);
   const fs::path seq = dir / "p00_anger";
   const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
   const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
