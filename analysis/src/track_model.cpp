@@ -406,6 +406,36 @@ struct ModelTracker::Impl {
     }
   }
 
+  // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric
+  // rows. Row-major, and each 2 × 2 block written out: a thousand tiny products a step
+  // cost more through the general matrix product than the arithmetic itself.
+  Eigen::MatrixXd vertex_hessian_times(const Eigen::MatrixXd& B) const {
+    const int D = static_cast<int>(B.cols());
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    const RowMajor Br = B;
+    RowMajor HBr = RowMajor::Zero(2 * n + 2, D);
+    auto add_block = [&](int to, int from) {
+      const double h00 = HP(2 * to, 2 * from), h01 = HP(2 * to, 2 * from + 1),
+                   h10 = HP(2 * to + 1, 2 * from), h11 = HP(2 * to + 1, 2 * from + 1);
+      const double* bx = Br.row(2 * from).data();
+      const double* by = Br.row(2 * from + 1).data();
+      double* ox = HBr.row(2 * to).data();
+      double* oy = HBr.row(2 * to + 1).data();
+      for (int c = 0; c < D; ++c) {
+        ox[c] += h00 * bx[c] + h01 * by[c];
+        oy[c] += h10 * bx[c] + h11 * by[c];
+      }
+    };
+    for (const auto& [u, v] : blocks) {
+      add_block(u, v);
+      if (u != v) add_block(v, u);
+    }
+    Eigen::MatrixXd HB = HBr;
+    HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
+    HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
+    return HB;
+  }
+
   // Gauss–Newton iterations on one level; returns the robust RMS residual.
   double align(const Level& lv, int l, int iterations) {
     const double s = 1.0 / (1 << l);
@@ -500,31 +530,7 @@ struct ModelTracker::Impl {
       }
       rms = std::sqrt(r2 / std::max(wsum, 1.0));
       const Eigen::MatrixXd B = jacobian(theta);
-      // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric
-      // rows. Row-major, and each 2 × 2 block written out: a thousand tiny products a step
-      // cost more through the general matrix product than the arithmetic itself.
-      using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-      const RowMajor Br = B;
-      RowMajor HBr = RowMajor::Zero(2 * n + 2, D);
-      auto add_block = [&](int to, int from) {
-        const double h00 = HP(2 * to, 2 * from), h01 = HP(2 * to, 2 * from + 1),
-                     h10 = HP(2 * to + 1, 2 * from), h11 = HP(2 * to + 1, 2 * from + 1);
-        const double* bx = Br.row(2 * from).data();
-        const double* by = Br.row(2 * from + 1).data();
-        double* ox = HBr.row(2 * to).data();
-        double* oy = HBr.row(2 * to + 1).data();
-        for (int c = 0; c < D; ++c) {
-          ox[c] += h00 * bx[c] + h01 * by[c];
-          oy[c] += h10 * bx[c] + h11 * by[c];
-        }
-      };
-      for (const auto& [u, v] : blocks) {
-        add_block(u, v);
-        if (u != v) add_block(v, u);
-      }
-      Eigen::MatrixXd HB = HBr;
-      HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
-      HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
+      const Eigen::MatrixXd HB = vertex_hessian_times(B);
       Eigen::MatrixXd H = B.transpose() * HB;
       Eigen::VectorXd grad = B.transpose() * gP;
       // A weak prior pulls the FAP values towards 0: a direction the image cannot see (a
