@@ -1,10 +1,10 @@
 // Tracking a fitted face through a video.
 //
-// Default (TrackMethod::Model): analysis by synthesis. Per frame, a 2-D head pose
-// (similarity + small yaw and pitch) and the fitted face's FAP values are estimated by
-// aligning the frame with the neutral appearance (frame 0 seen through the mesh), by
-// Gauss–Newton with robust weights, coarse to fine; the nodes follow from the FAPs, so
-// `encode` of such a track returns them. See track_model.cpp.
+// Default (TrackMethod::Model): analysis by synthesis. Per frame, the head's pose (a 3-D
+// rotation, scale and shift under an orthographic camera) and the fitted face's FAP values
+// are estimated by aligning the frame with the neutral appearance (frame 0 seen through
+// the mesh), by Gauss–Newton with robust weights, coarse to fine; the nodes follow from
+// the FAPs, so `encode` of such a track returns them. See track_model.cpp.
 //
 // TrackMethod::Klt, the paper's §3: pyramidal KLT on every node, a forward–backward
 // check and a robust test on the displacements mark lost nodes, and the spring mesh,
