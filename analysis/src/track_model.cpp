@@ -187,7 +187,7 @@ struct ModelTracker::Impl {
     const auto R = rotation(th(3), th(4), th(5));
     const double scale = 1 + th(2);
     // Each FAP's field seen through the pose: rows 2v, 2v + 1 of s Π R D_k.
-    Eigen::Matrix<double, 2, 3> SR = scale * R[0].topRows<2>();
+    const Eigen::Matrix<double, 2, 3> SR = scale * R[0].topRows<2>();
     for (int v = 0; v < n; ++v) {
       const Eigen::Vector3d u = deformed(v, xy, z);
       const Eigen::Vector3d p = R[0] * u;
@@ -215,10 +215,9 @@ struct ModelTracker::Impl {
   void build_samples(const Level (&levels)[kLevels], const FaceModel& model) {
     for (int l = 0; l < kLevels; ++l) {
       const double s = 1.0 / (1 << l);
+      const int step = o.sample_step;
       for (std::size_t t = 0; t < model.triangles.size(); ++t) {
         if (!model.regions.empty() && model.regions[t] == Region::Eye) continue;
-        // The lips along the slit move most and are smallest: every pixel of them.
-        const int step = o.sample_step;
         const Triangle& tri = model.triangles[t];
         const Eigen::Vector2d a = s * neutral.row(tri[0]).transpose(),
                               b = s * neutral.row(tri[1]).transpose(),
@@ -465,9 +464,9 @@ struct ModelTracker::Impl {
       hide_overlapped(l, P, valid);
       // Robust scale: MAD of the valid residuals, from a histogram of 1/16 grey level
       // (a selection over every sample, each iteration, cost a tenth of the frame).
-      const double sigma = std::max(1.4826 * median_abs(res, valid), 0.5);
-      if (!(sigma < std::numeric_limits<double>::infinity()))
-        return std::numeric_limits<double>::infinity();
+      const double mad = median_abs(res, valid);
+      if (!std::isfinite(mad)) return mad;  // too few samples seen
+      const double sigma = std::max(1.4826 * mad, 0.5);
       const double k = o.tukey_c * sigma;
       // Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by
       // triangle (8 × 8: its three vertices' x, y, then gain and bias).

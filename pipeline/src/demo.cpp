@@ -1,6 +1,7 @@
 #include "fapkit/pipeline/demo.h"
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <random>
@@ -97,6 +98,37 @@ DynamicModel track_sequence(const fs::path& seq, const DatasetItem& item, const 
   return tracked;
 }
 
+// Every sequence of `d` fitted from noisy clicks (fit_sequence), in order — the clicks'
+// noise is one random sequence — with its truth.
+struct Fits {
+  std::vector<DynamicModel> truths;
+  std::vector<FittedFace> faces;
+};
+Fits fit_all(const Dataset& d, const FaceModel& truth_model, const FaceModel& base,
+             const SynthOptions& population, std::mt19937& rng) {
+  Fits f;
+  for (const DatasetItem& item : d.items) {
+    f.truths.push_back(read_dynamic_model_file(d.root / item.id / "truth.json"));
+    f.faces.push_back(
+        fit_sequence(d.root / item.id, f.truths.back(), truth_model, base, population, rng));
+  }
+  return f;
+}
+
+// body(i) for each of `n` sequences, spread over the cores, counted as `stage` progresses.
+void for_each_sequence(const DemoRun& run, const std::string& stage, int n,
+                       const std::function<void(int)>& body) {
+  std::mutex progress_mutex;
+  int done = 0;
+  parallel_for(n, [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      body(i);
+      const std::lock_guard lock(progress_mutex);
+      if (run.progress) run.progress(stage, ++done, n);
+    }
+  });
+}
+
 // 1. The population.
 void synth_stage(DemoRun& run) {
   SynthOptions& so = run.population;
@@ -174,16 +206,8 @@ void fit_and_track_stage(DemoRun& run) {
   const FaceModel& base = builtin_face();
   fapkit::TrackOptions klt_options;
   klt_options.method = TrackMethod::Klt;
-  // The fits first, in order (the clicks' noise is one random sequence), then the tracks
-  // spread over the cores.
   const int n = static_cast<int>(d.items.size());
-  std::vector<DynamicModel> truths;
-  std::vector<FittedFace> faces;
-  for (const DatasetItem& item : d.items) {
-    truths.push_back(read_dynamic_model_file(d.root / item.id / "truth.json"));
-    faces.push_back(
-        fit_sequence(d.root / item.id, truths.back(), base, base, run.population, run.click_rng));
-  }
+  const Fits fits = fit_all(d, base, base, run.population, run.click_rng);
   struct Tracked {
     std::vector<double> error;
     std::vector<PointMotion> followed;
@@ -193,21 +217,16 @@ void fit_and_track_stage(DemoRun& run) {
   std::vector<Tracked> per[2];  // [0] model-based, [1] KLT + deformation
   per[0].resize(d.items.size());
   per[1].resize(d.items.size());
-  std::mutex progress_mutex;
-  int done = 0;
-  parallel_for(n, [&](int begin, int end, int) {
-    for (int i = begin; i < end; ++i) {
-      const fs::path seq = d.root / d.items[i].id;
-      for (const int m : {0, 1}) {
-        fapkit::TrackSummary ts;
-        const DynamicModel tracked = track_sequence(seq, d.items[i], base, faces[i],
-                                                    m == 0 ? fapkit::TrackOptions{} : klt_options,
-                                                    m == 0 ? "track.json" : "track_klt.json", &ts);
-        per[m][i] = {tracking_error(tracked, truths[i]), followed_motion(tracked, truths[i], base),
-                     ts.track_seconds, ts.frames - 1};
-      }
-      const std::lock_guard lock(progress_mutex);
-      if (run.progress) run.progress("fit + track", ++done, n);
+  for_each_sequence(run, "fit + track", n, [&](int i) {
+    for (const int m : {0, 1}) {
+      fapkit::TrackSummary ts;
+      const DynamicModel tracked =
+          track_sequence(d.root / d.items[i].id, d.items[i], base, fits.faces[i],
+                         m == 0 ? fapkit::TrackOptions{} : klt_options,
+                         m == 0 ? "track.json" : "track_klt.json", &ts);
+      const DynamicModel& truth = fits.truths[i];
+      per[m][i] = {tracking_error(tracked, truth), followed_motion(tracked, truth, base),
+                   ts.track_seconds, ts.frames - 1};
     }
   });
   TrackerScores model, klt;
@@ -268,15 +287,12 @@ void guard_stage(DemoRun& run) {
   ao.out = run.o.out / "analysis_guard_truth";
   const AnalyzeSummary from_truth = run_analyze(ao);
   Dataset d = read_dataset(ao.manifest);
-  int done = 0;
-  for (DatasetItem& item : d.items) {
-    const fs::path seq = d.root / item.id;
-    const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
-    const FittedFace face = fit_sequence(seq, truth, truth_model, base, so, rng);
-    track_sequence(seq, item, base, face, fapkit::TrackOptions{}, "track.json", nullptr);
-    item.track = item.id + "/track.json";
-    if (run.progress) run.progress("guard: fit + track", ++done, static_cast<int>(d.items.size()));
-  }
+  const Fits fits = fit_all(d, truth_model, base, so, rng);
+  for_each_sequence(run, "guard: fit + track", static_cast<int>(d.items.size()), [&](int i) {
+    track_sequence(d.root / d.items[i].id, d.items[i], base, fits.faces[i], fapkit::TrackOptions{},
+                   "track.json", nullptr);
+  });
+  for (DatasetItem& item : d.items) item.track = item.id + "/track.json";
   write_dataset(ao.manifest, d);
   ao.out = run.o.out / "analysis_guard";
   const AnalyzeSummary tracked = run_analyze(ao);
