@@ -42,7 +42,7 @@ fapkit_test(face_tests face/head_test.cpp face/model_io_test.cpp face/deform_tes
   face/action_units_test.cpp
   LIBS fapkit::face)
 fapkit_test(player_tests player/renderer_test.cpp player/image_io_test.cpp player/video_sink_test.cpp
-  LIBS fapkit::player)
+  LIBS fapkit::player fapkit::converters)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
 fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
   analysis/encode_test.cpp

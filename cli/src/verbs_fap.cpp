@@ -128,7 +128,7 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
   auto* cmd = app.add_subcommand(
       "convert",
       "Convert a FAP stream between .fap, .csv and .json (.fap -> .fap normalises to 2.1), to "
-      "ARKit weights, and from and to OpenFace action units");
+      "ARKit weights and from ARKit captures, and from and to OpenFace action units");
   auto a = std::make_shared<ConvertArgs>();
   cmd->add_flag("--arkit", a->o.arkit, "write ARKit-52 blendshape weights (CSV) instead of FAPs");
   cmd->add_flag("--from-au", a->o.from_au,
@@ -136,6 +136,12 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--to-au", a->o.to_au,
                 "write the FAPs as action-unit intensities (CSV, OpenFace's AU columns)");
   cmd->add_option("--face-id", a->o.face_id, "with --from-au: the face (files with several)");
+  cmd->add_flag("--from-arkit", a->o.from_arkit,
+                "read a blendshape capture (Live Link Face CSV, MediaPipe JSON or CSV) and write "
+                "FAPs: the ARKit shapes, head and eye angles");
+  cmd->add_option("--fps", a->o.fps,
+                  "with --from-arkit: output frame rate (default: the capture's timecodes, else 30)")
+      ->check(CLI::Range(0.001, 1000.0));
   cmd->add_option("files", a->files,
                   "INPUT OUTPUT (.fap, .csv or .json); with -o, every argument is an input "
                   "(files, or folders of them)")
@@ -162,6 +168,8 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
                      const pipeline::ConvertSummary s = pipeline::run_convert(o);
                      for (const pipeline::Conversion& c : s.files) {
                        print_warnings(c.output, c.warnings);
+                       for (const std::string& n : c.notes)
+                         std::printf("%s: %s\n", printable(c.input).c_str(), printable(n).c_str());
                        if (c.error.empty())
                          std::printf("%s\n", conversion_line(c).c_str());
                        else

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "fapkit/face/unit_table.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/tables.h"
 
@@ -14,32 +15,17 @@ namespace {
 
 constexpr double kMaxIntensity = 5;
 
-// The FAPs the table uses, in number order, and the table as a matrix: FAP rows × AU
-// columns, the FAP value per unit of intensity.
-struct TableMatrix {
-  std::vector<int> faps;
-  Eigen::MatrixXd per_unit;
-};
-
-const TableMatrix& table_matrix() {
-  static const TableMatrix m = [] {
-    TableMatrix t;
-    std::map<int, int> row;
-    for (const ActionUnit& a : action_unit_table())
-      for (const AuFap& f : a.faps) row.emplace(f.fap, 0);
-    for (auto& [fap, r] : row) {
-      r = static_cast<int>(t.faps.size());
-      t.faps.push_back(fap);
+// The table as FAP rows × AU columns, the FAP value per unit of intensity.
+const UnitTable& unit_table() {
+  static const UnitTable t = [] {
+    std::vector<std::vector<UnitTerm>> columns;
+    for (const ActionUnit& a : action_unit_table()) {
+      columns.emplace_back();
+      for (const AuFap& f : a.faps) columns.back().push_back({f.fap, f.at5 / kMaxIntensity});
     }
-    const auto& table = action_unit_table();
-    t.per_unit = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(t.faps.size()),
-                                       static_cast<Eigen::Index>(table.size()));
-    for (std::size_t c = 0; c < table.size(); ++c)
-      for (const AuFap& f : table[c].faps)
-        t.per_unit(row[f.fap], static_cast<Eigen::Index>(c)) += f.at5 / kMaxIntensity;
-    return t;
+    return UnitTable(columns, kMaxIntensity, 0, 0, false);
   }();
-  return m;
+  return t;
 }
 
 }  // namespace
@@ -84,17 +70,18 @@ std::string action_unit_table_text() {
 }
 
 FapFrame action_unit_faps(const std::array<double, 17>& intensities) {
-  const TableMatrix& t = table_matrix();
+  const UnitTable& t = unit_table();
   Eigen::VectorXd x(static_cast<Eigen::Index>(intensities.size()));
   for (std::size_t k = 0; k < intensities.size(); ++k)
     x(static_cast<Eigen::Index>(k)) =
         std::isnan(intensities[k]) ? 0 : std::clamp(intensities[k], 0.0, kMaxIntensity);
-  const Eigen::VectorXd v = t.per_unit * x;
+  const Eigen::VectorXd v = t.values(x);
   FapFrame frame;
-  for (std::size_t r = 0; r < t.faps.size(); ++r) {
+  for (std::size_t r = 0; r < t.faps().size(); ++r) {
+    const int fap = t.faps()[r];
     double value = std::round(v(static_cast<Eigen::Index>(r)));
-    if (!fap_info(t.faps[r]).bidirectional) value = std::max(0.0, value);
-    frame.set(t.faps[r], static_cast<float>(value + 0.0));
+    if (!fap_info(fap).bidirectional) value = std::max(0.0, value);
+    frame.set(fap, static_cast<float>(value + 0.0));
   }
   return frame;
 }
@@ -148,33 +135,16 @@ FapStream faps_from_action_units(const LandmarkTrack& track, std::string_view so
 }
 
 LandmarkTrack action_units_from_faps(const FapStream& stream) {
-  const TableMatrix& t = table_matrix();
-  const Eigen::MatrixXd& a = t.per_unit;
-  const Eigen::MatrixXd ata = a.transpose() * a;
+  const UnitTable& t = unit_table();
   LandmarkTrack out;
   out.fps = stream.fps;
-  const auto n = a.cols();
-  Eigen::VectorXd b(a.rows());
   for (const FapFrame& f : stream.frames) {
-    for (std::size_t r = 0; r < t.faps.size(); ++r)
-      b(static_cast<Eigen::Index>(r)) = f.has(t.faps[r]) ? f.get(t.faps[r]) : 0;
-    // Bounded least squares, 0 ≤ x ≤ 5, by cyclic coordinate descent: 17 unknowns.
-    const Eigen::VectorXd atb = a.transpose() * b;
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-    for (int sweep = 0; sweep < 2000; ++sweep) {
-      double change = 0;
-      for (Eigen::Index k = 0; k < n; ++k) {
-        const double grad = ata.row(k).dot(x) - atb(k);
-        const double next = std::clamp(x(k) - grad / ata(k, k), 0.0, kMaxIntensity);
-        change = std::max(change, std::abs(next - x(k)));
-        x(k) = next;
-      }
-      if (change < 1e-9) break;
-    }
+    Eigen::VectorXd x;  // bounded least squares, 0 ≤ x ≤ 5: 17 unknowns
+    t.solve(f, x);
     LandmarkFrame lf;
     lf.number = f.number;
     lf.time_s = stream.fps > 0 ? static_cast<double>(f.number) / stream.fps : 0;
-    for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index k = 0; k < x.size(); ++k)
       lf.action_units[static_cast<std::size_t>(k)] = std::round(x(k) * 1000) / 1000;
     out.frames.push_back(lf);
   }

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "fapkit/converters/arkit.h"
+#include "fapkit/converters/arkit_capture.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/action_units.h"
@@ -23,10 +24,18 @@ Conversion convert_one(const std::string& in, const std::string& out, const Conv
   Conversion c;
   c.input = in;
   c.output = out;
-  if (o.from_au && o.to_au) throw Error("--from-au and --to-au: choose one");
-  FapStream s =
-      o.from_au ? faps_from_action_units(read_openface_csv(read_file(in), in, o.face_id, false), in)
-                : read_fap_any(in, o.read);
+  if (o.from_au + o.to_au + o.from_arkit > 1)
+    throw Error("--from-au, --to-au and --from-arkit: choose one");
+  FapStream s;
+  if (o.from_arkit) {
+    ArkitImport imported = faps_from_arkit(read_arkit_capture(read_file(in), in), o.fps, in);
+    s = std::move(imported.stream);
+    c.notes = std::move(imported.notes);
+  } else {
+    s = o.from_au
+            ? faps_from_action_units(read_openface_csv(read_file(in), in, o.face_id, false), in)
+            : read_fap_any(in, o.read);
+  }
   if (s.name.empty()) s.name = fs::path(in).stem().string();  // headerless input, AUs
   c.frames = s.frames.size();
   if (o.to_au) {

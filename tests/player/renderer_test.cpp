@@ -13,10 +13,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "fapkit/converters/arkit_capture.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/fap_io.h"
+#include "fapkit/fap/file_io.h"
 #include "fapkit/player/play.h"
 #include "fapkit/player/sinks.h"
 #include "shared_data.h"
@@ -201,6 +203,94 @@ TEST(HeadRendering, RaisedBrowsChangeTheBrowArea) {
                                            static_cast<int>(mouth.y()) - 20, 80, 40)) > 8),
             0)
       << "the mouth stays";
+}
+
+// A real Live Link Face take played on the built-in head: the frames where its curves
+// peak show what the curves say (#30). Jaw open shows the teeth, the smile lifts the lip
+// corners, the blink covers the pupils, the brow raise moves the brows and not the mouth.
+TEST(HeadRendering, ArkitTakeShowsWhatItsCurvesSay) {
+  const auto path = test::shared_dir() / "samples/arkit/livelinkface_rom.csv";
+  FAPKIT_REQUIRE_SHARED(path);
+  const ArkitCapture c = read_arkit_capture(read_file(path), path.string());
+  const FapStream s = faps_from_arkit(c, 0, path.string()).stream;
+  // The frame where `score` of the weights is highest.
+  auto peak = [&](auto score) {
+    double best = -1;
+    std::size_t at = 0;
+    for (const ArkitSample& x : c.samples) {
+      const double v = score(x.weights);
+      if (v > best) best = v, at = static_cast<std::size_t>(std::llround((x.time_s - c.samples[0].time_s) * s.fps));
+    }
+    return std::pair(at, best);
+  };
+  auto w = [](const ArkitWeights& x, std::string_view name) {
+    return static_cast<double>(x[static_cast<std::size_t>(arkit_shape_index(name))]);
+  };
+  const auto jaw = peak([&](const ArkitWeights& x) { return w(x, "jawOpen") - w(x, "mouthClose"); });
+  const auto smile = peak([&](const ArkitWeights& x) { return w(x, "mouthSmileLeft") + w(x, "mouthSmileRight"); });
+  const auto blink = peak([&](const ArkitWeights& x) { return w(x, "eyeBlinkLeft") + w(x, "eyeBlinkRight"); });
+  const auto brow = peak([&](const ArkitWeights& x) { return w(x, "browInnerUp") + w(x, "browOuterUpLeft") + w(x, "browOuterUpRight"); });
+  std::printf("peaks: jaw open %.2f at frame %zu, smile %.2f at %zu, blink %.2f at %zu, brows %.2f at %zu\n",
+              jaw.second, jaw.first, smile.second / 2, smile.first, blink.second / 2, blink.first,
+              brow.second / 3, brow.first);
+  ASSERT_GT(jaw.second, 0.5);
+  ASSERT_GT(smile.second / 2, 0.6);
+  ASSERT_GT(blink.second / 2, 0.9);
+  ASSERT_GT(brow.second / 3, 0.6);
+  HeadView v;
+  const cv::Mat neutral = v.at({});
+  // Jaw open: teeth between the lips.
+  {
+    const Vertices open = v.a.shape(s.frames[jaw.first]);
+    const Eigen::Vector2d l = v.r.project(*v.m.fdp_position("2.4", open)),
+                          rc = v.r.project(*v.m.fdp_position("2.5", open)),
+                          up = v.r.project(*v.m.fdp_position("2.2", open)),
+                          lo = v.r.project(*v.m.fdp_position("2.3", open));
+    const cv::Rect box(cv::Point(static_cast<int>(rc.x()), static_cast<int>(up.y()) - 2),
+                       cv::Point(static_cast<int>(l.x()), static_cast<int>(lo.y()) + 2));
+    const int teeth = teeth_pixels(v.r.render(open), box);
+    std::printf("jaw-open frame: %d teeth-bright pixels in the mouth\n", teeth);
+    EXPECT_GT(teeth, 100);
+  }
+  // Smile: the outer lip corners rise in the image, and the lips' pixels there change.
+  {
+    const Vertices smiled = v.a.shape(s.frames[smile.first]);
+    for (const char* corner : {"8.3", "8.4"}) {
+      const double rise = v.r.project(*v.m.fdp_position(corner)).y() -
+                          v.r.project(*v.m.fdp_position(corner, smiled)).y();
+      std::printf("smile frame: corner %s rises %.1f px\n", corner, rise);
+      EXPECT_GT(rise, 4) << corner;
+    }
+    cv::Mat diff;
+    cv::absdiff(neutral, v.r.render(smiled), diff);
+    cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+    for (const char* corner : {"8.3", "8.4"}) {
+      const Eigen::Vector2d p = v.r.project(*v.m.fdp_position(corner));
+      EXPECT_GT(cv::countNonZero(diff(cv::Rect(static_cast<int>(p.x()) - 15, static_cast<int>(p.y()) - 15, 30, 30)) > 25), 60)
+          << corner;
+    }
+  }
+  // Blink: skin over both pupils.
+  {
+    const cv::Mat closed = v.at(s.frames[blink.first]);
+    for (const char* pupil : {"3.5", "3.6"}) {
+      const Eigen::Vector2d px = v.r.project(*v.m.fdp_position(pupil));
+      EXPECT_LT(mean_around(neutral, px, 2), 50) << pupil << ": the open eye shows a dark pupil";
+      EXPECT_GT(mean_around(closed, px, 2), 100) << pupil << ": the blink's lid is skin";
+    }
+  }
+  // Brow raise: the brow areas change.
+  {
+    cv::Mat diff;
+    cv::absdiff(neutral, v.at(s.frames[brow.first]), diff);
+    cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+    for (const char* b : {"4.3", "4.4"}) {
+      const Eigen::Vector2d p = v.r.project(*v.m.fdp_position(b));
+      const int changed = cv::countNonZero(diff(cv::Rect(static_cast<int>(p.x()) - 30, static_cast<int>(p.y()) - 20, 60, 40)) > 25);
+      std::printf("brow-raise frame: brow %s, %d pixels changed\n", b, changed);
+      EXPECT_GT(changed, 150) << b;
+    }
+  }
 }
 
 // The centroid (pixels) of the pupil-dark pixels around an FDP point.

@@ -54,6 +54,10 @@ struct ConvertOptions {
   // `to_au` reads FAPs and writes the AU intensities as OpenFace's columns (CSV).
   bool from_au = false, to_au = false;
   int face_id = -1;
+  // `from_arkit` reads a blendshape capture (Live Link Face CSV, MediaPipe JSON or CSV;
+  // fapkit/converters/arkit_capture.h) and writes FAPs at `fps` (0: the capture's rate).
+  bool from_arkit = false;
+  double fps = 0;
   int jobs = 1;  // with output_dir: inputs converted at once
   FapReadOptions read;
 };
@@ -62,6 +66,7 @@ struct Conversion {
   std::size_t frames = 0;
   std::int64_t rounded = 0;           // FAP values rounded to integers (.fap output)
   std::vector<std::string> warnings;  // what a strict player would misread
+  std::vector<std::string> notes;     // from_arkit: the capture's summary
   std::string error;                  // not empty: this input failed and wrote nothing
 };
 struct ConvertSummary {
