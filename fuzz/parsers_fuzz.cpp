@@ -10,6 +10,7 @@
 #include "fapkit/player/image_io.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/analysis/dataset.h"
+#include "fapkit/converters/arkit_capture.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
@@ -49,6 +50,11 @@ void parse(std::string_view text) {
 #elif defined(FAPKIT_FUZZ_LANDMARKS)
   fapkit::read_landmarks_csv(text, "fuzz.csv");
   fapkit::read_landmarks_json(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_ARKIT)
+  // The capture readers and the import after them (timeline, repairs, resampling).
+  const fapkit::ArkitCapture c = fapkit::read_arkit_capture(text, "fuzz.csv");
+  fapkit::faps_from_arkit(c, 0, "fuzz.csv");
+  fapkit::faps_from_arkit(c, 7.5, "fuzz.csv");
 #else
 #error "choose a FAPKIT_FUZZ_* target"
 #endif

@@ -13,7 +13,7 @@ cd "$root"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json fitted track anim manifest clicks fap_csv image_header)
+[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json fitted track anim manifest clicks fap_csv image_header openface landmarks arkit)
 shared="$root/../shared"
 
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 2; }
@@ -43,6 +43,7 @@ seed_of() {
     clicks) echo "$seeds/clicks.json" ;;
     fap_csv) echo "$seeds/smile.csv" "$seeds/smile.json" ;;
     image_header) echo "$seeds"/demo/dataset/p00_anger/frames "$seeds"/demo/tracking_error.png ;;
+    arkit) echo "$shared/samples/arkit" ;;
   esac
 }
 

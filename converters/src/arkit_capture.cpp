@@ -317,23 +317,33 @@ ArkitCapture read_arkit_capture(std::string_view text, std::string_view source) 
 ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view source) {
   const std::string src(source);
   ArkitImport out;
-  const bool timed = !c.samples.empty() && c.samples.front().time_s >= 0;
-  if (!(fps > 0)) fps = c.fps > 0 ? c.fps : 30;
-  if (!(fps <= 1000)) throw Error("the frame rate must be within 0..1000", src);
-  // Each row's step on the timeline: from its time, or its order.
-  std::vector<std::int64_t> step(c.samples.size());
-  for (std::size_t i = 0; i < c.samples.size(); ++i) {
-    const ArkitSample& s = c.samples[i];
-    if (!timed) {
-      step[i] = static_cast<std::int64_t>(i);
-      continue;
-    }
-    if (i > 0 && s.time_s < c.samples[i - 1].time_s)
-      throw Error("the time goes back (" + std::to_string(s.time_s) + " s after " +
+  if (c.samples.empty()) throw Error("no rows", src);
+  const bool timed = c.samples.front().time_s >= 0;
+  for (std::size_t i = 1; timed && i < c.samples.size(); ++i)
+    if (c.samples[i].time_s < c.samples[i - 1].time_s)
+      throw Error("the time goes back (" + std::to_string(c.samples[i].time_s) + " s after " +
                       std::to_string(c.samples[i - 1].time_s) + " s): rows must be in time order",
-                  src, c.format == "MediaPipe JSON" ? 0 : s.line);
-    step[i] = static_cast<std::int64_t>(std::llround((s.time_s - c.samples.front().time_s) * fps));
+                  src, c.format == "MediaPipe JSON" ? 0 : c.samples[i].line);
+  // The capture's own rate: from its timecodes, else its median time step, else the one
+  // asked for (or 30). Its rows are placed on that timeline first, repaired there, and
+  // resampled to `fps` after.
+  double rate = c.fps;
+  if (!(rate > 0) && timed) {
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < c.samples.size(); ++i)
+      if (c.samples[i].time_s > c.samples[i - 1].time_s) dt.push_back(c.samples[i].time_s - c.samples[i - 1].time_s);
+    if (!dt.empty()) {
+      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+      rate = 1 / dt[dt.size() / 2];
+    }
   }
+  if (!(fps > 0)) fps = rate > 0 ? rate : 30;
+  if (!(rate > 0)) rate = fps;
+  if (!(fps <= 1000) || !(rate <= 1e4)) throw Error("the frame rate must be within 0..1000", src);
+  std::vector<std::int64_t> step(c.samples.size());
+  for (std::size_t i = 0; i < c.samples.size(); ++i)
+    step[i] = timed ? static_cast<std::int64_t>(std::llround((c.samples[i].time_s - c.samples.front().time_s) * rate))
+                    : static_cast<std::int64_t>(i);
   const auto rows = static_cast<std::int64_t>(c.samples.size());
   const std::int64_t steps = step.back() + 1;
   if (steps > 64 * rows + 64)
@@ -344,7 +354,7 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
   // The row that fills each step (the first one there), -1: none.
   std::vector<std::int64_t> row(static_cast<std::size_t>(steps), -1);
   std::int64_t duplicates = 0, lost = 0;
-  std::vector<std::pair<std::int64_t, std::int64_t>> lost_spans;  // frames, first and last
+  std::vector<std::pair<std::int64_t, std::int64_t>> lost_spans;  // steps, first and last
   for (std::size_t i = 0; i < c.samples.size(); ++i) {
     auto& r = row[static_cast<std::size_t>(step[i])];
     if (r >= 0) {
@@ -358,39 +368,46 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
       else lost_spans.emplace_back(step[i], step[i]);
     }
   }
-  // Measured steps: a row with the face.
-  std::vector<std::int64_t> measured;
+  std::vector<std::int64_t> measured;  // steps with a row that has the face
   for (std::int64_t n = 0; n < steps; ++n) {
     const std::int64_t r = row[static_cast<std::size_t>(n)];
     if (r >= 0 && c.samples[static_cast<std::size_t>(r)].face) measured.push_back(n);
   }
   if (measured.empty()) throw Error("no row has the face", src);
   const std::int64_t filled = steps - (rows - duplicates);
+  const ArkitSample& first = c.samples[static_cast<std::size_t>(row[static_cast<std::size_t>(measured.front())])];
+  const bool eyes = first.eyes.has_value(), head = first.head.has_value();
+  // The value at capture time `t` (in steps): linear between the measured steps around it,
+  // held at the ends.
+  auto at = [&](std::int64_t m) -> const ArkitSample& {
+    return c.samples[static_cast<std::size_t>(row[static_cast<std::size_t>(m)])];
+  };
   int bounded = 0;
+  const auto frames = static_cast<std::int64_t>(std::floor(static_cast<double>(steps - 1) / rate * fps + 1e-6)) + 1;
+  check_frames(frames, src);
   out.stream.fps = fps;
-  std::size_t k = 0;  // measured[k]: the first measured step at or after n
-  for (std::int64_t n = 0; n < steps; ++n) {
-    while (k < measured.size() && measured[k] < n) ++k;
-    const ArkitSample* a = nullptr;
-    const ArkitSample* b = nullptr;
+  std::size_t k = 0;  // measured[k]: the first measured step at or after t
+  for (std::int64_t n = 0; n < frames; ++n) {
+    const double t = static_cast<double>(n) * rate / fps;
+    while (k < measured.size() && static_cast<double>(measured[k]) < t - 1e-9) ++k;
+    const ArkitSample *a, *b;
     double w = 0;
-    auto at = [&](std::int64_t m) { return &c.samples[static_cast<std::size_t>(row[static_cast<std::size_t>(m)])]; };
-    if (k == measured.size()) a = b = at(measured.back());
-    else if (measured[k] == n || k == 0) a = b = at(measured[k]);
+    if (k == measured.size()) a = b = &at(measured.back());
+    else if (k == 0 || std::abs(static_cast<double>(measured[k]) - t) < 1e-9) a = b = &at(measured[k]);
     else {
-      a = at(measured[k - 1]);
-      b = at(measured[k]);
-      w = static_cast<double>(n - measured[k - 1]) / static_cast<double>(measured[k] - measured[k - 1]);
+      a = &at(measured[k - 1]);
+      b = &at(measured[k]);
+      w = (t - static_cast<double>(measured[k - 1])) / static_cast<double>(measured[k] - measured[k - 1]);
     }
     ArkitWeights weights;
     for (std::size_t s = 0; s < weights.size(); ++s)
       weights[s] = static_cast<float>(a->weights[s] + w * (b->weights[s] - a->weights[s]));
     FapFrame f = arkit_faps(weights, &bounded);
-    if (a->eyes && b->eyes) {
+    if (eyes && a->eyes && b->eyes) {
       const Eigen::Vector4d e = *a->eyes + w * (*b->eyes - *a->eyes);
       for (int i = 0; i < 4; ++i) f.set(23 + i, static_cast<float>(std::round(e(i) * 1e5)));
     }
-    if (a->head && b->head) {
+    if (head && a->head && b->head) {
       const Eigen::Vector3d h = *a->head + w * (*b->head - *a->head);
       for (int i = 0; i < 3; ++i) f.set(48 + i, static_cast<float>(std::round(h(i) * 1e5)));
     }
@@ -400,9 +417,13 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
   // The summary.
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s, %lld rows at %.6g frames/s%s", c.format.c_str(),
-                static_cast<long long>(rows), fps,
-                c.fps > 0 && std::abs(c.fps - fps) < 1e-9 ? " (from the timecodes)" : "");
+                static_cast<long long>(rows), rate,
+                c.fps > 0 ? " (from the timecodes)" : (timed ? " (from the times)" : ""));
   out.notes.emplace_back(buf);
+  if (std::abs(rate - fps) > 1e-9) {
+    std::snprintf(buf, sizeof buf, "resampled to %.6g frames/s", fps);
+    out.notes.emplace_back(buf);
+  }
   if (lost) {
     std::string spans;
     for (std::size_t i = 0; i < lost_spans.size() && i < 5; ++i) {
@@ -411,7 +432,7 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
     }
     if (lost_spans.size() > 5) spans += ", ...";
     out.notes.push_back(std::to_string(lost) + " row" + (lost == 1 ? "" : "s") +
-                        " without the face, interpolated (frames " + spans + ")");
+                        " without the face, interpolated (capture frames " + spans + ")");
   }
   if (duplicates)
     out.notes.push_back(std::to_string(duplicates) + " row" + (duplicates == 1 ? "" : "s") +
@@ -427,8 +448,6 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
     for (const std::string& m : c.missing) names += (names.empty() ? "" : ", ") + m;
     out.notes.push_back("not in the file, left at 0: " + names);
   }
-  const bool eyes = c.samples[static_cast<std::size_t>(measured.front())].eyes.has_value();
-  const bool head = c.samples[static_cast<std::size_t>(measured.front())].head.has_value();
   out.notes.push_back(std::string("head rotation (FAPs 48-50): ") +
                       (head ? "from the capture's angles" : "none in the file") +
                       "; gaze (FAPs 23-26): " + (eyes ? "from the eye angles" : "from the eyeLook shapes"));

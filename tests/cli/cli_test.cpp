@@ -307,6 +307,83 @@ TEST_F(CliTest, FromAnOpenFaceCsvToEveryOutput) {
     EXPECT_EQ(libs.find(heavy), std::string::npos) << heavy << " loaded by import:\n" << libs;
 }
 
+// #30: a Live Link Face take in, and everything after it; bad captures refused.
+TEST_F(CliTest, FromALiveLinkFaceTakeToEveryOutput) {
+  const auto take = test::shared_dir() / "samples/arkit/livelinkface_rom.csv";
+  FAPKIT_REQUIRE_SHARED(take);
+  const std::string d = dir_.string();
+  auto r = run_fapkit("convert --from-arkit " + take.string() + " " + d + "/take.fap");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string& note : std::vector<std::string>{"Live Link Face CSV, 4030 rows at 30 frames/s (from the timecodes)",
+                           "1 row on a time step another row had (duplicated timecodes), dropped",
+                           "3 time steps no row had (dropped timecodes), interpolated",
+                           "gaze (FAPs 23-26): from the eye angles", "-> " + d + "/take.fap (4032 frames)"})
+    EXPECT_NE(r.output.find(note), std::string::npos) << note << "\n" << r.output;
+  const FapStream s = read_fap_file(dir_ / "take.fap");
+  EXPECT_EQ(s.fps, 30);
+  EXPECT_EQ(s.frames.size(), 4032u);
+  for (const std::string& args :
+       {"play --fap " + d + "/take.fap --size 64x64 --fps 2 -o " + d + "/frames",
+        "export --fap " + d + "/take.fap -o " + d + "/take.glb",
+        "convert --arkit " + d + "/take.fap " + d + "/back.csv",
+        "convert --from-arkit --fps 60 " + take.string() + " " + d + "/take60.json"}) {
+    SCOPED_TRACE(args);
+    r = run_fapkit(args);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00100.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "take.glb"));
+  EXPECT_EQ(read_fap_any(dir_ / "take60.json").frames.size(), 8063u);  // 4032 steps at 30
+  const std::string back = read_file(dir_ / "back.csv");
+  EXPECT_EQ(std::count(back.begin(), back.end(), '\n'), 4033);
+}
+
+TEST_F(CliTest, BadCapturesExit2WithFileLineAndColumnAndWriteNothing) {
+  const std::string header =
+      "Timecode,BlendShapeCount,EyeBlinkLeft,EyeLookDownLeft,EyeLookInLeft,EyeLookOutLeft,"
+      "EyeLookUpLeft,EyeSquintLeft,EyeWideLeft,EyeBlinkRight,EyeLookDownRight,EyeLookInRight,"
+      "EyeLookOutRight,EyeLookUpRight,EyeSquintRight,EyeWideRight,JawForward,JawRight,JawLeft,"
+      "JawOpen,MouthClose,MouthFunnel,MouthPucker,MouthRight,MouthLeft,MouthSmileLeft,"
+      "MouthSmileRight,MouthFrownLeft,MouthFrownRight,MouthDimpleLeft,MouthDimpleRight,"
+      "MouthStretchLeft,MouthStretchRight,MouthRollLower,MouthRollUpper,MouthShrugLower,"
+      "MouthShrugUpper,MouthPressLeft,MouthPressRight,MouthLowerDownLeft,MouthLowerDownRight,"
+      "MouthUpperUpLeft,MouthUpperUpRight,BrowDownLeft,BrowDownRight,BrowInnerUp,BrowOuterUpLeft,"
+      "BrowOuterUpRight,CheekPuff,CheekSquintLeft,CheekSquintRight,NoseSneerLeft,NoseSneerRight,"
+      "TongueOut\n";
+  auto row = [](const std::string& tc, const std::string& jaw) {
+    std::string r = tc + ",52";
+    for (int k = 0; k < 52; ++k) r += k == 17 ? "," + jaw : ",0";
+    return r + "\n";
+  };
+  std::string missing = header;
+  missing.replace(missing.find(",JawOpen"), 8, "");
+  const std::vector<BadInput> cases = {
+      {"empty", "", "empty file: no header, no rows"},
+      {"ragged", header + row("10:00:00:00.0", "0.5") + "10:00:00:02.0,52,0.1,0.2\n",
+       ":3: expected 54 columns as the header has, found 4"},
+      {"missing_shape", missing + "10:00:00:00.0,52\n", ":1: no column for the blendshape 'jawOpen'"},
+      {"not_a_number", header + row("10:00:00:00.0", "wide"),
+       ":2: column 20 'JawOpen': expected a number, found 'wide'"},
+      {"nan", header + row("10:00:00:00.0", "NaN"), ":2: column 20 'JawOpen': expected a number, found 'NaN'"},
+      {"out_of_range", header + row("10:00:00:00.0", "7"),
+       ":2: column 20 'JawOpen': expected a weight in [0, 1], found 7"},
+      {"time_goes_back", header + row("10:00:01:00.0", "0") + row("10:00:00:10.0", "0"),
+       ":3: the time goes back"},
+  };
+  for (const BadInput& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto in = write(std::string(c.name) + ".csv", c.content);
+    const auto out = dir_ / (std::string(c.name) + ".fap");
+    const auto r = run_fapkit("convert --from-arkit " + in.string() + " " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("fapkit convert: error: " + in.string() + ":"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST_F(CliTest, PlayAndExportManyInputs) {
   const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
   auto r = run_fapkit("export " + smile + " " + smile + " --output-dir " + (dir_ / "g").string());

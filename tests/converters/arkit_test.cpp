@@ -215,7 +215,7 @@ TEST(ArkitCapture, LostRowsAndDroppedOrDuplicatedTimecodesAreRepairedAndReported
   for (int i = 0; i < 7; ++i) EXPECT_EQ(im.stream.frames[i].get(3), expect[i]) << "frame " << i;
   std::string notes;
   for (const std::string& n : im.notes) notes += n + "\n";
-  EXPECT_NE(notes.find("2 rows without the face, interpolated (frames 2-3)"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("2 rows without the face, interpolated (capture frames 2-3)"), std::string::npos) << notes;
   EXPECT_NE(notes.find("1 row on a time step another row had"), std::string::npos) << notes;
   EXPECT_NE(notes.find("1 time step no row had"), std::string::npos) << notes;
 }
