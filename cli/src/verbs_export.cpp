@@ -47,7 +47,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--tolerance", flags.gltf.tolerance,
                   "keyframe reduction tolerance, in weight units")
       ->capture_default_str();
-  cmd->add_option("--targets", a->targets, "used (the stream's FAP directions) or all")
+  cmd->add_option("--targets", a->targets, "used (the stream's FAP directions), all, or arkit (the 52 ARKit shapes, by their names)")
       ->capture_default_str();
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");
   cmd->add_flag("--control-mesh", flags.control_mesh,
@@ -67,14 +67,15 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       ->capture_default_str();
   verbs.push_back(
       {cmd, [a] {
-         if (a->targets != "used" && a->targets != "all")
-           throw Error("--targets must be used or all");
+         if (a->targets != "used" && a->targets != "all" && a->targets != "arkit")
+           throw Error("--targets must be used, all or arkit");
          pipeline::ExportOptions o = a->o;
          if (o.output.empty() == o.output_dir.empty())
            throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
          if (!o.inputs.empty() && o.output_dir.empty())
            throw Error("several inputs go with --output-dir DIR");
          o.all_targets = a->targets == "all";
+         o.arkit_targets = a->targets == "arkit";
          const pipeline::ExportSummary s = pipeline::run_export(o);
          if (!o.output_dir.empty()) return print_exports(o, s);
          const GltfSummary& g = s.gltf;

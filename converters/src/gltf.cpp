@@ -7,6 +7,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "fapkit/converters/arkit.h"
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 
@@ -73,6 +74,31 @@ MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream
       if (v > 0) w[t] = static_cast<float>(std::min(1.0, v / dirs[t].scale));
     }
     a.weights.push_back(std::move(w));
+    a.rotations.emplace_back(animator.head_rotation(f));
+    rotates |= f.has(48) || f.has(49) || f.has(50);
+  }
+  if (!rotates) a.rotations.clear();
+  return a;
+}
+
+MorphAnimation arkit_morph_animation(const FaceAnimator& animator, const FapStream* stream) {
+  MorphAnimation a = fap_morph_animation(animator, nullptr);
+  a.target_names.clear();
+  a.targets.clear();
+  for (const ArkitShape& shape : arkit_shapes()) {
+    Vertices t = Vertices::Zero(a.neutral.rows(), 3);
+    for (const UnitTerm& term : shape.terms)
+      if (animator.has_field(term.fap)) t += term.per_unit * animator.field(term.fap);
+    a.target_names.emplace_back(shape.name);
+    a.targets.push_back(std::move(t));
+  }
+  if (!stream) return a;
+  a.fps = stream->fps;
+  bool rotates = false;
+  Eigen::VectorXd warm;
+  for (const FapFrame& f : stream->frames) {
+    const ArkitWeights w = arkit_weights(f, warm);
+    a.weights.emplace_back(w.begin(), w.end());
     a.rotations.emplace_back(animator.head_rotation(f));
     rotates |= f.has(48) || f.has(49) || f.has(50);
   }

@@ -43,12 +43,14 @@ MorphAnimation fap_morphs(const ExportOptions& o, const GltfHead* head,
                           const FaceAnimator& animator, const std::string& fap) {
   MorphAnimation a;
   if (fap.empty()) {
-    a = fap_morph_animation(animator, nullptr, o.all_targets);
+    a = o.arkit_targets ? arkit_morph_animation(animator, nullptr)
+                        : fap_morph_animation(animator, nullptr, o.all_targets);
   } else {
     FapReadOptions read;
     read.values_x20 = o.values_x20;
     const FapStream s = read_fap_any(fap, read);
-    a = fap_morph_animation(animator, &s, o.all_targets);
+    a = o.arkit_targets ? arkit_morph_animation(animator, &s)
+                        : fap_morph_animation(animator, &s, o.all_targets);
   }
   return head ? with_head(a, *head) : a;
 }

@@ -1,6 +1,8 @@
 // glTF export, checked by real clients: the Khronos validator and three.js (node).
 #include "fapkit/converters/gltf.h"
 
+#include "fapkit/converters/arkit.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -125,6 +127,35 @@ TEST_F(GltfTest, BakedJsonGltfAndAllTargets) {
   EXPECT_EQ(g.keyframes, 10);
   EXPECT_GT(g.targets, 60);
   EXPECT_CLIENTS_ACCEPT(dir_ / "all.gltf", g.targets, 2);
+}
+
+// ARKit-named targets (#30): the 52 shapes, each the sum of its FAPs' fields, animated by
+// the stream's ARKit weights; Khronos' validator and three.js read the file.
+TEST_F(GltfTest, ArkitTargetsCarryTheShapesByName) {
+  const FaceAnimator a(builtin_face());
+  FapStream s;
+  s.fps = 30;
+  for (int i = 0; i < 20; ++i) {
+    ArkitWeights w{};
+    w[static_cast<std::size_t>(arkit_shape_index("jawOpen"))] = static_cast<float>(i) / 19.f;
+    w[static_cast<std::size_t>(arkit_shape_index("mouthSmileLeft"))] = 0.5f;
+    s.frames.push_back(arkit_faps(w));
+  }
+  const MorphAnimation m = arkit_morph_animation(a, &s);
+  ASSERT_EQ(m.target_names.size(), 52u);
+  EXPECT_EQ(m.target_names[17], "jawOpen");
+  // jawOpen's target is open_jaw's field at 1000.
+  EXPECT_LT((m.targets[17] - 1000 * a.field(3)).norm(), 1e-9);
+  const auto smile = static_cast<std::size_t>(arkit_shape_index("mouthSmileLeft"));
+  EXPECT_LT((m.targets[smile] - (300 * a.field(59) + 300 * a.field(12) + 100 * a.field(53) +
+                                 100 * a.field(6))).norm(), 1e-9);
+  ASSERT_EQ(m.weights.size(), 20u);
+  EXPECT_NEAR(m.weights.back()[17], 1.f, 0.01f);
+  EXPECT_NEAR(m.weights[10][17], 10 / 19.f, 0.01f);
+  EXPECT_NEAR(m.weights[10][smile], 0.5f, 0.01f);
+  const GltfSummary g = write_gltf(dir_ / "arkit.glb", m);
+  EXPECT_EQ(g.targets, 52);
+  EXPECT_CLIENTS_ACCEPT(dir_ / "arkit.glb", 52, 1);
 }
 
 // The full head: the player's head, its colours and atlas, the eyes turning in a target.

@@ -52,6 +52,11 @@ struct MorphAnimation {
 // From a FAP stream on an animator's model (stream null: the static model, no animation).
 MorphAnimation fap_morph_animation(const FaceAnimator& animator, const FapStream* stream,
                                    bool all_targets = false);
+// The 52 ARKit shapes as targets (fapkit/converters/arkit.h: each shape's displacement is
+// Σ its terms' value × FAP field), named as ARKit names them, and the stream's ARKit
+// weights per frame; for tools that expect those names. What the shapes cannot express of
+// a stream is not in the file.
+MorphAnimation arkit_morph_animation(const FaceAnimator& animator, const FapStream* stream);
 // From explicit per-frame shapes (fapkit.anim): one target per frame, weights one-hot.
 MorphAnimation frame_morph_animation(const FaceModel& model, const std::vector<Vertices>& frames,
                                      double fps);

@@ -15,6 +15,7 @@ struct ExportOptions {
   ModelSpec model;            // without `face` or `anim`
   std::string face;           // a fitted face: its neutral shape and photo
   bool all_targets = false;   // every FAP direction, not only the stream's
+  bool arkit_targets = false; // the 52 ARKit shapes as targets instead of the FAP directions
   bool control_mesh = false;  // the model's control mesh instead of the full head
                               // (the head is exported when there is no photo texture)
   bool values_x20 = false;
