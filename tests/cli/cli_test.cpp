@@ -333,6 +333,13 @@ TEST_F(CliTest, FromALiveLinkFaceTakeToEveryOutput) {
   }
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00100.png"));
   EXPECT_TRUE(fs::exists(dir_ / "take.glb"));
+  const auto candide = test::shared_dir() / "models/candide3.wfm";
+  if (fs::exists(candide)) {  // another face model plays it too
+    r = run_fapkit("play --fap " + d + "/take.fap --model " + candide.string() +
+                   " --size 64x64 --fps 1 -o " + d + "/candide");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir_ / "candide" / "frame_00100.png"));
+  }
   EXPECT_EQ(read_fap_any(dir_ / "take60.json").frames.size(), 8063u);  // 4032 steps at 30
   const std::string back = read_file(dir_ / "back.csv");
   EXPECT_EQ(std::count(back.begin(), back.end(), '\n'), 4033);
