@@ -225,6 +225,9 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
                   "dlib's 68-point shape predictor (Debian libdlib-data)")
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "per-frame errors (CSV: frame, played, still)");
+  cmd->add_option("--plot", o->plot, "those errors along the video (PNG)");
+  cmd->add_option("--sheet", o->sheet,
+                  "a contact sheet of real | played frames with dlib's landmarks (PNG)");
   verbs.push_back({cmd, [o] {
                      ProgressBar bar("resynth");
                      const pipeline::ResynthSummary s = media_verbs().resynth(*o, std::ref(bar));

@@ -24,6 +24,12 @@ void print_demo(const pipeline::DemoOptions& o, const pipeline::DemoSummary& s) 
   for (const pipeline::GuardRoundTrip& r : s.guard_round_trip)
     std::printf("%-10s %17.1f%% %8d %17.1f%% %8d\n", r.expression.c_str(), 100 * r.error_tracked,
                 r.flipped_tracked, 100 * r.error_truth, r.flipped_truth);
+  if (s.real_video)
+    std::printf("real video %s: %d frames at %.0f frames/s; played on the face %.4f, a still face "
+                "%.4f: ratio %.2f (%d compared)\n",
+                s.real_video->video.filename().string().c_str(), s.real_video->frames,
+                s.real_video->track_fps, s.real_video->median, s.real_video->still_median,
+                s.real_video->ratio, s.real_video->compared);
   if (!s.motion.empty())
     std::printf(
         "motion followed (median per FDP point): least %.2f (%s) model-based, KLT + "
@@ -53,6 +59,9 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--guard-model", o->guard_model,
                   "also make a population with this model (e.g. candide3.wfm), track it with the "
                   "built-in one and report its round trip");
+  cmd->add_option("--real-video", o->real_video,
+                  "also run fit --auto, track --anchor, encode and resynth on this face video "
+                  "(scripts/fetch-real-media.sh) and report it");
   verbs.push_back({cmd, [o] {
                      std::unique_ptr<ProgressBar> bar;
                      std::string current;

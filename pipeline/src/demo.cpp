@@ -21,6 +21,10 @@
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/parallel.h"
 #include "fapkit/pipeline/analyze.h"
+#include "fapkit/pipeline/encode.h"
+#include "fapkit/pipeline/fit.h"
+#include "fapkit/pipeline/resynth.h"
+#include "fapkit/pipeline/track.h"
 #include "fapkit/pipeline/synth.h"
 #include "fapkit/player/play.h"
 #include "synth_camera.h"
@@ -306,6 +310,56 @@ void guard_stage(DemoRun& run) {
                    ", tracked with the built-in model");
 }
 
+// The README's path on a real video, judged at the end of the chain (resynth).
+void real_video_stage(DemoRun& run) {
+  const fs::path dir = run.o.out / "real_video";
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const std::string video = run.o.real_video.string();
+  FitOptions fo;
+  fo.image = video;
+  fo.automatic = true;
+  fo.output = (dir / "fitted.json").string();
+  fo.overlay = (dir / "fitted_overlay.png").string();
+  run_fit(fo, run.progress_of("real video: fit"));
+  TrackOptions to;
+  to.video = video;
+  to.init = fo.output;
+  to.tracker.landmark_model = kDefaultLandmarkModel;
+  to.output = (dir / "track.json").string();
+  const TrackSummary ts = run_track(to, run.progress_of("real video: track"));
+  EncodeOptions eo;
+  eo.track = to.output;
+  eo.output = (dir / "video.fap").string();
+  const EncodeSummary es = run_encode(eo);
+  DemoRealVideo r;
+  r.video = run.o.real_video;
+  r.frames = ts.tracker.frames;
+  r.track_fps = ts.tracker.track_seconds > 0 ? ts.tracker.frames / ts.tracker.track_seconds : 0;
+  r.landmark_share = ts.tracker.track_seconds > 0 ? ts.tracker.anchor_seconds / ts.tracker.track_seconds : 0;
+  r.faps = static_cast<int>(es.faps);
+  r.bounded_faps = static_cast<int>(es.bound.size());
+  ResynthOptions ro;
+  ro.video = video;
+  ro.face = fo.output;
+  ro.fap = eo.output;
+  ro.every = std::max(1, r.frames / (run.o.quick ? 60 : 400));  // a few hundred comparisons
+  ro.output = (dir / "resynth.csv").string();
+  ro.plot = (dir / "resynth.png").string();
+  ro.sheet = (dir / "resynth_sheet.png").string();
+  const ResynthSummary rs = run_resynth(ro, run.progress_of("real video: resynth"));
+  r.compared = rs.frames;
+  r.real_found = rs.real_found;
+  r.played_found = rs.played_found;
+  r.every = ro.every;
+  r.median = rs.median;
+  r.still_median = rs.still_median;
+  r.ratio = rs.ratio;
+  run.summary.real_video = r;
+  run.finish_stage("real video: fit --auto, track --anchor, encode, resynth (" +
+                   std::to_string(r.frames) + " frames)");
+}
+
 // A target face outside the population: its photo rendered, then fitted from clicks.
 struct Target {
   cv::Mat photo;
@@ -407,6 +461,7 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   fit_and_track_stage(run);
   analyze_stage(run);
   if (!o.guard_model.empty()) guard_stage(run);
+  if (!o.real_video.empty()) real_video_stage(run);
   const Target target = target_stage(run, o.out / "target");
   synthesis_stage(run, target, o.out / "target");
   run.summary.report = o.out / "index.html";

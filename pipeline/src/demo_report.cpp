@@ -117,6 +117,21 @@ std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
     total += st.seconds;
   }
   const std::string cards = media_cards(analysis, representatives);
+  std::string real;
+  if (s.real_video) {
+    const DemoRealVideo& r = *s.real_video;
+    real = format(
+        "<p><code>%s</code>: %d frames, tracked at %.0f frames/s (dlib's landmarks %.0f %% of "
+        "that time), %d FAPs encoded (%d bounded by the human range somewhere).</p>\n"
+        "<table><tr><th class=\"name\">stream played on the fitted face</th><th>median error / IOD</th></tr>\n"
+        "<tr><td class=\"name\">the encoded .fap</td><td>%.4f</td></tr>\n"
+        "<tr><td class=\"name\">a still face (its first frame)</td><td>%.4f</td></tr>\n"
+        "<tr><th class=\"name\">ratio (goal ≤ 0.70)</th><th>%.2f</th></tr></table>\n"
+        "<p>Every %d-th frame compared: %d, a face in %d real frames and %d played.</p>\n",
+        html_escape(r.video.filename().string()).c_str(), r.frames, r.track_fps, 100 * r.landmark_share,
+        r.faps, r.bounded_faps, r.median, r.still_median, r.ratio, r.every, r.compared, r.real_found,
+        r.played_found);
+  }
   return fill_template(
       kDemoReportTemplate,
       {{"sequences", std::to_string(s.sequences)},
@@ -133,9 +148,10 @@ std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
                s.mean_error_model_px, s.track_fps_model, s.mean_error_klt_px, s.track_fps_klt)},
        {"representatives", representatives},
        {"synthesis_cards", cards},
+       {"real_video_summary", real},
        {"timing_rows", timings},
        {"total_seconds", format("%.2f", total)}},
-      {{"guard", !s.guard_round_trip.empty()}});
+      {{"guard", !s.guard_round_trip.empty()}, {"real_video", s.real_video.has_value()}});
 }
 
 }  // namespace fapkit::pipeline

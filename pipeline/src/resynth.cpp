@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/analysis/landmarks.h"
@@ -13,9 +14,39 @@
 #include "fapkit/fap/error.h"
 #include "fapkit/fap/file_io.h"
 #include "fapkit/fap/ops.h"
+#include "fapkit/player/image_io.h"
 #include "fapkit/player/renderer.h"
+#include "fapkit/player/sinks.h"
 
 namespace fapkit::pipeline {
+namespace {
+
+constexpr int kSheetPairs = 12;
+
+// The 68 points as small dots.
+void draw_points(cv::Mat& img, const Landmarks68& p, const cv::Scalar& colour) {
+  const int r = std::max(1, img.cols / 240);
+  for (const Eigen::Vector2d& q : p)
+    cv::circle(img, cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))),
+               r, colour, cv::FILLED, cv::LINE_AA);
+}
+
+// Real | played, each with its landmarks, the error written under them.
+cv::Mat pair_image(cv::Mat real, cv::Mat played, const Landmarks68& real_points,
+                   const Landmarks68& played_points, double error) {
+  draw_points(real, real_points, {60, 220, 60});
+  draw_points(played, played_points, {60, 160, 255});
+  cv::Mat pair;
+  cv::hconcat(real, played, pair);
+  char label[64];
+  std::snprintf(label, sizeof label, "real | played   %.4f IOD", error);
+  const double scale = std::max(0.4, pair.cols / 900.0);
+  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 3, cv::LINE_AA);
+  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, 1, cv::LINE_AA);
+  return pair;
+}
+
+}  // namespace
 
 ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   if (o.every < 1) throw Error("--every must be 1 or more (got " + std::to_string(o.every) + ")");
@@ -44,6 +75,10 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   cv::Mat real = photo;
   const int total = std::min(static_cast<int>(anim.frames.size()),
                              video.count() > 0 ? video.count() : static_cast<int>(anim.frames.size()));
+  // The sheet's frames: evenly spaced compared frames (the nearest with faces in both).
+  const int sheet_step = std::max(o.every, total / kSheetPairs);
+  std::vector<cv::Mat> pairs;
+  std::vector<int> pair_numbers;
   for (int f = 0; f < static_cast<int>(anim.frames.size()); ++f) {
     if (f > 0 && !video.next(real)) break;
     if (f == 0) still = detector.detect(renderer.render(pixels_to_up(anim.frames[0])));
@@ -52,12 +87,18 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
     const auto truth = detector.detect(real);
     if (truth) {
       ++s.real_found;
-      const auto played = detector.detect(renderer.render(pixels_to_up(anim.frames[f])));
+      const cv::Mat played_image = renderer.render(pixels_to_up(anim.frames[f]));
+      const auto played = detector.detect(played_image);
       if (played) {
         ++s.played_found;
         s.frame.push_back(f);
         s.played.push_back(inner_landmark_error(*played, *truth));
         s.still.push_back(still ? inner_landmark_error(*still, *truth) : 1.0);
+        if (!o.sheet.empty() && f >= static_cast<int>(pairs.size()) * sheet_step &&
+            static_cast<int>(pairs.size()) < kSheetPairs) {
+          pairs.push_back(pair_image(real.clone(), played_image.clone(), *truth, *played, s.played.back()));
+          pair_numbers.push_back(f);
+        }
       }
     }
     if (progress) progress(f + 1, total);
@@ -76,6 +117,21 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
     }
     write_file_atomic(o.output, csv);
   }
+  if (!o.plot.empty()) {
+    std::vector<double> played(static_cast<std::size_t>(total), 0), still(played.size(), 0);
+    for (std::size_t i = 0; i < s.frame.size(); ++i) {  // held until the next compared frame
+      const std::size_t end = i + 1 < s.frame.size() ? static_cast<std::size_t>(s.frame[i + 1]) : played.size();
+      for (auto f = static_cast<std::size_t>(s.frame[i]); f < end && f < played.size(); ++f)
+        played[f] = s.played[i], still[f] = s.still[i];
+    }
+    char title[128];
+    std::snprintf(title, sizeof title, "Re-synthesis: played %.4f, still face %.4f (ratio %.2f)",
+                  s.median, s.still_median, s.ratio);
+    write_image(o.plot, plot_series({played, still}, {"the stream played on the face", "a still face"},
+                                    title, "dlib landmarks, error / inter-ocular distance"));
+  }
+  if (!o.sheet.empty() && !pairs.empty())
+    write_image(o.sheet, contact_sheet(pairs, pair_numbers, 3, std::min(2 * face.image_width, 640)));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -29,10 +30,16 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   const bool guard = fs::exists(candide);
   if (!guard)
     std::printf("note: no guard population: needs %s (../shared/models)\n", candide.c_str());
+  // With real media (scripts/fetch-real-media.sh DIR; FAPKIT_MEDIA=DIR), the real-video stage.
+  const char* media = std::getenv("FAPKIT_MEDIA");
+  const fs::path clip = media ? fs::path(media) / "cap13_edit2.mp4" : fs::path();
+  const bool real = media && fs::exists(clip);
+  if (!real) std::printf("note: no real-video stage: needs FAPKIT_MEDIA=DIR with cap13_edit2.mp4\n");
   pipeline::DemoOptions o;
   o.out = out;
   o.quick = true;
   if (guard) o.guard_model = candide;
+  if (real) o.real_video = clip;
   std::vector<std::string> stages;
   const pipeline::DemoSummary summary =
       pipeline::run_demo(o, [&](const std::string& stage, int, int) {
@@ -42,8 +49,21 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   EXPECT_EQ(summary.round_trip.size(), 6u);
   std::vector<std::string> expected = {"synth", "fit + track", "analyze"};
   if (guard) expected.insert(expected.end(), {"guard: synth", "guard: fit + track"});
+  if (real) expected.insert(expected.end(), {"real video: track", "real video: resynth"});
   expected.push_back("apply + play + export");
+  std::erase(stages, "real video: fit");  // (the fit reports no progress of its own)
   EXPECT_EQ(stages, expected);
+  EXPECT_EQ(summary.real_video.has_value(), real);
+  if (real) {
+    // The stream from the video, played on the person's face, beats a still face, and
+    // dlib finds the face in every played frame it looked at.
+    const pipeline::DemoRealVideo& r = *summary.real_video;
+    EXPECT_EQ(r.frames, 765);
+    EXPECT_EQ(r.played_found, r.compared);
+    EXPECT_LT(r.ratio, 0.85) << r.median << " vs still " << r.still_median;
+    for (const char* f : {"resynth.png", "resynth_sheet.png", "resynth.csv", "video.fap"})
+      EXPECT_TRUE(fs::exists(out / "real_video" / f)) << f;
+  }
   if (guard) {
     // The truth, encoded with Candide-3 itself, gives the prototypes back.
     EXPECT_EQ(summary.guard_round_trip.size(), 6u);
@@ -105,6 +125,7 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   EXPECT_GT(links, 30);
   EXPECT_NE(text.find("Table 1"), std::string::npos);
   EXPECT_EQ(text.find("Guard: a population of another model") != std::string::npos, guard);
+  EXPECT_EQ(text.find("A real video, end to end") != std::string::npos, real);
   fs::remove_all(out);
 }
 

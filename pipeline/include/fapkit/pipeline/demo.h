@@ -14,9 +14,16 @@
 // With `guard_model` (Candide-3's .wfm, say), a second population is made and rendered
 // with that model, fitted and tracked with the built-in one, and analysed into
 // OUT/analysis_guard: a round trip the tracker cannot pass by knowing the face it tracks.
+//
+// With `real_video` (a face video, e.g. one scripts/fetch-real-media.sh brings), the
+// README's path runs on it into OUT/real_video: fit --auto on its first frame, track
+// --anchor, encode, and resynth — the stream played on the person's own fitted face
+// against the video, judged by dlib's landmarks (the CSV, a plot and a real | played
+// contact sheet), in the report beside the synthetic figures.
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +37,7 @@ struct DemoOptions {
   bool quick = false;  // 4 persons, 320×240, short sequences: about 10 s
   unsigned seed = 1;
   std::filesystem::path guard_model;  // empty: no guard population
+  std::filesystem::path real_video;   // empty: no real-video stage
 };
 
 struct DemoStage {
@@ -53,6 +61,16 @@ struct GuardRoundTrip {
   int flipped_truth = 0;
 };
 
+struct DemoRealVideo {
+  std::filesystem::path video;
+  int frames = 0;             // tracked
+  double track_fps = 0;       // decoding excluded
+  double landmark_share = 0;  // of the tracking time, dlib's
+  int faps = 0, bounded_faps = 0;  // encoded; of them, bounded by the human range
+  int compared = 0, real_found = 0, played_found = 0, every = 1;
+  double median = 0, still_median = 0, ratio = 0;  // resynth
+};
+
 struct DemoMotion {
   std::string fdp;
   int sequences = 0;          // where the point truly moves > 2 px
@@ -68,6 +86,7 @@ struct DemoSummary {
   std::vector<DemoRoundTrip> round_trip;                  // per expression
   std::vector<GuardRoundTrip> guard_round_trip;           // the guard population
   std::vector<DemoMotion> motion;  // per moving FDP point, least followed first
+  std::optional<DemoRealVideo> real_video;
   std::vector<std::filesystem::path> faps, glbs, videos;
   std::filesystem::path report;
   double seconds = 0;

@@ -33,7 +33,7 @@ struct MediaVerbs {
 };
 
 // Bumped when a struct above changes; a library of another version is refused.
-inline constexpr int kMediaVerbsVersion = 4;
+inline constexpr int kMediaVerbsVersion = 5;
 
 using PlayVerb = PlaySummary (*)(const PlayOptions&, const Progress&);
 

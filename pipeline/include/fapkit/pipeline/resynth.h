@@ -24,6 +24,8 @@ struct ResynthOptions {
   std::string face;   // its fitted face (fapkit fit on the first frame)
   std::string fap;    // the stream (.fap/.csv/.json); resampled to the video's rate
   std::string output;  // optional: per-frame errors as CSV (frame, played, still)
+  std::string plot;    // optional PNG: those errors along the video
+  std::string sheet;   // optional PNG: real | played pairs, dlib's landmarks drawn on both
   std::string landmark_model = kDefaultLandmarkModel;
   int every = 1;  // compare every N-th frame
 };
@@ -37,6 +39,7 @@ struct ResynthSummary {
   double ratio = 0;      // median / still_median
   std::vector<int> frame;                 // per compared frame with both faces
   std::vector<double> played, still;      // its errors
+  int bounded_faps = 0;                   // (filled by callers that encode: the demo)
   double seconds = 0;
 };
 
