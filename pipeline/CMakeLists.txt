@@ -4,7 +4,7 @@
 # Two libraries, by what they load:
 #   fapkit::pipeline        FAP files, models, encode/apply/clone, import, glTF export: no image or
 #                           video library;
-#   fapkit::pipeline_play   play: OSMesa and libpng through player (videoio only for a
+#   fapkit::pipeline_play   play: OSMesa and ISA-L (PNG) through player (videoio only for a
 #                           video output, opened by the player);
 #   fapkit::pipeline_media  fit, track, synth, analyze, demo, landmarks, resynth: OpenCV, OSMesa, dlib
 #                           (through vision and player).

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libopencv-dev opencv-data libeigen3-dev libtinygltf-dev libglm-dev
   libosmesa6-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev libstb-dev libpng-dev libdlib-dev libdlib-data
+  libcli11-dev nlohmann-json3-dev libstb-dev libisal-dev libdlib-dev libdlib-data
   # Blender: a real glTF client the tests import exports with (headless, 1.4 s a file).
   blender python3-numpy
   # scripts/judge/landmark-agreement.py reads videos with OpenCV's Python binding.

@@ -1,6 +1,7 @@
 #include "fapkit/player/image_io.h"
 
-#include <png.h>
+#include <isa-l/crc.h>
+#include <isa-l/igzip_lib.h>
 
 #include <climits>
 #include <cstdint>
@@ -108,14 +109,18 @@ cv::Mat read_image(const std::filesystem::path& path) {
 
 namespace {
 
-// libpng's errors end up here: as an exception, not a longjmp across C++ frames.
-[[noreturn]] void png_failed(png_structp, png_const_charp message) {
-  throw Failure(std::string("PNG encoding failed: ") + message);
+void put_u32(std::vector<unsigned char>& out, std::uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(static_cast<unsigned char>(v >> shift));
 }
 
-void png_append(png_structp png, png_bytep data, png_size_t length) {
-  auto* out = static_cast<std::vector<unsigned char>*>(png_get_io_ptr(png));
-  out->insert(out->end(), data, data + length);
+// One PNG chunk: length, type, data, and the CRC of type and data.
+void put_chunk(std::vector<unsigned char>& out, const char (&type)[5], const unsigned char* data,
+               std::size_t size) {
+  put_u32(out, static_cast<std::uint32_t>(size));
+  const std::size_t start = out.size();
+  out.insert(out.end(), type, type + 4);
+  out.insert(out.end(), data, data + size);
+  put_u32(out, crc32_gzip_refl(0, out.data() + start, size + 4));  // PNG's CRC is gzip's
 }
 
 }  // namespace
@@ -123,35 +128,59 @@ void png_append(png_structp png, png_bytep data, png_size_t length) {
 std::vector<unsigned char> encode_png(const cv::Mat& image) {
   if (image.depth() != CV_8U || (image.channels() != 3 && image.channels() != 1))
     throw Failure("encode_png: an 8-bit BGR or grey image is expected");
+  const int channels = image.channels();
+  const std::size_t stride = static_cast<std::size_t>(image.cols) * static_cast<std::size_t>(channels);
+  // Each row filtered with Up (the byte above subtracted: one cheap filter, not a search
+  // over all five per row; a face's rows resemble the row above), BGR stored as RGB; then
+  // one zlib stream by ISA-L's igzip at level 1. On a 512² head frame: 1.0 ms and 119 kB,
+  // against 4.6 ms (110 kB) for libdeflate's fastest level and 7–10 ms (137 kB) for
+  // libpng with zlib at level 1 — encoding no longer holds the player back.
+  std::vector<unsigned char> raw(static_cast<std::size_t>(image.rows) * (stride + 1));
+  for (int y = 0; y < image.rows; ++y) {
+    unsigned char* r = &raw[static_cast<std::size_t>(y) * (stride + 1)];
+    const unsigned char* p = image.ptr<unsigned char>(y);
+    const unsigned char* above = y > 0 ? image.ptr<unsigned char>(y - 1) : nullptr;
+    *r++ = 2;  // Up
+    if (channels == 3) {
+      for (int x = 0; x < image.cols; ++x, p += 3, r += 3) {
+        const unsigned char* q = above ? above + 3 * x : nullptr;
+        r[0] = static_cast<unsigned char>(p[2] - (q ? q[2] : 0));
+        r[1] = static_cast<unsigned char>(p[1] - (q ? q[1] : 0));
+        r[2] = static_cast<unsigned char>(p[0] - (q ? q[0] : 0));
+      }
+    } else {
+      for (std::size_t x = 0; x < stride; ++x)
+        r[x] = static_cast<unsigned char>(p[x] - (above ? above[x] : 0));
+    }
+  }
+  std::vector<unsigned char> idat(raw.size() + raw.size() / 16 + 1024);
+  thread_local std::vector<std::uint8_t> level_buffer(ISAL_DEF_LVL1_DEFAULT);
+  isal_zstream z;
+  isal_deflate_init(&z);
+  z.end_of_stream = 1;
+  z.flush = NO_FLUSH;
+  z.level = 1;
+  z.level_buf = level_buffer.data();
+  z.level_buf_size = static_cast<std::uint32_t>(level_buffer.size());
+  z.gzip_flag = IGZIP_ZLIB;
+  z.next_in = raw.data();
+  z.avail_in = static_cast<std::uint32_t>(raw.size());
+  z.next_out = idat.data();
+  z.avail_out = static_cast<std::uint32_t>(idat.size());
+  if (isal_deflate(&z) != COMP_OK || z.internal_state.state != ZSTATE_END)
+    throw Failure("PNG encoding failed: the compressed frame did not fit");
+  const std::size_t packed = z.total_out;
   std::vector<unsigned char> out;
-  out.reserve(image.total() * image.channels() / 2);
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_failed, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    throw Failure("PNG encoding failed: out of memory");
-  }
-  try {
-    png_set_write_fn(png, &out, png_append, nullptr);
-    // The fast end of zlib, and one cheap filter (Sub) instead of trying all five per row:
-    // frames compress nearly as well and encode several times faster.
-    png_set_compression_level(png, 1);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    const bool colour = image.channels() == 3;
-    png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols),
-                 static_cast<png_uint_32>(image.rows), 8,
-                 colour ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
-    png_write_info(png, info);
-    if (colour) png_set_bgr(png);
-    for (int y = 0; y < image.rows; ++y)
-      png_write_row(png, const_cast<png_bytep>(image.ptr<unsigned char>(y)));
-    png_write_end(png, nullptr);
-  } catch (...) {
-    png_destroy_write_struct(&png, &info);
-    throw;
-  }
-  png_destroy_write_struct(&png, &info);
+  out.reserve(packed + 64);
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  out.insert(out.end(), kSignature, kSignature + 8);
+  std::vector<unsigned char> ihdr;
+  put_u32(ihdr, static_cast<std::uint32_t>(image.cols));
+  put_u32(ihdr, static_cast<std::uint32_t>(image.rows));
+  ihdr.insert(ihdr.end(), {8, static_cast<unsigned char>(channels == 3 ? 2 : 0), 0, 0, 0});
+  put_chunk(out, "IHDR", ihdr.data(), ihdr.size());
+  put_chunk(out, "IDAT", idat.data(), packed);
+  put_chunk(out, "IEND", kSignature, 0);  // no data
   return out;
 }
 

@@ -228,7 +228,7 @@ std::string loaded_libraries(const std::string& args) {
 }
 
 // A verb that touches no image or video starts without OpenCV, OSMesa, dlib (and their
-// FFmpeg, GStreamer and GDAL); play opens the renderer's libraries and libpng, but no
+// FFmpeg, GStreamer and GDAL); play opens the renderer's libraries and ISA-L (PNG), but no
 // image codecs, video or dlib unless it writes a video; fit opens the media library.
 TEST_F(CliTest, EachVerbLoadsOnlyTheLibrariesItUses) {
   const std::string smile = (test::source_dir() / "samples" / "fap" / "smile.fap").string();
@@ -240,7 +240,7 @@ TEST_F(CliTest, EachVerbLoadsOnlyTheLibrariesItUses) {
   const std::string play =
       loaded_libraries("play --fap " + smile + " --size 32x32 -o " + (dir_ / "frames").string());
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "frame_00000.png"));
-  for (const char* used : {"libfapkit_pipeline_play", "libfapkit_player", "OSMesa", "libpng"})
+  for (const char* used : {"libfapkit_pipeline_play", "libfapkit_player", "OSMesa", "libisal"})
     EXPECT_NE(play.find(used), std::string::npos) << used << " not loaded by play:\n" << play;
   for (const char* heavy : {"imgcodecs", "videoio", "dlib", "avcodec", "gdal", "gstreamer",
                             "libfapkit_pipeline_media", "libfapkit_vision", "libfapkit_video"})

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "error_message.h"
 #include "fapkit/fap/error.h"
@@ -94,6 +95,27 @@ TEST(ClaimedImageSize, ReadsPngJpegAndBmpHeaders) {
   ASSERT_TRUE(huge.has_value());
   EXPECT_EQ(huge->width, 100000);
   EXPECT_EQ(huge->height, 70000);
+}
+
+// fapkit's own PNG writer (igzip): libpng, through OpenCV (it checks every chunk's CRC),
+// reads back the same pixels, colour and grey, at odd sizes too.
+TEST(WriteImage, PngsReadBackExactlyByLibpng) {
+  for (const cv::Size size : {cv::Size(512, 512), cv::Size(37, 11), cv::Size(1, 1)}) {
+    cv::Mat colour(size, CV_8UC3), grey(size, CV_8UC1);
+    cv::randu(colour, 0, 256);
+    colour(cv::Rect(0, 0, size.width, size.height / 2)).setTo(cv::Scalar(40, 50, 60));  // flat, as backgrounds are
+    cv::randu(grey, 0, 256);
+    for (const cv::Mat& image : {colour, grey}) {
+      const std::vector<unsigned char> png = encode_png(image);
+      const cv::Mat back = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(back.type(), image.type()) << size;
+      EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0) << size << " " << image.channels();
+    }
+  }
+  // A 512² frame of the player's compresses: its flat half to nearly nothing.
+  cv::Mat frame(512, 512, CV_8UC3, cv::Scalar(30, 30, 30));
+  cv::circle(frame, {256, 256}, 150, cv::Scalar(120, 150, 200), cv::FILLED);
+  EXPECT_LT(encode_png(frame).size(), 20000u);
 }
 
 TEST(ReadImage, MissingAndGarbageFilesNameTheFile) {

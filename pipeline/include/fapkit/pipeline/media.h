@@ -2,7 +2,7 @@
 // that a program that uses only the others (the fapkit binary running info, convert,
 // encode, export …) never loads OpenCV, OSMesa or dlib — about 250 shared libraries and a
 // quarter of a second at start:
-//   libfapkit_pipeline_play   play (OSMesa, libpng; videoio only when it writes a video);
+//   libfapkit_pipeline_play   play (OSMesa, ISA-L for PNG; videoio only when it writes a video);
 //   libfapkit_pipeline_media  fit, track, synth, analyze, demo, landmarks, resynth (OpenCV, dlib,
 //                             OSMesa).
 // Link fapkit::pipeline_play / fapkit::pipeline_media and call run_play, run_fit …

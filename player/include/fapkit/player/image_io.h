@@ -1,6 +1,7 @@
 // fapkit's one image reader and writer: PNG, JPEG (and BMP, TGA, GIF to read) through
-// stb_image and libpng directly, not OpenCV's imgcodecs, which would bring GDAL and a
-// hundred shared libraries into every process that shows a picture.
+// stb_image (reading, JPEG writing) and fapkit's own PNG writer (ISA-L's igzip deflates),
+// not OpenCV's imgcodecs, which would bring GDAL and a hundred shared libraries into every
+// process that shows a picture.
 //
 // The size is read from the file's header and checked against limits().image_side
 // before anything is decoded, so a small file claiming 100000x100000 pixels costs
