@@ -13,7 +13,7 @@
 
 #include "fapkit/converters/arkit.h"
 #include "fapkit/converters/arkit_capture.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/fap_files.h"
 
 namespace {

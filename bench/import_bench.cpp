@@ -14,7 +14,7 @@
 #include "fapkit/analysis/landmark_import.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/encode.h"
 #include "fapkit/pipeline/import.h"
 

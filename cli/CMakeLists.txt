@@ -6,7 +6,7 @@ add_executable(fapkit src/main.cpp src/media.cpp src/verbs_fap.cpp src/verbs_mod
   src/verbs_play.cpp src/verbs_analysis.cpp src/verbs_synthesis.cpp src/verbs_export.cpp
   src/verbs_demo.cpp src/verbs_import.cpp)
 target_link_libraries(fapkit PRIVATE fapkit::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
-# Opened at run time (src/media.cpp, fapkit/fap/plugin.h): built with the binary.
+# Opened at run time (src/media.cpp, fapkit/base/plugin.h): built with the binary.
 add_dependencies(fapkit fapkit_pipeline_media fapkit_pipeline_play fapkit_video)
 set_target_properties(fapkit PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 fapkit_warnings(fapkit)

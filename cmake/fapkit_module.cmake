@@ -1,5 +1,5 @@
 # fapkit_module(<name> SOURCES … [DEPS …] [PRIVATE_DEPS …])
-# One shared library per module (two in analysis/): target fapkit_<name>, alias
+# One shared library per module, a folder each: target fapkit_<name>, alias
 # fapkit::<name>, public headers in <folder>/include/fapkit/<folder>/, installed and exported.
 # Shared, so that the fapkit binary loads only the modules a verb uses: the image and video
 # verbs' libraries (OpenCV, OSMesa, dlib, through vision/player/pipeline_media) are opened on
@@ -20,7 +20,9 @@ function(fapkit_module name)
   fapkit_warnings(fapkit_${name})
   install(TARGETS fapkit_${name} EXPORT fapkitTargets
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (video/ has none: make_video_sink is player's)
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 function(fapkit_warnings target)

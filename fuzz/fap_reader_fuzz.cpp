@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/limits.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   fapkit::Limits limits;

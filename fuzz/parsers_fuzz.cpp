@@ -5,7 +5,7 @@
 #include <string_view>
 
 #include "fapkit/analysis/dynamic_model.h"
-#include "fapkit/analysis/fit.h"
+#include "fapkit/vision/fit.h"
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/analysis/synthesis.h"
@@ -14,7 +14,7 @@
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace {
 

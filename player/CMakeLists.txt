@@ -1,6 +1,6 @@
 # fapkit::player — headless OSMesa rendering, frame sinks (PNG folders, video), playback.
 # Images through stb_image and ISA-L (image_io.h: PNG written by fapkit, deflated by igzip), not OpenCV's imgcodecs; the video sink
-# (OpenCV's FFmpeg backend, videoio) is its own library, fapkit::video, opened on demand.
+# (OpenCV's FFmpeg backend, videoio) is its own library, fapkit::video (video/), opened on demand.
 # OpenCV's core and imgproc hold the frames and draw the contact sheets.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -10,6 +10,4 @@ find_library(ISAL_LIBRARY isal REQUIRED)  # Debian libisal-dev
 fapkit_module(player SOURCES src/renderer.cpp src/sinks.cpp src/play.cpp src/image_io.cpp
   DEPS fapkit::face opencv_core PRIVATE_DEPS PkgConfig::OSMESA glm::glm opencv_imgproc ${ISAL_LIBRARY}
   Threads::Threads)
-# The video sink, opened by make_video_sink when a video is written (not linked by player).
-fapkit_module(video SOURCES src/video_sink.cpp DEPS fapkit::player PRIVATE_DEPS opencv_videoio)
 target_include_directories(fapkit_player PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -16,10 +16,12 @@ function(fapkit_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+fapkit_test(base_tests
+  base/parallel_test.cpp base/error_test.cpp base/file_io_test.cpp
+  LIBS fapkit::base)
 fapkit_test(fap_tests
   fap/tables_test.cpp fap/fapu_test.cpp fap/fap_reader_test.cpp fap/fap_writer_test.cpp
   fap/samples_test.cpp fap/ops_test.cpp fap/validate_test.cpp fap/limits_test.cpp
-  fap/parallel_test.cpp fap/error_test.cpp fap/file_io_test.cpp
   LIBS fapkit::fap)
 fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp
   converters/arkit_test.cpp converters/landmark_formats_test.cpp LIBS fapkit::converters)
@@ -44,11 +46,12 @@ fapkit_test(face_tests face/head_test.cpp face/model_io_test.cpp face/deform_tes
 fapkit_test(player_tests player/renderer_test.cpp player/image_io_test.cpp player/video_sink_test.cpp
   LIBS fapkit::player fapkit::converters)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
-fapkit_test(analysis_tests analysis/fit_test.cpp analysis/track_test.cpp analysis/synth_test.cpp
-  analysis/encode_test.cpp
-  analysis/statistics_test.cpp
+fapkit_test(analysis_tests analysis/encode_test.cpp analysis/statistics_test.cpp
+  LIBS fapkit::vision fapkit::pipeline_media)
+fapkit_test(vision_tests vision/fit_test.cpp vision/track_test.cpp vision/synth_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs opencv_imgproc)
+target_link_libraries(vision_tests PRIVATE opencv_imgcodecs opencv_imgproc)
 fapkit_test(pipeline_tests pipeline/demo_test.cpp pipeline/analyze_test.cpp pipeline/verbs_test.cpp
   pipeline/import_test.cpp
   LIBS fapkit::pipeline_media fapkit::pipeline_play nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fapkit/face/deform.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 Similarity fit_similarity(const std::vector<Eigen::Vector2d>& src,

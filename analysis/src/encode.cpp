@@ -6,7 +6,7 @@
 #include <map>
 
 #include "fapkit/face/animate.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/fap/ops.h"
 

@@ -10,8 +10,8 @@
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/face/action_units.h"
 #include "fapkit/face/deform.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 namespace {

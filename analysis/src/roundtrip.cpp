@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/parallel.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/parallel.h"
 
 namespace fapkit {
 namespace {

@@ -4,12 +4,12 @@
 #include <iostream>
 
 #include "cli.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace {
 
-// Limits on what any verb reads (fapkit/fap/limits.h); accepted before or after the verb.
+// Limits on what any verb reads (fapkit/base/limits.h); accepted before or after the verb.
 void add_limit_options(CLI::App& app, fapkit::Limits& limits) {
   const char* const group = "Limits (any verb)";
   app.add_option("--max-frames", limits.frames,

@@ -1,7 +1,7 @@
 #include "media.h"
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/plugin.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/plugin.h"
 #include "fapkit/pipeline/fap_files.h"
 
 namespace fapkit::cli {

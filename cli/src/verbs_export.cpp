@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/pipeline/export.h"
 
 namespace fapkit::cli {

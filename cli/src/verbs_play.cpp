@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "media.h"
 #include "progress.h"
 

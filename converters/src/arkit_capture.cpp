@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "csv.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 namespace {

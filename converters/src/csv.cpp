@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit::csv {
 

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "fapkit/converters/arkit.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 
 // stb's PNG writer for the head's atlas, compiled into this file only.
 #define STB_IMAGE_WRITE_STATIC

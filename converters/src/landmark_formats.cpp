@@ -8,10 +8,10 @@
 
 #include "csv.h"
 #include "fapkit/face/json_document.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/limits.h"
-#include "fapkit/fap/text.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/limits.h"
+#include "fapkit/base/text.h"
 
 namespace fapkit {
 namespace {

@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 
 namespace fapkit {
 

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "fapkit/face/unit_table.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/tables.h"
 
 namespace fapkit {

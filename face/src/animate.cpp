@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <set>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 

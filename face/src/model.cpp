@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 Eigen::Vector3d fap_direction(int fap) {

@@ -6,9 +6,9 @@
 #include <limits>
 
 #include "fapkit/face/json_document.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 

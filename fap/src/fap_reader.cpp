@@ -10,10 +10,10 @@
 #include <limits>
 #include <sstream>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 namespace {

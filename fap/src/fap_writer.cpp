@@ -3,10 +3,10 @@
 #include <cstdint>
 #include <ostream>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/text.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/text.h"
 
 namespace fapkit {
 namespace {

@@ -1,6 +1,6 @@
 #include "fapkit/fap/human_range.h"
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/tables.h"
 
 namespace fapkit {

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 

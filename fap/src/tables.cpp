@@ -2,7 +2,7 @@
 
 #include <charconv>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

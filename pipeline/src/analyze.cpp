@@ -10,11 +10,11 @@
 
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
-#include "fapkit/analysis/fit.h"
+#include "fapkit/vision/fit.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;

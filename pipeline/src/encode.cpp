@@ -7,7 +7,7 @@
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/fap_files.h"
 #include "fapkit/pipeline/inputs.h"
 

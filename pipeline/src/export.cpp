@@ -8,9 +8,9 @@
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/parallel.h"
+#include "fapkit/base/parallel.h"
 #include "fapkit/pipeline/inputs.h"
 
 namespace fapkit::pipeline {

@@ -7,9 +7,9 @@
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/action_units.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/parallel.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/parallel.h"
 #include "fapkit/pipeline/inputs.h"
 
 namespace fs = std::filesystem;

@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "fapkit/converters/landmark_formats.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/inputs.h"
 
 namespace fs = std::filesystem;

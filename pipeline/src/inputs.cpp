@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <map>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fs = std::filesystem;
 

@@ -2,11 +2,11 @@
 
 #include <chrono>
 
-#include "fapkit/analysis/landmarks.h"
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/landmarks.h"
+#include "fapkit/vision/track.h"
 #include "fapkit/converters/landmark_formats.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 
 namespace fapkit::pipeline {
 

@@ -5,8 +5,8 @@
 #include "fapkit/converters/obj.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/tables.h"
 
 namespace fapkit::pipeline {

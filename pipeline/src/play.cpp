@@ -8,7 +8,7 @@
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/ops.h"
 #include "fapkit/pipeline/inputs.h"

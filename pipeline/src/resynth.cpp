@@ -5,14 +5,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/fitted_face.h"
-#include "fapkit/analysis/landmarks.h"
+#include "fapkit/vision/landmarks.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/analysis/synthesis.h"
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/track.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/ops.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/renderer.h"

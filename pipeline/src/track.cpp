@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <sstream>
 
-#include "fapkit/analysis/landmarks.h"
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/landmarks.h"
+#include "fapkit/vision/track.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 

@@ -29,9 +29,9 @@
 #include <stb/stb_image_write.h>
 #pragma GCC diagnostic pop
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 namespace {

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "fapkit/face/head.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

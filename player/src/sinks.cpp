@@ -7,9 +7,9 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
-#include "fapkit/fap/plugin.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/plugin.h"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "fapkit/analysis/synth.h"
+#include "fapkit/vision/synth.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/human_range.h"

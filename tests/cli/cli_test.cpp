@@ -10,7 +10,7 @@
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/validate.h"
 #include "run_cli.h"
 #include "shared_data.h"

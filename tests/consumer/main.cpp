@@ -1,7 +1,7 @@
 // Built against the installed fapkit, linking every exported target and calling one
 // function of each: the package config must find everything those targets name.
 #include <fapkit/analysis/encode.h>
-#include <fapkit/analysis/track.h>
+#include <fapkit/vision/track.h>
 #include <fapkit/converters/fap_table_io.h>
 #include <fapkit/face/model_io.h>
 #include <fapkit/fap/fap_io.h>

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "fapkit/converters/arkit_capture.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/fap/tables.h"
 #include "error_message.h"

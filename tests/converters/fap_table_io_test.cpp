@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "shared_data.h"
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "run_cli.h"
 #include "shared_data.h"

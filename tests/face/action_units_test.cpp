@@ -8,7 +8,7 @@
 #include <cmath>
 #include <set>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

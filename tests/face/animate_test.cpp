@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "shared_data.h"
 
 namespace fapkit {

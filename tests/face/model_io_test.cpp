@@ -7,8 +7,8 @@
 #include <map>
 
 #include "error_message.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "scoped_limits.h"
 #include "shared_data.h"
 

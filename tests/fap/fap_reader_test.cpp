@@ -5,7 +5,7 @@
 #include <sstream>
 #include <string>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 
 namespace fapkit {

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

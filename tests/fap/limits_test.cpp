@@ -1,6 +1,6 @@
 // The limits that protect memory and time: each names the file, the size found, the
 // limit and the option that raises it, and each reader checks before it allocates.
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/limits.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <string>
 
 #include "error_message.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/ops.h"
 #include "scoped_limits.h"
 

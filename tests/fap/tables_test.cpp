@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

@@ -9,7 +9,7 @@
 #include "error_message.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/synth.h"
 #include "shared_data.h"
 #include "strict_fap_reader.h"

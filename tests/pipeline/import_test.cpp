@@ -15,7 +15,7 @@
 #include "fapkit/face/action_units.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/fap/tables.h"
 #include "fapkit/pipeline/analyze.h"
 #include "fapkit/pipeline/landmarks.h"

@@ -13,7 +13,7 @@
 #include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/encode.h"
 #include "fapkit/pipeline/export.h"
 #include "fapkit/pipeline/fap_files.h"

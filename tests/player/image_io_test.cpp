@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "error_message.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "scoped_limits.h"
 
 namespace fapkit {

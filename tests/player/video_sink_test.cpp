@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/player/sinks.h"
 
 namespace fapkit {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit::test {
 

@@ -1,7 +1,7 @@
 // Sets fapkit's process-wide limits for one test and puts the previous ones back.
 #pragma once
 
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit::test {
 

@@ -1,7 +1,7 @@
 // Fitting the wireframe to a neutral face (paper §2): a few correspondences place the
 // model by a similarity (scale pre-processing), then pull it onto the clicked points
 // through the spring mesh, which carries the rest of the nodes along. No image library:
-// the correspondences come from clicks, a detector (fapkit/analysis/fit.h) or another
+// the correspondences come from clicks, a detector (fapkit/vision/fit.h) or another
 // tool's landmarks.
 #pragma once
 

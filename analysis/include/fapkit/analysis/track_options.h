@@ -1,4 +1,4 @@
-// The tracker's options and what it reports (fapkit/analysis/track.h tracks), in a header
+// The tracker's options and what it reports (fapkit/vision/track.h tracks), in a header
 // without the image library, so that code that only sets options or reads results (the
 // pipeline's headers, the CLI) needs none.
 #pragma once

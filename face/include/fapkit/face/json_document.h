@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 
@@ -26,7 +26,7 @@ inline nlohmann::ordered_json json_document(std::string_view format) {
 // small and diff well, far below any error the method makes.
 inline double json_rounded(double v) { return std::round(v * 1000) / 1000; }
 
-// "image_size": [width, height] in pixels, within the limits (fapkit/fap/limits.h).
+// "image_size": [width, height] in pixels, within the limits (fapkit/base/limits.h).
 inline void read_image_size(const nlohmann::json& size, int& width, int& height,
                             const std::string& source) {
   width = size.at(0).get<int>();

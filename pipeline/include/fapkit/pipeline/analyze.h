@@ -17,7 +17,7 @@
 
 #include "fapkit/analysis/roundtrip.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fapkit/analysis/encode.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 #include "fapkit/fap/summary.h"
 #include "fapkit/fap/validate.h"
 

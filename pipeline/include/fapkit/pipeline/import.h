@@ -6,7 +6,7 @@
 #include <string>
 
 #include "fapkit/analysis/landmark_import.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 #include "fapkit/pipeline/options.h"
 
 namespace fapkit::pipeline {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "fapkit/analysis/track_options.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "fapkit/face/model.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

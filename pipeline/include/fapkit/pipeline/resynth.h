@@ -5,7 +5,7 @@
 // Each frame of the stream is played on the fitted face (its photo, the video's first
 // frame, as texture and background, at the video's size), dlib's 68 landmarks are found on
 // the played frame and on the real one, and the two are compared by
-// inner_landmark_error (fapkit/analysis/landmarks.h): the 51 inner points aligned by a
+// inner_landmark_error (fapkit/vision/landmarks.h): the 51 inner points aligned by a
 // similarity, so head pose does not count, median distance / inter-ocular distance. The
 // baseline is a still face: the played stream's first frame against every real frame. A
 // stream worth having scores well below it.
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "fapkit/analysis/track_options.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit::pipeline {
 

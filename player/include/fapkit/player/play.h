@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "fapkit/face/animate.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 #include "fapkit/fap/stream.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"

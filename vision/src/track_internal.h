@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "fapkit/analysis/fitted_face.h"
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/track.h"
 
 namespace fapkit {
 

@@ -1,4 +1,4 @@
-#include "fapkit/analysis/landmarks.h"
+#include "fapkit/vision/landmarks.h"
 
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
@@ -12,8 +12,8 @@
 
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/analysis/track.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/vision/track.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 

@@ -21,9 +21,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/encode.h"
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/track.h"
 #include "fapkit/face/animate.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/fap/human_range.h"
 #include "track_internal.h"
 

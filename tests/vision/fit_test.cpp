@@ -1,11 +1,11 @@
-#include "fapkit/analysis/fit.h"
+#include "fapkit/vision/fit.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

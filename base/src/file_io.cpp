@@ -1,4 +1,4 @@
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 
 #include <unistd.h>
 
@@ -7,8 +7,8 @@
 #include <fstream>
 #include <system_error>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 

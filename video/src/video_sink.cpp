@@ -3,8 +3,8 @@
 // make_video_sink (sinks.cpp) opens it.
 #include <opencv2/videoio.hpp>
 
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "fapkit/analysis/fit.h"
+#include "fapkit/vision/fit.h"
 #include "fapkit/analysis/track_options.h"
 #include "fapkit/face/landmark_track.h"
 
 namespace fapkit {
 
-class FrameSource;    // fapkit/analysis/track.h
+class FrameSource;    // fapkit/vision/track.h
 struct DynamicModel;  // fapkit/analysis/dynamic_model.h
 
 class LandmarkDetector {

@@ -1,6 +1,6 @@
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/limits.h"
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {

@@ -1,5 +1,5 @@
 // Whole-file reads: only regular files (a FIFO blocked info, import and convert forever).
-#include "fapkit/fap/file_io.h"
+#include "fapkit/base/file_io.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>

@@ -1,11 +1,11 @@
-#include "fapkit/fap/plugin.h"
+#include "fapkit/base/plugin.h"
 
 #include <dlfcn.h>
 
 #include <filesystem>
 #include <vector>
 
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fs = std::filesystem;
 

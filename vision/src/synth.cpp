@@ -1,11 +1,11 @@
-#include "fapkit/analysis/synth.h"
+#include "fapkit/vision/synth.h"
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <tuple>
 
 #include "fapkit/face/deform.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 

@@ -1,4 +1,4 @@
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/track.h"
 
 #include <algorithm>
 #include <cctype>
@@ -11,11 +11,11 @@
 #include <opencv2/video/tracking.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "fapkit/analysis/landmarks.h"
+#include "fapkit/vision/landmarks.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/face/deform.h"
-#include "fapkit/fap/error.h"
-#include "fapkit/fap/limits.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/limits.h"
 #include "fapkit/player/image_io.h"
 #include "track_internal.h"
 

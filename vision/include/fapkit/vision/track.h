@@ -20,7 +20,7 @@
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fitted_face.h"
 #include "fapkit/analysis/track_options.h"
-#include "fapkit/fap/progress.h"
+#include "fapkit/base/progress.h"
 
 namespace fapkit {
 

@@ -1,4 +1,4 @@
-#include "fapkit/analysis/fit.h"
+#include "fapkit/vision/fit.h"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <opencv2/objdetect.hpp>
 
 #include "fapkit/face/deform.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 

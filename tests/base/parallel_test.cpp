@@ -1,6 +1,6 @@
 // parallel_for: every index once, and a body's exception reaches the caller (the demo
 // aborted with "terminate called without an active exception" when one did not).
-#include "fapkit/fap/parallel.h"
+#include "fapkit/base/parallel.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 #include <cstdio>
 

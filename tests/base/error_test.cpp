@@ -1,6 +1,6 @@
 // Error messages are safe to print: what they echo of an input cannot reach a terminal
 // as escapes, and a huge echo is cut.
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // Tracking on synthetic sequences with known ground truth.
-#include "fapkit/analysis/track.h"
+#include "fapkit/vision/track.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,13 +13,13 @@
 #include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
-#include "fapkit/analysis/fit.h"
-#include "fapkit/analysis/landmarks.h"
+#include "fapkit/vision/fit.h"
+#include "fapkit/vision/landmarks.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 #include "fapkit/pipeline/synth.h"
 
 namespace fapkit {

@@ -1,9 +1,9 @@
-#include "fapkit/analysis/synth.h"
+#include "fapkit/vision/synth.h"
 
 #include <gtest/gtest.h>
 
 #include "fapkit/face/model_io.h"
-#include "fapkit/fap/error.h"
+#include "fapkit/base/error.h"
 
 namespace fapkit {
 namespace {
