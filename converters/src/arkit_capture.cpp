@@ -13,7 +13,7 @@
 namespace fapkit {
 namespace {
 
-constexpr int kShapes = 52;
+constexpr std::size_t kShapes = 52;
 const int kTongueOut = arkit_shape_index("tongueOut");
 
 std::string lower(std::string_view s) {
@@ -36,10 +36,10 @@ ArkitWeights no_weights() {
 // The shapes a file gives no values for: an error, except tongueOut (MediaPipe has none).
 void check_shapes(const std::vector<bool>& given, ArkitCapture& c, const std::string& source,
                   std::int64_t line) {
-  for (int k = 0; k < kShapes; ++k) {
-    if (given[static_cast<std::size_t>(k)]) continue;
-    const std::string name(arkit_shapes()[static_cast<std::size_t>(k)].name);
-    if (k != kTongueOut) throw Error("no column for the blendshape '" + name + "'", source, line);
+  for (std::size_t k = 0; k < kShapes; ++k) {
+    if (given[k]) continue;
+    const std::string name(arkit_shapes()[k].name);
+    if (static_cast<int>(k) != kTongueOut) throw Error("no column for the blendshape '" + name + "'", source, line);
     c.missing.push_back(name);
   }
 }
@@ -69,86 +69,66 @@ bool parse_timecode(std::string_view s, double& seconds, double& frames) {
   return true;
 }
 
-ArkitCapture read_live_link(csv::Lines& lines) {
-  ArkitCapture c;
-  c.format = "Live Link Face CSV";
-  const std::string& src = lines.source();
-  std::vector<std::string> header(lines.cells().begin(), lines.cells().end());
-  lines.set_header(header);
-  std::vector<int> shape(kShapes, -1);
+// Live Link Face's columns, found by name (-1: absent).
+struct LiveLinkColumns {
+  std::vector<int> shape = std::vector<int>(kShapes, -1);
   int timecode = -1, count = -1;
-  int head[3] = {-1, -1, -1}, eye[4] = {-1, -1, -1, -1};
+  int head[3] = {-1, -1, -1};       // HeadPitch, HeadYaw, HeadRoll
+  int eye[4] = {-1, -1, -1, -1};    // Left/RightEyeYaw, Left/RightEyePitch
+  bool has_head() const { return head[0] >= 0 && head[1] >= 0 && head[2] >= 0; }
+  bool has_eyes() const { return eye[0] >= 0 && eye[1] >= 0 && eye[2] >= 0 && eye[3] >= 0; }
+};
+
+LiveLinkColumns live_link_columns(const std::vector<std::string>& header) {
+  LiveLinkColumns c;
   const char* head_names[3] = {"headpitch", "headyaw", "headroll"};
   const char* eye_names[4] = {"lefteyeyaw", "righteyeyaw", "lefteyepitch", "righteyepitch"};
   for (std::size_t i = 0; i < header.size(); ++i) {
     const std::string n = lower(header[i]);
+    const int col = static_cast<int>(i);
     const int k = arkit_shape_index(n);
-    if (k >= 0) shape[static_cast<std::size_t>(k)] = static_cast<int>(i);
-    if (n == "timecode") timecode = static_cast<int>(i);
-    if (n == "blendshapecount") count = static_cast<int>(i);
+    if (k >= 0) c.shape[static_cast<std::size_t>(k)] = col;
+    if (n == "timecode") c.timecode = col;
+    if (n == "blendshapecount") c.count = col;
     for (int a = 0; a < 3; ++a)
-      if (n == head_names[a]) head[a] = static_cast<int>(i);
+      if (n == head_names[a]) c.head[a] = col;
     for (int a = 0; a < 4; ++a)
-      if (n == eye_names[a]) eye[a] = static_cast<int>(i);
+      if (n == eye_names[a]) c.eye[a] = col;
   }
-  if (timecode < 0) throw Error("no 'Timecode' column", src, lines.line_number());
-  std::vector<bool> given(kShapes);
-  for (int k = 0; k < kShapes; ++k) given[static_cast<std::size_t>(k)] = shape[static_cast<std::size_t>(k)] >= 0;
-  check_shapes(given, c, src, lines.line_number());
-  const bool has_head = head[0] >= 0 && head[1] >= 0 && head[2] >= 0;
-  const bool has_eyes = eye[0] >= 0 && eye[1] >= 0 && eye[2] >= 0 && eye[3] >= 0;
-  std::vector<std::pair<double, double>> codes;  // whole seconds, frames
+  return c;
+}
+
+// One row's weights and angles (MPEG-4 signs: arkit_capture.h), or a row without the face.
+void read_live_link_values(const csv::Lines& lines, const LiveLinkColumns& col, ArkitSample& s) {
+  const auto& cells = lines.cells();
+  // A row where the capture lost the face: BlendShapeCount 0 and nothing after it.
+  if (col.count >= 0 && static_cast<std::size_t>(col.count) < cells.size() &&
+      cells[static_cast<std::size_t>(col.count)] == "0" &&
+      std::all_of(cells.begin() + col.count + 1, cells.end(), [](std::string_view v) { return v.empty(); })) {
+    s.face = false;
+    s.weights = no_weights();
+    return;
+  }
+  lines.expect_header_width();
+  for (std::size_t k = 0; k < kShapes; ++k) {
+    s.weights[k] = 0;
+    if (col.shape[k] < 0) continue;
+    const auto c = static_cast<std::size_t>(col.shape[k]);
+    const double v = lines.number(c);
+    if (!weight_ok(v)) lines.fail(c, "expected a weight in [0, 1], found " + std::string(cells[c]));
+    s.weights[k] = weight(v);
+  }
+  auto angle = [&](int c) { return lines.angle(static_cast<std::size_t>(c)); };
+  if (col.has_head()) s.head = Eigen::Vector3d(angle(col.head[0]), -angle(col.head[1]), angle(col.head[2]));
+  if (col.has_eyes())
+    s.eyes = Eigen::Vector4d(-angle(col.eye[0]), -angle(col.eye[1]), angle(col.eye[2]), angle(col.eye[3]));
+}
+
+// Times from the timecodes (whole seconds, frames): the frame base is the smallest common
+// rate above every frame number seen, and the rate the base over the median step.
+void time_live_link(ArkitCapture& c, const std::vector<std::pair<double, double>>& codes) {
   double max_frame = 0;
-  while (lines.next()) {
-    check_frames(static_cast<std::int64_t>(c.samples.size()) + 1, src, lines.line_number());
-    ArkitSample s;
-    s.line = lines.line_number();
-    double sec = 0, fr = 0;
-    if (static_cast<std::size_t>(timecode) >= lines.cells().size() ||
-        !parse_timecode(lines.cells()[static_cast<std::size_t>(timecode)], sec, fr))
-      lines.fail(static_cast<std::size_t>(timecode), "expected a timecode hh:mm:ss:ff.fff, found '" +
-                     std::string(static_cast<std::size_t>(timecode) < lines.cells().size()
-                                     ? lines.cells()[static_cast<std::size_t>(timecode)]
-                                     : "") +
-                     "'");
-    codes.emplace_back(sec, fr);
-    max_frame = std::max(max_frame, fr);
-    // A row where the capture lost the face: BlendShapeCount 0 and nothing after it.
-    const bool lost = count >= 0 && static_cast<std::size_t>(count) < lines.cells().size() &&
-                      lines.cells()[static_cast<std::size_t>(count)] == "0" &&
-                      std::all_of(lines.cells().begin() + count + 1, lines.cells().end(),
-                                  [](std::string_view v) { return v.empty(); });
-    if (lost) {
-      s.face = false;
-      s.weights = no_weights();
-    } else {
-      lines.expect_header_width();
-      for (int k = 0; k < kShapes; ++k) {
-        const int col = shape[static_cast<std::size_t>(k)];
-        if (col < 0) {
-          s.weights[static_cast<std::size_t>(k)] = 0;
-          continue;
-        }
-        const double v = lines.number(static_cast<std::size_t>(col));
-        if (!weight_ok(v))
-          lines.fail(static_cast<std::size_t>(col), "expected a weight in [0, 1], found " +
-                                                        std::string(lines.cells()[static_cast<std::size_t>(col)]));
-        s.weights[static_cast<std::size_t>(k)] = weight(v);
-      }
-      if (has_head)
-        s.head = Eigen::Vector3d(lines.angle(static_cast<std::size_t>(head[0])),
-                                 -lines.angle(static_cast<std::size_t>(head[1])),
-                                 lines.angle(static_cast<std::size_t>(head[2])));
-      if (has_eyes)
-        s.eyes = Eigen::Vector4d(-lines.angle(static_cast<std::size_t>(eye[0])),
-                                 -lines.angle(static_cast<std::size_t>(eye[1])),
-                                 lines.angle(static_cast<std::size_t>(eye[2])),
-                                 lines.angle(static_cast<std::size_t>(eye[3])));
-    }
-    c.samples.push_back(s);
-  }
-  if (c.samples.empty()) throw Error("no rows after the header", src);
-  // The frame base: the smallest common rate above every frame number seen.
+  for (const auto& code : codes) max_frame = std::max(max_frame, code.second);
   double base = 120;
   for (double r : {24.0, 25.0, 30.0, 50.0, 60.0, 100.0, 120.0})
     if (r > std::floor(max_frame)) {
@@ -158,15 +138,42 @@ ArkitCapture read_live_link(csv::Lines& lines) {
   std::vector<double> steps;
   for (std::size_t i = 0; i < codes.size(); ++i) {
     c.samples[i].time_s = codes[i].first + codes[i].second / base;
-    if (i > 0) {
-      const double d = std::round((c.samples[i].time_s - c.samples[i - 1].time_s) * base);
-      if (d > 0) steps.push_back(d);
-    }
+    if (i == 0) continue;
+    const double d = std::round((c.samples[i].time_s - c.samples[i - 1].time_s) * base);
+    if (d > 0) steps.push_back(d);
   }
-  if (!steps.empty()) {
-    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-    c.fps = base / steps[steps.size() / 2];
+  if (steps.empty()) return;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  c.fps = base / steps[steps.size() / 2];
+}
+
+ArkitCapture read_live_link(csv::Lines& lines) {
+  ArkitCapture c;
+  c.format = "Live Link Face CSV";
+  const std::string& src = lines.source();
+  const std::vector<std::string> header(lines.cells().begin(), lines.cells().end());
+  lines.set_header(header);
+  const LiveLinkColumns col = live_link_columns(header);
+  if (col.timecode < 0) throw Error("no 'Timecode' column", src, lines.line_number());
+  std::vector<bool> given(kShapes);
+  for (std::size_t k = 0; k < kShapes; ++k) given[k] = col.shape[k] >= 0;
+  check_shapes(given, c, src, lines.line_number());
+  const auto tc = static_cast<std::size_t>(col.timecode);
+  std::vector<std::pair<double, double>> codes;  // whole seconds, frames
+  while (lines.next()) {
+    check_frames(static_cast<std::int64_t>(c.samples.size()) + 1, src, lines.line_number());
+    ArkitSample s;
+    s.line = lines.line_number();
+    double sec = 0, fr = 0;
+    const std::string cell = tc < lines.cells().size() ? std::string(lines.cells()[tc]) : "";
+    if (!parse_timecode(cell, sec, fr))
+      lines.fail(tc, "expected a timecode hh:mm:ss:ff.fff, found '" + cell + "'");
+    codes.emplace_back(sec, fr);
+    read_live_link_values(lines, col, s);
+    c.samples.push_back(s);
   }
+  if (c.samples.empty()) throw Error("no rows after the header", src);
+  time_live_link(c, codes);
   return c;
 }
 
@@ -186,7 +193,7 @@ ArkitCapture read_mediapipe_csv(csv::Lines& lines) {
     if (n == "time_s") sec = static_cast<int>(i);
   }
   std::vector<bool> given(kShapes);
-  for (int k = 0; k < kShapes; ++k) given[static_cast<std::size_t>(k)] = shape[static_cast<std::size_t>(k)] >= 0;
+  for (std::size_t k = 0; k < kShapes; ++k) given[k] = shape[k] >= 0;
   check_shapes(given, c, src, lines.line_number());
   while (lines.next()) {
     check_frames(static_cast<std::int64_t>(c.samples.size()) + 1, src, lines.line_number());
@@ -197,13 +204,13 @@ ArkitCapture read_mediapipe_csv(csv::Lines& lines) {
     if (sec >= 0) s.time_s = lines.number(static_cast<std::size_t>(sec));
     if ((ms >= 0 || sec >= 0) && !(s.time_s >= 0 && s.time_s < 1e7))
       lines.fail(static_cast<std::size_t>(ms >= 0 ? ms : sec), "expected a time within 0..1e7 s");
-    for (int k = 0; k < kShapes; ++k) {
-      const int col = shape[static_cast<std::size_t>(k)];
-      s.weights[static_cast<std::size_t>(k)] = 0;
-      if (col < 0) continue;
-      const double v = lines.number(static_cast<std::size_t>(col));
-      if (!weight_ok(v)) lines.fail(static_cast<std::size_t>(col), "expected a weight in [0, 1]");
-      s.weights[static_cast<std::size_t>(k)] = weight(v);
+    for (std::size_t k = 0; k < kShapes; ++k) {
+      s.weights[k] = 0;
+      if (shape[k] < 0) continue;
+      const auto col = static_cast<std::size_t>(shape[k]);
+      const double v = lines.number(col);
+      if (!weight_ok(v)) lines.fail(col, "expected a weight in [0, 1]");
+      s.weights[k] = weight(v);
     }
     c.samples.push_back(s);
   }
@@ -314,143 +321,167 @@ ArkitCapture read_arkit_capture(std::string_view text, std::string_view source) 
               src, lines.line_number());
 }
 
-ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view source) {
-  const std::string src(source);
-  ArkitImport out;
-  if (c.samples.empty()) throw Error("no rows", src);
-  const bool timed = c.samples.front().time_s >= 0;
+namespace {
+
+// The capture's own rate: from its timecodes, else its median time step; 0: untimed.
+double capture_rate(const ArkitCapture& c, bool timed) {
+  if (c.fps > 0 || !timed) return c.fps;
+  std::vector<double> dt;
+  for (std::size_t i = 1; i < c.samples.size(); ++i)
+    if (c.samples[i].time_s > c.samples[i - 1].time_s)
+      dt.push_back(c.samples[i].time_s - c.samples[i - 1].time_s);
+  if (dt.empty()) return 0;
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return 1 / dt[dt.size() / 2];
+}
+
+// The rows placed on the capture's timeline, one time step each, and what was repaired.
+struct Timeline {
+  std::int64_t steps = 0;
+  std::vector<std::int64_t> row;       // per step: the row there (the first), -1: none
+  std::vector<std::int64_t> measured;  // the steps whose row has the face
+  std::int64_t duplicates = 0, lost = 0, filled = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> lost_spans;  // first and last step
+};
+
+Timeline place_rows(const ArkitCapture& c, double rate, bool timed, const std::string& src) {
   for (std::size_t i = 1; timed && i < c.samples.size(); ++i)
     if (c.samples[i].time_s < c.samples[i - 1].time_s)
       throw Error("the time goes back (" + std::to_string(c.samples[i].time_s) + " s after " +
                       std::to_string(c.samples[i - 1].time_s) + " s): rows must be in time order",
                   src, c.format == "MediaPipe JSON" ? 0 : c.samples[i].line);
-  // The capture's own rate: from its timecodes, else its median time step, else the one
-  // asked for (or 30). Its rows are placed on that timeline first, repaired there, and
-  // resampled to `fps` after.
-  double rate = c.fps;
-  if (!(rate > 0) && timed) {
-    std::vector<double> dt;
-    for (std::size_t i = 1; i < c.samples.size(); ++i)
-      if (c.samples[i].time_s > c.samples[i - 1].time_s) dt.push_back(c.samples[i].time_s - c.samples[i - 1].time_s);
-    if (!dt.empty()) {
-      std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-      rate = 1 / dt[dt.size() / 2];
-    }
-  }
-  if (!(fps > 0)) fps = rate > 0 ? rate : 30;
-  if (!(rate > 0)) rate = fps;
-  if (!(fps <= 1000) || !(rate <= 1e4)) throw Error("the frame rate must be within 0..1000", src);
   std::vector<std::int64_t> step(c.samples.size());
   for (std::size_t i = 0; i < c.samples.size(); ++i)
-    step[i] = timed ? static_cast<std::int64_t>(std::llround((c.samples[i].time_s - c.samples.front().time_s) * rate))
+    step[i] = timed ? std::llround((c.samples[i].time_s - c.samples.front().time_s) * rate)
                     : static_cast<std::int64_t>(i);
   const auto rows = static_cast<std::int64_t>(c.samples.size());
-  const std::int64_t steps = step.back() + 1;
-  if (steps > 64 * rows + 64)
-    throw Error("the timecodes span " + std::to_string(steps) + " frames for " +
+  Timeline t;
+  t.steps = step.back() + 1;
+  if (t.steps > 64 * rows + 64)
+    throw Error("the timecodes span " + std::to_string(t.steps) + " frames for " +
                     std::to_string(rows) + " rows: too many to fill in",
                 src);
-  check_frames(steps, src);
-  // The row that fills each step (the first one there), -1: none.
-  std::vector<std::int64_t> row(static_cast<std::size_t>(steps), -1);
-  std::int64_t duplicates = 0, lost = 0;
-  std::vector<std::pair<std::int64_t, std::int64_t>> lost_spans;  // steps, first and last
+  check_frames(t.steps, src);
+  t.row.assign(static_cast<std::size_t>(t.steps), -1);
   for (std::size_t i = 0; i < c.samples.size(); ++i) {
-    auto& r = row[static_cast<std::size_t>(step[i])];
+    auto& r = t.row[static_cast<std::size_t>(step[i])];
     if (r >= 0) {
-      ++duplicates;
+      ++t.duplicates;
       continue;
     }
     r = static_cast<std::int64_t>(i);
-    if (!c.samples[i].face) {
-      ++lost;
-      if (!lost_spans.empty() && lost_spans.back().second + 1 == step[i]) lost_spans.back().second = step[i];
-      else lost_spans.emplace_back(step[i], step[i]);
-    }
+    if (c.samples[i].face) continue;
+    ++t.lost;
+    if (!t.lost_spans.empty() && t.lost_spans.back().second + 1 == step[i]) t.lost_spans.back().second = step[i];
+    else t.lost_spans.emplace_back(step[i], step[i]);
   }
-  std::vector<std::int64_t> measured;  // steps with a row that has the face
-  for (std::int64_t n = 0; n < steps; ++n) {
-    const std::int64_t r = row[static_cast<std::size_t>(n)];
-    if (r >= 0 && c.samples[static_cast<std::size_t>(r)].face) measured.push_back(n);
+  for (std::int64_t n = 0; n < t.steps; ++n) {
+    const std::int64_t r = t.row[static_cast<std::size_t>(n)];
+    if (r >= 0 && c.samples[static_cast<std::size_t>(r)].face) t.measured.push_back(n);
   }
-  if (measured.empty()) throw Error("no row has the face", src);
-  const std::int64_t filled = steps - (rows - duplicates);
-  const ArkitSample& first = c.samples[static_cast<std::size_t>(row[static_cast<std::size_t>(measured.front())])];
-  const bool eyes = first.eyes.has_value(), head = first.head.has_value();
-  // The value at capture time `t` (in steps): linear between the measured steps around it,
-  // held at the ends.
-  auto at = [&](std::int64_t m) -> const ArkitSample& {
-    return c.samples[static_cast<std::size_t>(row[static_cast<std::size_t>(m)])];
+  if (t.measured.empty()) throw Error("no row has the face", src);
+  t.filled = t.steps - (rows - t.duplicates);
+  return t;
+}
+
+// The FAP frame at capture time `t` (in steps): linear between the measured steps around
+// it, held at the ends. `k` walks forwards with t.
+FapFrame frame_at(const ArkitCapture& c, const Timeline& tl, double t, std::size_t& k, int& bounded) {
+  while (k < tl.measured.size() && static_cast<double>(tl.measured[k]) < t - 1e-9) ++k;
+  auto at = [&](std::size_t m) -> const ArkitSample& {
+    return c.samples[static_cast<std::size_t>(tl.row[static_cast<std::size_t>(tl.measured[m])])];
   };
-  int bounded = 0;
-  const auto frames = static_cast<std::int64_t>(std::floor(static_cast<double>(steps - 1) / rate * fps + 1e-6)) + 1;
-  check_frames(frames, src);
-  out.stream.fps = fps;
-  std::size_t k = 0;  // measured[k]: the first measured step at or after t
-  for (std::int64_t n = 0; n < frames; ++n) {
-    const double t = static_cast<double>(n) * rate / fps;
-    while (k < measured.size() && static_cast<double>(measured[k]) < t - 1e-9) ++k;
-    const ArkitSample *a, *b;
-    double w = 0;
-    if (k == measured.size()) a = b = &at(measured.back());
-    else if (k == 0 || std::abs(static_cast<double>(measured[k]) - t) < 1e-9) a = b = &at(measured[k]);
-    else {
-      a = &at(measured[k - 1]);
-      b = &at(measured[k]);
-      w = (t - static_cast<double>(measured[k - 1])) / static_cast<double>(measured[k] - measured[k - 1]);
-    }
-    ArkitWeights weights;
-    for (std::size_t s = 0; s < weights.size(); ++s)
-      weights[s] = static_cast<float>(a->weights[s] + w * (b->weights[s] - a->weights[s]));
-    FapFrame f = arkit_faps(weights, &bounded);
-    if (eyes && a->eyes && b->eyes) {
-      const Eigen::Vector4d e = *a->eyes + w * (*b->eyes - *a->eyes);
-      for (int i = 0; i < 4; ++i) f.set(23 + i, static_cast<float>(std::round(e(i) * 1e5)));
-    }
-    if (head && a->head && b->head) {
-      const Eigen::Vector3d h = *a->head + w * (*b->head - *a->head);
-      for (int i = 0; i < 3; ++i) f.set(48 + i, static_cast<float>(std::round(h(i) * 1e5)));
-    }
-    f.number = n;
-    out.stream.frames.push_back(f);
+  const ArkitSample* a = &at(std::min(k, tl.measured.size() - 1));
+  const ArkitSample* b = a;
+  double w = 0;
+  if (k > 0 && k < tl.measured.size() && std::abs(static_cast<double>(tl.measured[k]) - t) >= 1e-9) {
+    a = &at(k - 1);
+    w = (t - static_cast<double>(tl.measured[k - 1])) /
+        static_cast<double>(tl.measured[k] - tl.measured[k - 1]);
   }
-  // The summary.
+  ArkitWeights weights;
+  for (std::size_t s = 0; s < weights.size(); ++s)
+    weights[s] = static_cast<float>(a->weights[s] + w * (b->weights[s] - a->weights[s]));
+  FapFrame f = arkit_faps(weights, &bounded);
+  if (a->eyes && b->eyes) {
+    const Eigen::Vector4d e = *a->eyes + w * (*b->eyes - *a->eyes);
+    for (int i = 0; i < 4; ++i) f.set(23 + i, static_cast<float>(std::round(e(i) * 1e5)));
+  }
+  if (a->head && b->head) {
+    const Eigen::Vector3d h = *a->head + w * (*b->head - *a->head);
+    for (int i = 0; i < 3; ++i) f.set(48 + i, static_cast<float>(std::round(h(i) * 1e5)));
+  }
+  return f;
+}
+
+std::string plural(std::int64_t n, const std::string& what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+
+// The summary import prints: the rate, what was repaired, what the file lacks.
+std::vector<std::string> import_notes(const ArkitCapture& c, const Timeline& t, double rate,
+                                      double fps, bool timed, int bounded) {
+  std::vector<std::string> notes;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s, %lld rows at %.6g frames/s%s", c.format.c_str(),
-                static_cast<long long>(rows), rate,
+  std::snprintf(buf, sizeof buf, "%s, %zu rows at %.6g frames/s%s", c.format.c_str(),
+                c.samples.size(), rate,
                 c.fps > 0 ? " (from the timecodes)" : (timed ? " (from the times)" : ""));
-  out.notes.emplace_back(buf);
+  notes.emplace_back(buf);
   if (std::abs(rate - fps) > 1e-9) {
     std::snprintf(buf, sizeof buf, "resampled to %.6g frames/s", fps);
-    out.notes.emplace_back(buf);
+    notes.emplace_back(buf);
   }
-  if (lost) {
+  if (t.lost) {
     std::string spans;
-    for (std::size_t i = 0; i < lost_spans.size() && i < 5; ++i) {
-      spans += (i ? ", " : "") + std::to_string(lost_spans[i].first);
-      if (lost_spans[i].second != lost_spans[i].first) spans += "-" + std::to_string(lost_spans[i].second);
+    for (std::size_t i = 0; i < t.lost_spans.size() && i < 5; ++i) {
+      spans += (i ? ", " : "") + std::to_string(t.lost_spans[i].first);
+      if (t.lost_spans[i].second != t.lost_spans[i].first) spans += "-" + std::to_string(t.lost_spans[i].second);
     }
-    if (lost_spans.size() > 5) spans += ", ...";
-    out.notes.push_back(std::to_string(lost) + " row" + (lost == 1 ? "" : "s") +
-                        " without the face, interpolated (capture frames " + spans + ")");
+    if (t.lost_spans.size() > 5) spans += ", ...";
+    notes.push_back(plural(t.lost, "row") + " without the face, interpolated (capture frames " + spans + ")");
   }
-  if (duplicates)
-    out.notes.push_back(std::to_string(duplicates) + " row" + (duplicates == 1 ? "" : "s") +
-                        " on a time step another row had (duplicated timecodes), dropped");
-  if (filled)
-    out.notes.push_back(std::to_string(filled) + " time step" + (filled == 1 ? "" : "s") +
-                        " no row had (dropped timecodes), interpolated");
+  if (t.duplicates)
+    notes.push_back(plural(t.duplicates, "row") + " on a time step another row had (duplicated timecodes), dropped");
+  if (t.filled)
+    notes.push_back(plural(t.filled, "time step") + " no row had (dropped timecodes), interpolated");
   if (bounded)
-    out.notes.push_back(std::to_string(bounded) + " FAP value" + (bounded == 1 ? "" : "s") +
-                        " bounded by a face's range (shapes that add up past it)");
+    notes.push_back(plural(bounded, "FAP value") + " bounded by a face's range (shapes that add up past it)");
   if (!c.missing.empty()) {
     std::string names;
     for (const std::string& m : c.missing) names += (names.empty() ? "" : ", ") + m;
-    out.notes.push_back("not in the file, left at 0: " + names);
+    notes.push_back("not in the file, left at 0: " + names);
   }
-  out.notes.push_back(std::string("head rotation (FAPs 48-50): ") +
-                      (head ? "from the capture's angles" : "none in the file") +
-                      "; gaze (FAPs 23-26): " + (eyes ? "from the eye angles" : "from the eyeLook shapes"));
+  const ArkitSample& first = c.samples[static_cast<std::size_t>(t.row[static_cast<std::size_t>(t.measured.front())])];
+  notes.push_back(std::string("head rotation (FAPs 48-50): ") +
+                  (first.head ? "from the capture's angles" : "none in the file") + "; gaze (FAPs 23-26): " +
+                  (first.eyes ? "from the eye angles" : "from the eyeLook shapes"));
+  return notes;
+}
+
+}  // namespace
+
+ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view source) {
+  const std::string src(source);
+  if (c.samples.empty()) throw Error("no rows", src);
+  const bool timed = c.samples.front().time_s >= 0;
+  // Rows go on the capture's own timeline (its rate, else the one asked for, else 30),
+  // are repaired there, and are resampled to `fps` after.
+  double rate = capture_rate(c, timed);
+  if (!(fps > 0)) fps = rate > 0 ? rate : 30;
+  if (!(rate > 0)) rate = fps;
+  if (!(fps <= 1000) || !(rate <= 1e4)) throw Error("the frame rate must be within 0..1000", src);
+  const Timeline t = place_rows(c, rate, timed, src);
+  const auto frames = static_cast<std::int64_t>(std::floor(static_cast<double>(t.steps - 1) / rate * fps + 1e-6)) + 1;
+  check_frames(frames, src);
+  ArkitImport out;
+  out.stream.fps = fps;
+  int bounded = 0;
+  std::size_t k = 0;
+  for (std::int64_t n = 0; n < frames; ++n) {
+    out.stream.frames.push_back(frame_at(c, t, static_cast<double>(n) * rate / fps, k, bounded));
+    out.stream.frames.back().number = n;
+  }
+  out.notes = import_notes(c, t, rate, fps, timed, bounded);
   return out;
 }
 

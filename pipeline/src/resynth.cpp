@@ -46,6 +46,33 @@ cv::Mat pair_image(cv::Mat real, cv::Mat played, const Landmarks68& real_points,
   return pair;
 }
 
+// The per-frame errors as CSV, and as a plot along the video (`total` frames).
+void write_outputs(const ResynthOptions& o, const ResynthSummary& s, int total) {
+  if (!o.output.empty()) {
+    std::string csv = "frame,played,still\n";
+    char row[96];
+    for (std::size_t i = 0; i < s.frame.size(); ++i) {
+      std::snprintf(row, sizeof row, "%d,%.5f,%.5f\n", s.frame[i], s.played[i], s.still[i]);
+      csv += row;
+    }
+    write_file_atomic(o.output, csv);
+  }
+  if (!o.plot.empty()) {
+    std::vector<double> played(static_cast<std::size_t>(total), 0), still(played.size(), 0);
+    for (std::size_t i = 0; i < s.frame.size(); ++i) {  // held until the next compared frame
+      const std::size_t end = i + 1 < s.frame.size() ? static_cast<std::size_t>(s.frame[i + 1]) : played.size();
+      for (auto f = static_cast<std::size_t>(s.frame[i]); f < end && f < played.size(); ++f)
+        played[f] = s.played[i], still[f] = s.still[i];
+    }
+    char title[128];
+    std::snprintf(title, sizeof title, "Re-synthesis: played %.4f, still face %.4f (ratio %.2f)",
+                  s.median, s.still_median, s.ratio);
+    write_image(o.plot, plot_series({played, still}, {"the stream played on the face", "a still face"},
+                                    title, "dlib landmarks, error / inter-ocular distance"));
+  }
+
+}
+
 }  // namespace
 
 ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
@@ -108,28 +135,7 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   s.median = median_of(s.played);
   s.still_median = median_of(s.still);
   s.ratio = s.still_median > 0 ? s.median / s.still_median : 0;
-  if (!o.output.empty()) {
-    std::string csv = "frame,played,still\n";
-    char row[96];
-    for (std::size_t i = 0; i < s.frame.size(); ++i) {
-      std::snprintf(row, sizeof row, "%d,%.5f,%.5f\n", s.frame[i], s.played[i], s.still[i]);
-      csv += row;
-    }
-    write_file_atomic(o.output, csv);
-  }
-  if (!o.plot.empty()) {
-    std::vector<double> played(static_cast<std::size_t>(total), 0), still(played.size(), 0);
-    for (std::size_t i = 0; i < s.frame.size(); ++i) {  // held until the next compared frame
-      const std::size_t end = i + 1 < s.frame.size() ? static_cast<std::size_t>(s.frame[i + 1]) : played.size();
-      for (auto f = static_cast<std::size_t>(s.frame[i]); f < end && f < played.size(); ++f)
-        played[f] = s.played[i], still[f] = s.still[i];
-    }
-    char title[128];
-    std::snprintf(title, sizeof title, "Re-synthesis: played %.4f, still face %.4f (ratio %.2f)",
-                  s.median, s.still_median, s.ratio);
-    write_image(o.plot, plot_series({played, still}, {"the stream played on the face", "a still face"},
-                                    title, "dlib landmarks, error / inter-ocular distance"));
-  }
+  write_outputs(o, s, total);
   if (!o.sheet.empty() && !pairs.empty())
     write_image(o.sheet, contact_sheet(pairs, pair_numbers, 3, std::min(2 * face.image_width, 640)));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
