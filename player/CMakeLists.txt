@@ -7,7 +7,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(glm REQUIRED)
 find_library(ISAL_LIBRARY isal REQUIRED)  # Debian libisal-dev
-fapkit_module(player SOURCES src/renderer.cpp src/sinks.cpp src/play.cpp src/image_io.cpp
+fapkit_module(player SOURCES src/renderer.cpp src/renderer_gl.cpp src/sinks.cpp src/play.cpp src/image_io.cpp
   DEPS fapkit::face opencv_core PRIVATE_DEPS PkgConfig::OSMESA glm::glm opencv_imgproc ${ISAL_LIBRARY}
   Threads::Threads)
 target_include_directories(fapkit_player PUBLIC ${OpenCV_INCLUDE_DIRS})
