@@ -135,114 +135,134 @@ void ModelTracker::Impl::add_landmark_term(const Points2& P) {
   }
 }
 
-double ModelTracker::Impl::align(const Level& lv, int l, int iterations) {
+// The residuals of the samples of level `l` against the shape `P`, and their image gradients.
+void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Residuals& r) const {
   const double s = 1.0 / (1 << l);
   const int D = dims();
   const std::vector<Sample>& S = samples[l];
-  std::vector<double> res(S.size());
-  std::vector<float> gxv(S.size()), gyv(S.size());
-  std::vector<char> valid(S.size());
+  r.res.assign(S.size(), 0);
+  r.gx.assign(S.size(), 0);
+  r.gy.assign(S.size(), 0);
+  r.valid.assign(S.size(), 0);
+  const double gain = 1 + theta(D - 2), bias = theta(D - 1);
+  for (std::size_t j = 0; j < S.size(); ++j) {
+    const Sample& q = S[j];
+    const double x =
+        s * (q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0)) - lv.origin.x;
+    const double y =
+        s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) - lv.origin.y;
+    double v = 0, dx = 0, dy = 0;
+    r.valid[j] = sample_at(lv, x, y, v, dx, dy);
+    r.res[j] = r.valid[j] ? v - (gain * q.t + bias) : 0;
+    r.gx[j] = static_cast<float>(dx * s);
+    r.gy[j] = static_cast<float>(dy * s);
+  }
+  hide_overlapped(l, P, r.valid);
+}
+
+// Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by triangle
+// (8 × 8: its three vertices' x, y, then gain and bias), each sample weighted by Tukey's
+// biweight with cut-off `k`. Returns the weighted RMS residual.
+double ModelTracker::Impl::accumulate(const std::vector<Sample>& S, const Residuals& rs, double k) {
+  HP.setZero(2 * n + 2, 2 * n + 2);
+  gP.setZero(2 * n + 2);
+  double wsum = 0, r2 = 0;
+  Eigen::Matrix<double, 8, 8> Ht;
+  Eigen::Matrix<double, 8, 1> gt;
+  auto flush = [&](const Sample& q) {
+    Ht.triangularView<Eigen::StrictlyUpper>() = Ht.transpose();
+    int idx[8];
+    for (int i = 0; i < 3; ++i) idx[2 * i] = 2 * q.v[i], idx[2 * i + 1] = 2 * q.v[i] + 1;
+    idx[6] = 2 * n;
+    idx[7] = 2 * n + 1;
+    for (int u = 0; u < 8; ++u) {
+      gP(idx[u]) += gt(u);
+      for (int v = 0; v < 8; ++v) HP(idx[u], idx[v]) += Ht(u, v);
+    }
+  };
+  Ht.setZero();
+  gt.setZero();
+  for (std::size_t j = 0; j < S.size(); ++j) {
+    const Sample& q = S[j];
+    if (j > 0 && q.tri != S[j - 1].tri) {
+      flush(S[j - 1]);
+      Ht.setZero();
+      gt.setZero();
+    }
+    if (!rs.valid[j]) continue;
+    const double r = rs.res[j];
+    // Tukey's biweight: what does not match at all (an occluder) has no say.
+    const double z = r / k;
+    if (z * z >= 1) continue;
+    const double w = (1 - z * z) * (1 - z * z);
+    wsum += w;
+    r2 += w * r * r;
+    Eigen::Matrix<double, 8, 1> J;
+    for (int i = 0; i < 3; ++i) J(2 * i) = q.b[i] * rs.gx[j], J(2 * i + 1) = q.b[i] * rs.gy[j];
+    J(6) = -q.t;
+    J(7) = -1;
+    Ht.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
+    gt.noalias() += (w * r) * J;
+  }
+  if (!S.empty()) flush(S.back());
+  return std::sqrt(r2 / std::max(wsum, 1.0));
+}
+
+// The pulls beside the appearance: detected landmarks when anchoring (every level), the
+// landmark term, and at full resolution the inner lips to the mouth's opening.
+void ModelTracker::Impl::add_pulls(int l, const Points2& P) {
+  if (!anchors.empty()) {
+    const double stiff = o.anchor_weight * HP.diagonal().head(2 * n).mean();
+    for (const auto& [v, target] : anchors) {
+      HP(2 * v, 2 * v) += stiff;
+      HP(2 * v + 1, 2 * v + 1) += stiff;
+      gP(2 * v) += stiff * (P(v, 0) - target.x());
+      gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
+    }
+  }
+  add_landmark_term(P);
+  if (l == 0 && !lip_targets.empty()) {
+    const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
+    for (const LipTarget& t : lip_targets) {
+      HP(2 * t.vertex + 1, 2 * t.vertex + 1) += stiff;
+      gP(2 * t.vertex + 1) += stiff * (P(t.vertex, 1) - t.y);
+    }
+  }
+}
+
+// The Gauss–Newton step on the parameters from the vertex-space normal equations (B: the
+// parameters' Jacobian), with a weak prior pulling the FAP values towards 0: a direction
+// the image cannot see (a FAP under a flat patch, two FAPs that cancel where there are
+// samples) goes back to rest instead of running on at the last frame's speed; the rest it
+// biases by about `prior` of their value.
+Eigen::VectorXd ModelTracker::Impl::step_of(const Eigen::MatrixXd& B) const {
+  const Eigen::MatrixXd HB = vertex_hessian_times(B);
+  Eigen::MatrixXd H = B.transpose() * HB;
+  Eigen::VectorXd grad = B.transpose() * gP;
+  const double fap_curvature = H.diagonal().segment(kPose, K).mean();
+  for (int d = kPose; d < kPose + K; ++d) {
+    const double c = o.prior * H(d, d) + 1e-6 * fap_curvature;
+    H(d, d) += c;
+    grad(d) += c * theta(d);
+  }
+  return -H.ldlt().solve(grad);
+}
+
+double ModelTracker::Impl::align(const Level& lv, int l, int iterations) {
+  const double s = 1.0 / (1 << l);
+  Residuals rs;
   double rms = 0;
   for (int it = 0; it < iterations; ++it) {
     const Points2 P = shape(theta);
-    const double gain = 1 + theta(D - 2), bias = theta(D - 1);
-    for (std::size_t j = 0; j < S.size(); ++j) {
-      const Sample& q = S[j];
-      const double x =
-          s * (q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0)) -
-          lv.origin.x;
-      const double y =
-          s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) -
-          lv.origin.y;
-      double v = 0, dx = 0, dy = 0;
-      valid[j] = sample_at(lv, x, y, v, dx, dy);
-      res[j] = valid[j] ? v - (gain * q.t + bias) : 0;
-      gxv[j] = static_cast<float>(dx * s);
-      gyv[j] = static_cast<float>(dy * s);
-    }
-    hide_overlapped(l, P, valid);
+    residuals(lv, l, P, rs);
     // Robust scale: MAD of the valid residuals, from a histogram of 1/16 grey level
     // (a selection over every sample, each iteration, cost a tenth of the frame).
-    const double mad = median_abs(res, valid);
+    const double mad = median_abs(rs.res, rs.valid);
     if (!std::isfinite(mad)) return mad;  // too few samples seen
-    const double sigma = std::max(1.4826 * mad, 0.5);
-    const double k = o.tukey_c * sigma;
-    // Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by
-    // triangle (8 × 8: its three vertices' x, y, then gain and bias).
-    HP.setZero(2 * n + 2, 2 * n + 2);
-    gP.setZero(2 * n + 2);
-    double wsum = 0, r2 = 0;
-    Eigen::Matrix<double, 8, 8> Ht;
-    Eigen::Matrix<double, 8, 1> gt;
-    auto flush = [&](const Sample& q) {
-      Ht.triangularView<Eigen::StrictlyUpper>() = Ht.transpose();
-      int idx[8];
-      for (int i = 0; i < 3; ++i) idx[2 * i] = 2 * q.v[i], idx[2 * i + 1] = 2 * q.v[i] + 1;
-      idx[6] = 2 * n;
-      idx[7] = 2 * n + 1;
-      for (int u = 0; u < 8; ++u) {
-        gP(idx[u]) += gt(u);
-        for (int v = 0; v < 8; ++v) HP(idx[u], idx[v]) += Ht(u, v);
-      }
-    };
-    Ht.setZero();
-    gt.setZero();
-    for (std::size_t j = 0; j < S.size(); ++j) {
-      const Sample& q = S[j];
-      if (j > 0 && q.tri != S[j - 1].tri) {
-        flush(S[j - 1]);
-        Ht.setZero();
-        gt.setZero();
-      }
-      if (!valid[j]) continue;
-      const double r = res[j];
-      // Tukey's biweight: what does not match at all (an occluder) has no say.
-      const double z = r / k;
-      if (z * z >= 1) continue;
-      const double w = (1 - z * z) * (1 - z * z);
-      wsum += w;
-      r2 += w * r * r;
-      Eigen::Matrix<double, 8, 1> J;
-      for (int i = 0; i < 3; ++i) J(2 * i) = q.b[i] * gxv[j], J(2 * i + 1) = q.b[i] * gyv[j];
-      J(6) = -q.t;
-      J(7) = -1;
-      Ht.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
-      gt.noalias() += (w * r) * J;
-    }
-    if (!S.empty()) flush(S.back());
-    if (!anchors.empty()) {  // detected landmarks, at every level
-      const double stiff = o.anchor_weight * HP.diagonal().head(2 * n).mean();
-      for (const auto& [v, target] : anchors) {
-        HP(2 * v, 2 * v) += stiff;
-        HP(2 * v + 1, 2 * v + 1) += stiff;
-        gP(2 * v) += stiff * (P(v, 0) - target.x());
-        gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
-      }
-    }
-    add_landmark_term(P);
-    if (l == 0 && !lip_targets.empty()) {
-      const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
-      for (const LipTarget& t : lip_targets) {
-        HP(2 * t.vertex + 1, 2 * t.vertex + 1) += stiff;
-        gP(2 * t.vertex + 1) += stiff * (P(t.vertex, 1) - t.y);
-      }
-    }
-    rms = std::sqrt(r2 / std::max(wsum, 1.0));
+    rms = accumulate(samples[l], rs, o.tukey_c * std::max(1.4826 * mad, 0.5));
+    add_pulls(l, P);
     const Eigen::MatrixXd B = jacobian(theta);
-    const Eigen::MatrixXd HB = vertex_hessian_times(B);
-    Eigen::MatrixXd H = B.transpose() * HB;
-    Eigen::VectorXd grad = B.transpose() * gP;
-    // A weak prior pulls the FAP values towards 0: a direction the image cannot see (a
-    // FAP under a flat patch, two FAPs that cancel where there are samples) goes back to
-    // rest instead of running on at the last frame's speed; the rest it biases by about
-    // `prior` of their value.
-    const double fap_curvature = H.diagonal().segment(kPose, K).mean();
-    for (int d = kPose; d < kPose + K; ++d) {
-      const double c = o.prior * H(d, d) + 1e-6 * fap_curvature;
-      H(d, d) += c;
-      grad(d) += c * theta(d);
-    }
-    const Eigen::VectorXd step = -H.ldlt().solve(grad);
+    const Eigen::VectorXd step = step_of(B);
     if (!step.allFinite()) break;
     theta += step;
     // Within what a face can do (fapkit/fap/human_range.h), and unidirectional FAPs do

@@ -224,6 +224,16 @@ struct ModelTracker::Impl {
   void add_landmark_term(const Points2& P);
 
   // Gauss–Newton iterations on one level; returns the robust RMS residual.
+  // One frame at one pyramid level: Gauss–Newton until the vertices stop moving.
+  struct Residuals {
+    std::vector<double> res;
+    std::vector<float> gx, gy;
+    std::vector<char> valid;
+  };
+  void residuals(const Level& lv, int l, const Points2& P, Residuals& r) const;
+  double accumulate(const std::vector<Sample>& S, const Residuals& r, double k);
+  void add_pulls(int l, const Points2& P);
+  Eigen::VectorXd step_of(const Eigen::MatrixXd& B) const;
   double align(const Level& lv, int l, int iterations);
 };
 
