@@ -214,25 +214,15 @@ struct DisplacementTable {
   }
 };
 
-}  // namespace
-
-ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const AnalysisOptions& o) {
-  if (models.empty()) throw Error("no models to analyse");
-  const int n = static_cast<int>(models.size());
+// Eq. (6) per displacement set: the round(α n) models furthest from the others trimmed
+// (at least one kept); `trimmed_in[m]` lists them per set.
+int trim_models(const std::vector<std::vector<double>>& sums, double alpha, int n, ClassAnalysis& out,
+                std::vector<std::vector<int>>& trimmed_in, std::vector<bool>& ever_trimmed) {
   const int sets = kNormalizedFrames - 1;
-  const Eigen::Index nodes = models[0].frames[0].rows();
-  const DisplacementTable table(models);
-  ClassAnalysis out;
-  out.expression = models[0].expression;
-  out.models = n;
-
-  // Eq. (6) per displacement set; trim round(α n) models (at least one kept).
-  const int trim = std::min(n - 1, static_cast<int>(std::lround(o.alpha * n)));
-  std::vector<bool> ever_trimmed(n, false);
+  const int trim = std::min(n - 1, static_cast<int>(std::lround(alpha * n)));
+  ever_trimmed.assign(n, false);
   out.kept.assign(sets, std::vector<bool>(n, true));
-  // Σ_j d_f(i, j, m), the one pass over all pairs (the set median below reuses it).
-  const auto sums = table.row_sums();
-  std::vector<std::vector<int>> trimmed_in(sets);
+  trimmed_in.assign(sets, {});
   if (n > 1) {
     for (int m = 0; m < sets; ++m) {
       std::vector<std::pair<double, int>> dt;
@@ -247,8 +237,12 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   }
   for (int i = 0; i < n; ++i)
     if (ever_trimmed[i]) out.trimmed_models.push_back(i);
+  return trim;
+}
 
-  // The neutral of a representative: the geometric median of the normalised neutrals.
+// The neutral of a representative: the geometric median of the normalised neutrals.
+Points2 median_neutral(const std::vector<NormalizedModel>& models, const AnalysisOptions& o) {
+  const Eigen::Index nodes = models[0].frames[0].rows();
   Points2 neutral(nodes, 2);
   parallel_for(
       static_cast<int>(nodes),
@@ -261,46 +255,36 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
         }
       },
       1);
-  std::vector<double> aspects;
-  for (const auto& mdl : models) aspects.push_back(mdl.aspect);
-  const double aspect = median_of(aspects);
-  auto build = [&](const std::vector<Points2>& tau, const char* suffix) {
-    NormalizedModel r;
-    r.id = out.expression + suffix;
-    r.expression = out.expression;
-    r.aspect = aspect;
-    r.frames.push_back(neutral);
-    for (int m = 0; m < sets; ++m) r.frames.push_back(r.frames.back() + tau[m]);
-    return r;
-  };
-  // Exact median per (set, node): Weiszfeld on the kept models' displacement vectors.
-  auto exact = [&](const std::vector<std::vector<bool>>& kept) {
-    std::vector<Points2> tau(sets, Points2(nodes, 2));
-    parallel_for(
-        static_cast<int>(sets * nodes),
-        [&](int b, int e, int) {
-          std::vector<Eigen::Vector2d> v;
-          for (int c = b; c < e; ++c) {
-            const int m = c / static_cast<int>(nodes), k = c % static_cast<int>(nodes);
-            v.clear();
-            for (int i = 0; i < n; ++i)
-              if (kept[m][i]) v.push_back(table.vec(i, m, k));
-            tau[m].row(k) =
-                geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
-          }
-        },
-        1);
-    return tau;
-  };
-  const std::vector<Points2> tau_exact = exact(out.kept);
-  out.median = build(tau_exact, "_median");
-  const std::vector<std::vector<bool>> all(sets, std::vector<bool>(n, true));
-  out.median_untrimmed = build(exact(all), "_median_untrimmed");
+  return neutral;
+}
 
-  // Greedy search (the paper's [11]): start from the set median, then per (set, node)
-  // take the data vector that lowers the objective most — the search never leaves the data.
-  // The set median: the model with the least objective, Σ_m Σ_kept d_f / sets.
-  // Its objective: the row sums less the distances to the models trimmed in each set.
+// The exact median per (set, node): Weiszfeld on the kept models' displacement vectors.
+std::vector<Points2> exact_medians(const DisplacementTable& table, const std::vector<std::vector<bool>>& kept,
+                                   const AnalysisOptions& o) {
+  const int sets = table.sets, nodes = table.nodes, n = table.n;
+  std::vector<Points2> tau(sets, Points2(nodes, 2));
+  parallel_for(
+      sets * nodes,
+      [&](int b, int e, int) {
+        std::vector<Eigen::Vector2d> v;
+        for (int c = b; c < e; ++c) {
+          const int m = c / nodes, k = c % nodes;
+          v.clear();
+          for (int i = 0; i < n; ++i)
+            if (kept[m][i]) v.push_back(table.vec(i, m, k));
+          tau[m].row(k) =
+              geometric_median(v, o.weiszfeld_iterations, o.weiszfeld_tolerance).transpose();
+        }
+      },
+      1);
+  return tau;
+}
+
+// The set median: the model with the least objective, Σ_m Σ_kept d_f / sets — the row sums
+// less the distances to the models trimmed in each set. Returns its index.
+int set_median(const DisplacementTable& table, const std::vector<std::vector<double>>& sums,
+               const std::vector<std::vector<int>>& trimmed_in, double& best_objective) {
+  const int sets = table.sets, n = table.n;
   std::vector<double> objective(n, 0.0);
   parallel_for(
       n,
@@ -314,26 +298,30 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
       },
       8);
   int best = 0;
-  double best_obj = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < n; ++c) {
-    if (objective[c] < best_obj) best_obj = objective[c], best = c;
-  }
-  out.objective_set_median = best_obj;
-  // Per (set, node) the kept vector with the least Σ‖t − t_i‖ (a medoid), if it beats
-  // the set median's. Exact, and fast: candidates in order of distance to the exact
-  // median g, stopped by the triangle inequality (cost(t) ≥ n‖t − g‖ − cost(g)), each
-  // sum abandoned once it exceeds the best.
-  std::vector<Points2> greedy = displacements(models[best]);
+  best_objective = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < n; ++c)
+    if (objective[c] < best_objective) best_objective = objective[c], best = c;
+  return best;
+}
+
+// The greedy search (the paper's [11]), from the set median's displacements `greedy`: per
+// (set, node) the kept vector with the least Σ‖t − t_i‖ (a medoid), if it beats the set
+// median's — the search never leaves the data. Exact, and fast: candidates in order of
+// distance to the exact median g, stopped by the triangle inequality (cost(t) ≥
+// n‖t − g‖ − cost(g)), each sum abandoned once it exceeds the best.
+void greedy_medians(const DisplacementTable& table, const std::vector<std::vector<bool>>& kept,
+                    const std::vector<Points2>& tau_exact, std::vector<Points2>& greedy) {
+  const int sets = table.sets, nodes = table.nodes, n = table.n;
   parallel_for(
-      static_cast<int>(sets * nodes),
+      sets * nodes,
       [&](int b, int e, int) {
         std::vector<Eigen::Vector2d> kept_t;
         std::vector<std::pair<double, int>> order;
         for (int c = b; c < e; ++c) {
-          const int m = c / static_cast<int>(nodes), k = c % static_cast<int>(nodes);
+          const int m = c / nodes, k = c % nodes;
           kept_t.clear();
           for (int i = 0; i < n; ++i)
-            if (out.kept[m][i]) kept_t.push_back(table.vec(i, m, k));
+            if (kept[m][i]) kept_t.push_back(table.vec(i, m, k));
           const Eigen::Vector2d g = tau_exact[m].row(k).transpose();
           auto cost = [&](const Eigen::Vector2d& t, double stop) {
             double s = 0;
@@ -359,10 +347,12 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
         }
       },
       1);
-  out.objective_greedy = median_objective(build(greedy, "_greedy"), models, out.kept);
-  out.objective_exact = median_objective(out.median, models, out.kept);
+}
 
-  // Eq. (8).
+// Eq. (8): the MAD of the models' distances to the median, with and without trimming.
+void dispersion(const std::vector<NormalizedModel>& models, const std::vector<bool>& ever_trimmed,
+                int trim, ClassAnalysis& out) {
+  const int n = static_cast<int>(models.size());
   std::vector<double> d_all, d_kept;
   for (int i = 0; i < n; ++i) {
     d_all.push_back(model_distance(models[i], out.median_untrimmed));
@@ -378,6 +368,48 @@ ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const An
   } else {
     out.mad = median_of(d_kept);
   }
+}
+
+}  // namespace
+
+ClassAnalysis analyze_class(const std::vector<NormalizedModel>& models, const AnalysisOptions& o) {
+  if (models.empty()) throw Error("no models to analyse");
+  const int n = static_cast<int>(models.size());
+  const int sets = kNormalizedFrames - 1;
+  const DisplacementTable table(models);
+  ClassAnalysis out;
+  out.expression = models[0].expression;
+  out.models = n;
+  // Σ_j d_f(i, j, m), the one pass over all pairs (the set median below reuses it).
+  const auto sums = table.row_sums();
+  std::vector<std::vector<int>> trimmed_in;
+  std::vector<bool> ever_trimmed;
+  const int trim = trim_models(sums, o.alpha, n, out, trimmed_in, ever_trimmed);
+
+  const Points2 neutral = median_neutral(models, o);
+  std::vector<double> aspects;
+  for (const auto& mdl : models) aspects.push_back(mdl.aspect);
+  const double aspect = median_of(aspects);
+  auto build = [&](const std::vector<Points2>& tau, const char* suffix) {
+    NormalizedModel r;
+    r.id = out.expression + suffix;
+    r.expression = out.expression;
+    r.aspect = aspect;
+    r.frames.push_back(neutral);
+    for (int m = 0; m < sets; ++m) r.frames.push_back(r.frames.back() + tau[m]);
+    return r;
+  };
+  const std::vector<Points2> tau_exact = exact_medians(table, out.kept, o);
+  out.median = build(tau_exact, "_median");
+  const std::vector<std::vector<bool>> all(sets, std::vector<bool>(n, true));
+  out.median_untrimmed = build(exact_medians(table, all, o), "_median_untrimmed");
+
+  const int best = set_median(table, sums, trimmed_in, out.objective_set_median);
+  std::vector<Points2> greedy = displacements(models[best]);
+  greedy_medians(table, out.kept, tau_exact, greedy);
+  out.objective_greedy = median_objective(build(greedy, "_greedy"), models, out.kept);
+  out.objective_exact = median_objective(out.median, models, out.kept);
+  dispersion(models, ever_trimmed, trim, out);
   return out;
 }
 
