@@ -34,17 +34,16 @@ Similarity fit_similarity(const std::vector<Eigen::Vector2d>& src,
   return out;
 }
 
-FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks,
-                    int image_width, int image_height, const FitOptions& options,
-                    FitSummary* summary) {
-  if (clicks.size() < 2) throw Error("fitting needs at least 2 correspondences (5–8 work well)");
-  if (image_width <= 0 || image_height <= 0) throw Error("fitting needs the image size");
-  // Resolve each click to its vertices; the model point is their mean, (x, −y) so that
-  // it is oriented like the photo (y down).
-  struct Click {
-    std::vector<int> vertices;
-    Eigen::Vector2d model_xy, pixel;
-  };
+namespace {
+
+// A click resolved to its vertices; the model point is their mean, (x, −y) so that it is
+// oriented like the photo (y down).
+struct Click {
+  std::vector<int> vertices;
+  Eigen::Vector2d model_xy, pixel;
+};
+
+std::vector<Click> resolve_clicks(const FaceModel& model, const std::vector<Correspondence>& clicks) {
   std::vector<Click> cs;
   for (const Correspondence& c : clicks) {
     Click k;
@@ -66,6 +65,28 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
     k.pixel = c.pixel;
     cs.push_back(k);
   }
+  return cs;
+}
+
+// The RMS distance of the clicked points of `positions` from their clicks (pixels).
+double click_rms(const std::vector<Click>& cs, const Vertices& positions) {
+  double sq = 0;
+  for (const Click& c : cs) {
+    Eigen::Vector2d m = Eigen::Vector2d::Zero();
+    for (int v : c.vertices) m += positions.row(v).head<2>().transpose();
+    sq += (m / static_cast<double>(c.vertices.size()) - c.pixel).squaredNorm();
+  }
+  return std::sqrt(sq / static_cast<double>(cs.size()));
+}
+
+}  // namespace
+
+FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks,
+                    int image_width, int image_height, const FitOptions& options,
+                    FitSummary* summary) {
+  if (clicks.size() < 2) throw Error("fitting needs at least 2 correspondences (5–8 work well)");
+  if (image_width <= 0 || image_height <= 0) throw Error("fitting needs the image size");
+  const std::vector<Click> cs = resolve_clicks(model, clicks);
   std::vector<Eigen::Vector2d> src, dst;
   for (const Click& c : cs) src.push_back(c.model_xy), dst.push_back(c.pixel);
   const Similarity sim = fit_similarity(src, dst);
@@ -110,15 +131,9 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
   out.positions = placed;
   out.positions.leftCols(2) += u.leftCols(2);
   if (summary) {
-    double final_sq = 0;
-    for (const Click& c : cs) {
-      Eigen::Vector2d m = Eigen::Vector2d::Zero();
-      for (int v : c.vertices) m += out.positions.row(v).head<2>().transpose();
-      final_sq += (m / static_cast<double>(c.vertices.size()) - c.pixel).squaredNorm();
-    }
     summary->correspondences = static_cast<int>(cs.size());
     summary->similarity_rms_px = std::sqrt(sim_sq / static_cast<double>(cs.size()));
-    summary->final_rms_px = std::sqrt(final_sq / static_cast<double>(cs.size()));
+    summary->final_rms_px = click_rms(cs, out.positions);
   }
   return out;
 }

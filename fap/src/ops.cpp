@@ -10,6 +10,51 @@
 
 namespace fapkit {
 
+namespace {
+
+// PCHIP slopes (Fritsch–Carlson) of FAP `fap` at its key frames, in value per input frame.
+std::vector<double> pchip_slopes(const FapStream& in, int fap, const std::vector<std::size_t>& keys) {
+  std::vector<double> slope(keys.size(), 0);
+  const std::size_t n = keys.size();
+  if (n < 2) return slope;
+  std::vector<double> h(n - 1), delta(n - 1);
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    h[j] = static_cast<double>(keys[j + 1] - keys[j]);
+    delta[j] = (in.frames[keys[j + 1]].get(fap) - in.frames[keys[j]].get(fap)) / h[j];
+  }
+  slope[0] = delta[0];
+  slope[n - 1] = delta[n - 2];
+  for (std::size_t j = 1; j + 1 < n; ++j) {
+    if (delta[j - 1] * delta[j] <= 0) continue;
+    const double w1 = 2 * h[j] + h[j - 1], w2 = h[j] + 2 * h[j - 1];
+    slope[j] = (w1 + w2) / (w1 / delta[j - 1] + w2 / delta[j]);
+  }
+  // Monotone ends: no slope against the first or last secant.
+  for (std::size_t e : {std::size_t{0}, n - 1}) {
+    const double d = delta[e == 0 ? 0 : n - 2];
+    if (slope[e] * d <= 0) slope[e] = 0;
+  }
+  return slope;
+}
+
+// FAP 1 and 2 (viseme, expression) of `out`: the latest input frame at or before `last`
+// that carries them.
+void hold_viseme_and_expression(const FapStream& in, std::size_t last, FapFrame& out) {
+  for (std::size_t i = last + 1; i-- > 0;) {
+    if (in.frames[i].has(1) && !out.has(1)) {
+      out.mask.set(0);
+      out.viseme = in.frames[i].viseme;
+    }
+    if (in.frames[i].has(2) && !out.has(2)) {
+      out.mask.set(1);
+      out.expression = in.frames[i].expression;
+    }
+    if (out.has(1) && out.has(2)) break;
+  }
+}
+
+}  // namespace
+
 FapStream resample(const FapStream& in, double fps, double duration_s, Interpolation interpolation) {
   if (!(fps > 0)) throw Error("resample: fps must be > 0");
   if (!(in.fps > 0)) throw Error("resample: the input stream has no frame rate");
@@ -38,28 +83,9 @@ FapStream resample(const FapStream& in, double fps, double duration_s, Interpola
       if (in.frames[i].has(fap)) keys.push_back(i);
     if (keys.empty()) continue;
     const bool held_to_end = keys.back() + 1 == in.frames.size();
-    // PCHIP slopes at the keys (Fritsch–Carlson), in value per input frame.
-    std::vector<double> slope(keys.size(), 0);
-    if (interpolation == Interpolation::Pchip && keys.size() > 1) {
-      const std::size_t n = keys.size();
-      std::vector<double> h(n - 1), delta(n - 1);
-      for (std::size_t j = 0; j + 1 < n; ++j) {
-        h[j] = static_cast<double>(keys[j + 1] - keys[j]);
-        delta[j] = (in.frames[keys[j + 1]].get(fap) - in.frames[keys[j]].get(fap)) / h[j];
-      }
-      slope[0] = delta[0];
-      slope[n - 1] = delta[n - 2];
-      for (std::size_t j = 1; j + 1 < n; ++j) {
-        if (delta[j - 1] * delta[j] <= 0) continue;
-        const double w1 = 2 * h[j] + h[j - 1], w2 = h[j] + 2 * h[j - 1];
-        slope[j] = (w1 + w2) / (w1 / delta[j - 1] + w2 / delta[j]);
-      }
-      // Monotone ends: no slope against the first or last secant.
-      for (std::size_t e : {std::size_t{0}, n - 1}) {
-        const double d = delta[e == 0 ? 0 : n - 2];
-        if (slope[e] * d <= 0) slope[e] = 0;
-      }
-    }
+    const std::vector<double> slope = interpolation == Interpolation::Pchip
+                                          ? pchip_slopes(in, fap, keys)
+                                          : std::vector<double>(keys.size(), 0);
     std::size_t j = 0;  // keys[j] <= t < keys[j + 1]
     for (std::size_t k = 0; k < n_out; ++k) {
       const double t = input_index(k);
@@ -81,21 +107,9 @@ FapStream resample(const FapStream& in, double fps, double duration_s, Interpola
       out.frames[k].set(fap, static_cast<float>(v));
     }
   }
-  // FAP 1 and 2: the latest carrying input frame at or before t.
-  for (std::size_t k = 0; k < n_out; ++k) {
-    const auto last = std::min(in.frames.size() - 1, static_cast<std::size_t>(input_index(k)));
-    for (std::size_t i = last + 1; i-- > 0;) {
-      if (in.frames[i].has(1) && !out.frames[k].has(1)) {
-        out.frames[k].mask.set(0);
-        out.frames[k].viseme = in.frames[i].viseme;
-      }
-      if (in.frames[i].has(2) && !out.frames[k].has(2)) {
-        out.frames[k].mask.set(1);
-        out.frames[k].expression = in.frames[i].expression;
-      }
-      if (out.frames[k].has(1) && out.frames[k].has(2)) break;
-    }
-  }
+  for (std::size_t k = 0; k < n_out; ++k)
+    hold_viseme_and_expression(in, std::min(in.frames.size() - 1, static_cast<std::size_t>(input_index(k))),
+                               out.frames[k]);
   return out;
 }
 

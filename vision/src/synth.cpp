@@ -1,6 +1,7 @@
 #include "fapkit/vision/synth.h"
 
 #include <cmath>
+#include <functional>
 #include <opencv2/imgproc.hpp>
 #include <tuple>
 
@@ -160,11 +161,10 @@ FaceModel person_model(const FaceModel& base, const Person& p) {
   return m;
 }
 
-cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
-  std::mt19937 rng(p.texture_seed);
-  cv::RNG noise_rng(p.texture_seed);  // its own generator: OpenCV's global one is shared
-  cv::Mat tex(size, size, CV_32FC3, cv::Scalar(p.skin[0], p.skin[1], p.skin[2]));
-  // Multi-scale value noise: blotches to pores, so that every patch has texture for KLT.
+namespace {
+
+// Multi-scale value noise: blotches to pores, so that every patch has texture for KLT.
+void add_value_noise(cv::Mat& tex, int size, cv::RNG& noise_rng) {
   for (int cell : {64, 24, 8, 3}) {
     const int n = size / cell + 2;
     cv::Mat noise(n, n, CV_32F);
@@ -177,34 +177,18 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
     for (auto& c : ch) c += amp * up;
     cv::merge(ch, tex);
   }
-  // Freckle-like spots.
-  std::uniform_real_distribution<double> u(0, 1);
-  for (int i = 0; i < size * 3; ++i) {
-    const cv::Point c(static_cast<int>(u(rng) * size), static_cast<int>(u(rng) * size));
-    cv::circle(tex, c, 1 + static_cast<int>(u(rng) * 2),
-               cv::Scalar(p.skin[0] * 0.75, p.skin[1] * 0.7, p.skin[2] * 0.72), cv::FILLED,
-               cv::LINE_AA);
-  }
-  auto px = [&](const char* fdp) {
-    const auto& v = m.fdp.at(fdp)[0];
-    return cv::Point2d(m.uvs[v].x() * size, (1 - m.uvs[v].y()) * size);
-  };
-  const double scale = size / 3.0;  // about one eye distance in texture pixels
-  // Brows: dark strokes through the brow points.
-  for (auto brow : {std::vector<const char*>{"4.1", "4.3", "4.5"},
-                    std::vector<const char*>{"4.2", "4.4", "4.6"}}) {
-    for (std::size_t i = 0; i + 1 < brow.size(); ++i)
-      cv::line(tex, px(brow[i]), px(brow[i + 1]), cv::Scalar(0.16, 0.2, 0.25),
-               static_cast<int>(0.05 * scale), cv::LINE_AA);
-  }
-  // Lips.
+}
+
+using TexturePoint = std::function<cv::Point2d(const char*)>;  // an FDP point in the texture
+
+// Lips: a filled outline, fine vertical furrows and a darker seam where they meet. Without
+// them a lip that presses or pouts (FAPs 4, 5) moves nothing a camera sees.
+void paint_lips(cv::Mat& tex, const TexturePoint& px, int size, double scale, cv::RNG& noise_rng) {
   std::vector<cv::Point> lips;
   for (const char* n : {"8.3", "8.5", "8.10", "8.1", "8.9", "8.6", "8.4", "8.8", "8.2", "8.7"})
     lips.push_back(px(n));
   cv::fillPoly(tex, std::vector<std::vector<cv::Point>>{lips}, cv::Scalar(0.35, 0.35, 0.68),
                cv::LINE_AA);
-  // Real lips are not a flat fill: fine vertical furrows and a darker seam where they meet.
-  // Without them a lip that presses or pouts (FAPs 4, 5) moves nothing a camera sees.
   cv::Mat lip_mask = cv::Mat::zeros(size, size, CV_8U);
   cv::fillPoly(lip_mask, std::vector<std::vector<cv::Point>>{lips}, 255, cv::LINE_AA);
   for (auto [cell_x, cell_y, amp] : {std::tuple{3, 3, 0.05f}, std::tuple{2, 10, 0.07f}}) {
@@ -223,7 +207,10 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
     cv::polylines(tex, line, false, cv::Scalar(0.2, 0.18, 0.42),
                   std::max(1, static_cast<int>(0.02 * scale)), cv::LINE_AA);
   }
-  // Eyes: white, iris, pupil.
+}
+
+// Eyes (white, iris, pupil) and nostrils.
+void paint_eyes_and_nostrils(cv::Mat& tex, const TexturePoint& px, double scale) {
   for (const char* pupil : {"3.5", "3.6"}) {
     const cv::Point2d c = px(pupil);
     cv::ellipse(tex, c, cv::Size(static_cast<int>(0.19 * scale), static_cast<int>(0.08 * scale)), 0,
@@ -233,10 +220,40 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
     cv::circle(tex, c, static_cast<int>(0.03 * scale), cv::Scalar(0.03, 0.03, 0.03), cv::FILLED,
                cv::LINE_AA);
   }
-  // Nostrils.
   for (const char* n : {"9.1", "9.2"})
     cv::circle(tex, (px(n) + px("9.15")) / 2, static_cast<int>(0.03 * scale),
                cv::Scalar(0.2, 0.25, 0.35), cv::FILLED, cv::LINE_AA);
+}
+
+}  // namespace
+
+cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
+  std::mt19937 rng(p.texture_seed);
+  cv::RNG noise_rng(p.texture_seed);  // its own generator: OpenCV's global one is shared
+  cv::Mat tex(size, size, CV_32FC3, cv::Scalar(p.skin[0], p.skin[1], p.skin[2]));
+  add_value_noise(tex, size, noise_rng);
+  // Freckle-like spots.
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < size * 3; ++i) {
+    const cv::Point c(static_cast<int>(u(rng) * size), static_cast<int>(u(rng) * size));
+    cv::circle(tex, c, 1 + static_cast<int>(u(rng) * 2),
+               cv::Scalar(p.skin[0] * 0.75, p.skin[1] * 0.7, p.skin[2] * 0.72), cv::FILLED,
+               cv::LINE_AA);
+  }
+  const TexturePoint px = [&](const char* fdp) {
+    const auto& v = m.fdp.at(fdp)[0];
+    return cv::Point2d(m.uvs[v].x() * size, (1 - m.uvs[v].y()) * size);
+  };
+  const double scale = size / 3.0;  // about one eye distance in texture pixels
+  // Brows: dark strokes through the brow points.
+  for (auto brow : {std::vector<const char*>{"4.1", "4.3", "4.5"},
+                    std::vector<const char*>{"4.2", "4.4", "4.6"}}) {
+    for (std::size_t i = 0; i + 1 < brow.size(); ++i)
+      cv::line(tex, px(brow[i]), px(brow[i + 1]), cv::Scalar(0.16, 0.2, 0.25),
+               static_cast<int>(0.05 * scale), cv::LINE_AA);
+  }
+  paint_lips(tex, px, size, scale, noise_rng);
+  paint_eyes_and_nostrils(tex, px, scale);
   cv::Mat out;
   tex.convertTo(out, CV_8UC3, 255);
   return out;

@@ -50,6 +50,47 @@ double since(Clock::time_point t) {
 
 namespace {
 
+// The robust test: a node whose displacement `d` departs from its well-tracked
+// neighbours' median by more than k·MAD (over all such departures) is lost.
+void reject_outliers(const std::vector<Eigen::Vector2d>& d, const std::vector<std::vector<int>>& neighbours,
+                     const TrackOptions& o, std::vector<unsigned char>& lost) {
+  const int n = static_cast<int>(d.size());
+  std::vector<double> dev(n, 0);
+  std::vector<double> all;
+  for (int v = 0; v < n; ++v) {
+    if (lost[v]) continue;
+    std::vector<double> xs, ys;
+    for (int u : neighbours[v])
+      if (!lost[u]) xs.push_back(d[u].x()), ys.push_back(d[u].y());
+    if (xs.size() < 2) continue;
+    dev[v] = (d[v] - Eigen::Vector2d(median_of(xs), median_of(ys))).norm();
+    all.push_back(dev[v]);
+  }
+  const double mad = median_of(all);
+  constexpr double kMadToSigma = 1.4826;  // the MAD of a normal distribution is 0.6745 σ
+  const double limit = std::max(o.robust_k * kMadToSigma * mad, o.robust_floor_px);
+  for (int v = 0; v < n; ++v)
+    if (!lost[v] && dev[v] > limit) lost[v] = 1;
+}
+
+// The paper's deformation: the well-tracked nodes pull the spring mesh by their
+// displacements, and it places the rest. False when every node is lost (`pos` stays).
+bool deform_by(const SpringMesh& mesh, const std::vector<Eigen::Vector2d>& d,
+               const std::vector<unsigned char>& lost, double weight, Points2& pos) {
+  const int n = static_cast<int>(d.size());
+  std::vector<Pull> pulls;
+  Vertices targets(n, 3);
+  for (int v = 0; v < n; ++v) {
+    if (lost[v]) continue;
+    targets.row(static_cast<Eigen::Index>(pulls.size())) << d[v].x(), d[v].y(), 0;
+    pulls.push_back({v, weight});
+  }
+  if (pulls.empty()) return false;
+  const Deformer deformer(mesh, pulls);
+  pos += deformer.solve(targets.topRows(static_cast<Eigen::Index>(pulls.size()))).leftCols(2);
+  return true;
+}
+
 // The paper's tracker: KLT on every node, forward–backward check, robust test, and the
 // spring mesh pulled by the well-tracked nodes (or plain KLT without `deform`).
 void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& o,
@@ -96,41 +137,11 @@ void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& 
                           next[v].y < static_cast<float>(grey.rows);
       lost[v] = !status[v] || !status_back[v] || fb > o.fb_max_px || !inside;
     }
-    // Robust test: a node whose displacement departs from its well-tracked neighbours'
-    // median by more than k·MAD (over all such departures) is lost.
-    std::vector<double> dev(n, 0);
-    std::vector<double> all;
-    for (int v = 0; v < n; ++v) {
-      if (lost[v]) continue;
-      std::vector<double> xs, ys;
-      for (int u : neighbours[v])
-        if (!lost[u]) xs.push_back(d[u].x()), ys.push_back(d[u].y());
-      if (xs.size() < 2) continue;
-      dev[v] = (d[v] - Eigen::Vector2d(median_of(xs), median_of(ys))).norm();
-      all.push_back(dev[v]);
-    }
-    const double mad = median_of(all);
-    constexpr double kMadToSigma = 1.4826;  // the MAD of a normal distribution is 0.6745 σ
-    const double limit = std::max(o.robust_k * kMadToSigma * mad, o.robust_floor_px);
-    for (int v = 0; v < n; ++v)
-      if (!lost[v] && dev[v] > limit) lost[v] = 1;
-
+    reject_outliers(d, neighbours, o, lost);
     if (o.deform) {
-      std::vector<Pull> pulls;
-      Vertices targets(n, 3);
-      for (int v = 0; v < n; ++v) {
-        if (lost[v]) continue;
-        targets.row(static_cast<Eigen::Index>(pulls.size())) << d[v].x(), d[v].y(), 0;
-        pulls.push_back({v, o.pull_weight});
-      }
-      if (pulls.empty()) {
+      if (!deform_by(mesh, d, lost, o.pull_weight, pos))
         sum.warnings.push_back(frames.current_name() +
                                ": every node lost; the face is held where it was");
-      } else {
-        const Deformer deformer(mesh, pulls);
-        const Vertices u = deformer.solve(targets.topRows(static_cast<Eigen::Index>(pulls.size())));
-        pos += u.leftCols(2);
-      }
     } else {
       for (int v = 0; v < n; ++v)
         if (status[v]) pos.row(v) << next[v].x, next[v].y;
