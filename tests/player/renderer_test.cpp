@@ -164,16 +164,21 @@ int teeth_pixels(const cv::Mat& img, const cv::Rect& box) {
   return n;
 }
 
+// The mouth of `shape` in the image: between the inner lip corners, from the upper to the
+// lower inner lip.
+cv::Rect mouth_box(const HeadView& v, const Vertices& shape) {
+  const Eigen::Vector2d l = v.r.project(*v.m.fdp_position("2.4", shape)),
+                        rc = v.r.project(*v.m.fdp_position("2.5", shape)),
+                        up = v.r.project(*v.m.fdp_position("2.2", shape)),
+                        lo = v.r.project(*v.m.fdp_position("2.3", shape));
+  return {cv::Point(static_cast<int>(rc.x()), static_cast<int>(up.y()) - 2),
+          cv::Point(static_cast<int>(l.x()), static_cast<int>(lo.y()) + 2)};
+}
+
 TEST(HeadRendering, OpenJawShowsTeeth) {
   HeadView v;
   const Vertices open = v.a.shape(frame({{3, 600}}));
-  // The mouth: between the inner lip corners, from the upper to the lower inner lip.
-  const Eigen::Vector2d l = v.r.project(*v.m.fdp_position("2.4", open)),
-                        rc = v.r.project(*v.m.fdp_position("2.5", open)),
-                        up = v.r.project(*v.m.fdp_position("2.2", open)),
-                        lo = v.r.project(*v.m.fdp_position("2.3", open));
-  const cv::Rect box(cv::Point(static_cast<int>(rc.x()), static_cast<int>(up.y()) - 2),
-                     cv::Point(static_cast<int>(l.x()), static_cast<int>(lo.y()) + 2));
+  const cv::Rect box = mouth_box(v, open);
   const int open_teeth = teeth_pixels(v.r.render(open), box);
   const int closed_teeth = teeth_pixels(v.at({}), box);
   std::printf("teeth-bright pixels in the mouth (%dx%d px): open jaw 600 %d, closed %d\n",
@@ -242,13 +247,7 @@ TEST(HeadRendering, ArkitTakeShowsWhatItsCurvesSay) {
   // Jaw open: teeth between the lips.
   {
     const Vertices open = v.a.shape(s.frames[jaw.first]);
-    const Eigen::Vector2d l = v.r.project(*v.m.fdp_position("2.4", open)),
-                          rc = v.r.project(*v.m.fdp_position("2.5", open)),
-                          up = v.r.project(*v.m.fdp_position("2.2", open)),
-                          lo = v.r.project(*v.m.fdp_position("2.3", open));
-    const cv::Rect box(cv::Point(static_cast<int>(rc.x()), static_cast<int>(up.y()) - 2),
-                       cv::Point(static_cast<int>(l.x()), static_cast<int>(lo.y()) + 2));
-    const int teeth = teeth_pixels(v.r.render(open), box);
+    const int teeth = teeth_pixels(v.r.render(open), mouth_box(v, open));
     std::printf("jaw-open frame: %d teeth-bright pixels in the mouth\n", teeth);
     EXPECT_GT(teeth, 100);
   }
