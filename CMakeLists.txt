@@ -23,6 +23,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
 
+# Every library in one folder of the build tree, as installed: the libraries opened on
+# demand (pipeline_play, pipeline_media, video) are found beside the one that opens them.
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
 add_subdirectory(base)
 add_subdirectory(fap)
 add_subdirectory(face)
@@ -32,6 +36,8 @@ add_subdirectory(video)
 add_subdirectory(vision)
 add_subdirectory(converters)
 add_subdirectory(pipeline)
+add_subdirectory(pipeline_play)
+add_subdirectory(pipeline_media)
 add_subdirectory(cli)
 
 if(FAPKIT_BUILD_TESTS)
