@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 
 #include "demo_report.h"
 #include "fapkit/analysis/dataset.h"
@@ -450,12 +451,33 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
 
 }  // namespace
 
-DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
-  const auto start = Clock::now();
-  if (o.persons < 2 || o.persons > 200) throw Error("--persons must be within 2..200");
+namespace {
+
+// What is under `root` now (files and folders), to tell afterwards what a run made.
+std::set<fs::path> paths_under(const fs::path& root) {
+  std::set<fs::path> out;
   std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw Error("cannot create the output folder", o.out.string());
+  for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
+    out.insert(it->path());
+  return out;
+}
+
+// Removes what is under `root` now and was not in `before` (deepest first), and `root`
+// itself if the run made it.
+void remove_made(const fs::path& root, const std::set<fs::path>& before, bool made_root) {
+  std::error_code ec;
+  if (made_root) {
+    fs::remove_all(root, ec);
+    return;
+  }
+  const std::set<fs::path> now = paths_under(root);
+  for (auto it = now.rbegin(); it != now.rend(); ++it)
+    if (!before.count(*it)) fs::remove_all(*it, ec);
+}
+
+DemoSummary demo_stages(const DemoOptions& o, const StageProgress& progress) {
+  const auto start = Clock::now();
   DemoRun run(o, progress);
   synth_stage(run);
   fit_and_track_stage(run);
@@ -468,6 +490,23 @@ DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   write_file_atomic(run.summary.report, demo_report_html(o, run.summary, run.analysis, run.alpha));
   run.summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return run.summary;
+}
+
+}  // namespace
+
+DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
+  if (o.persons < 2 || o.persons > 200) throw Error("--persons must be within 2..200");
+  std::error_code ec;
+  const bool made_root = !fs::exists(o.out, ec);
+  const std::set<fs::path> before = made_root ? std::set<fs::path>{} : paths_under(o.out);
+  fs::create_directories(o.out, ec);
+  if (ec) throw Error("cannot create the output folder", o.out.string());
+  try {
+    return demo_stages(o, progress);
+  } catch (...) {
+    remove_made(o.out, before, made_root);  // a failed run leaves nothing of its own behind
+    throw;
+  }
 }
 
 }  // namespace fapkit::pipeline

@@ -131,3 +131,32 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
 
 }  // namespace
 }  // namespace fapkit
+
+namespace fapkit {
+namespace {
+
+// A run that fails part-way (here: the population's manifest cannot be written, after its
+// frames were) reports the file and leaves nothing of its own behind; what was there stays.
+TEST(Demo, AFailedRunLeavesNothingBehind) {
+  const fs::path out = fs::temp_directory_path() / ("fapkit_demo_fail_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out / "dataset" / "manifest.json");  // a folder where a file goes
+  std::ofstream(out / "mine.txt") << "the user's";
+  pipeline::DemoOptions o;
+  o.out = out;
+  o.quick = true;
+  try {
+    pipeline::run_demo(o);
+    ADD_FAILURE() << "the demo wrote its manifest over a folder";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
+  }
+  std::vector<std::string> left;
+  for (const auto& p : fs::recursive_directory_iterator(out)) left.push_back(fs::relative(p.path(), out).string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"dataset", "dataset/manifest.json", "mine.txt"}));
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace fapkit
