@@ -288,6 +288,29 @@ TEST(ArkitCapture, BadInputNamesFileLineAndColumn) {
             "x.csv: frame 0: expected {\"categoryName\": name, \"score\": number}");
 }
 
+// Without its eye angles (as MediaPipe's results come), the take's gaze goes through the
+// eyeLook weights and comes back whole.
+TEST(ArkitCapture, RealTakeWithoutEyeAnglesKeepsItsGaze) {
+  const auto path = test::shared_dir() / "samples/arkit/livelinkface_rom.csv";
+  FAPKIT_REQUIRE_SHARED(path);
+  ArkitCapture c = read_arkit_capture(read_file(path), path.string());
+  for (ArkitSample& s : c.samples) s.eyes.reset();
+  const ArkitImport im = faps_from_arkit(c, 0, path.string());
+  Eigen::VectorXd warm;
+  const double start = c.samples.front().time_s;
+  double worst = 0;
+  for (const ArkitSample& s : c.samples) {
+    const auto n = static_cast<std::size_t>(std::llround((s.time_s - start) * 30));
+    const ArkitWeights back = arkit_weights(im.stream.frames[n], warm);
+    for (const char* name : {"eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft", "eyeLookDownLeft",
+                             "eyeLookInRight", "eyeLookOutRight", "eyeLookUpRight", "eyeLookDownRight"}) {
+      const auto k = static_cast<std::size_t>(arkit_shape_index(name));
+      worst = std::max(worst, static_cast<double>(std::abs(back[k] - s.weights[k])));
+    }
+  }
+  EXPECT_LT(worst, 0.05);  // every row (the duplicated one included), not only on average
+}
+
 // The real Live Link Face take: every row read, the timecodes' own repairs reported, the
 // eye angles carried, and the round trip ARKit → FAP → ARKit close for every shape.
 TEST(ArkitCapture, RealLiveLinkTakeRoundTrip) {
