@@ -19,7 +19,7 @@ const UnitTable& unit_table() {
   static const UnitTable t = [] {
     std::vector<std::vector<UnitTerm>> columns;
     for (const ArkitShape& s : arkit_shapes()) columns.push_back(s.terms);
-    return UnitTable(columns, 1.0, 0.003, 0, true);
+    return UnitTable(columns, 1.0, 0.003, true);
   }();
   return t;
 }

@@ -23,7 +23,7 @@ const UnitTable& unit_table() {
       columns.emplace_back();
       for (const AuFap& f : a.faps) columns.back().push_back({f.fap, f.at5 / kMaxIntensity});
     }
-    return UnitTable(columns, kMaxIntensity, 0, 0, false);
+    return UnitTable(columns, kMaxIntensity, 0, false);
   }();
   return t;
 }

@@ -8,7 +8,7 @@
 namespace fapkit {
 
 UnitTable::UnitTable(const std::vector<std::vector<UnitTerm>>& columns, double max_unit,
-                     double ridge, double sparsity, bool scale_rows)
+                     double ridge, bool scale_rows)
     : max_unit_(max_unit) {
   std::map<int, Eigen::Index> row;
   for (const auto& c : columns)
@@ -30,8 +30,7 @@ UnitTable::UnitTable(const std::vector<std::vector<UnitTerm>>& columns, double m
   const Eigen::MatrixXd da = row_scale_.asDiagonal() * a_;
   da_t_ = da.transpose();
   normal_ = da_t_ * da;
-  penalty_ = sparsity / 2 * normal_.diagonal();  // relative to each unit's own size
-  normal_.diagonal() *= 1 + ridge;
+  normal_.diagonal() *= 1 + ridge;  // relative to each unit's own size
 }
 
 void UnitTable::solve(const FapFrame& frame, Eigen::VectorXd& x) const {
@@ -41,7 +40,7 @@ void UnitTable::solve(const FapFrame& frame, Eigen::VectorXd& x) const {
   Eigen::VectorXd f(a_.rows());
   for (std::size_t r = 0; r < faps_.size(); ++r)
     f(static_cast<Eigen::Index>(r)) = frame.has(faps_[r]) ? frame.get(faps_[r]) : 0;
-  const Eigen::VectorXd atb = da_t_ * row_scale_.cwiseProduct(f) - penalty_;
+  const Eigen::VectorXd atb = da_t_ * row_scale_.cwiseProduct(f);
   // A primal active-set method for the box-constrained quadratic: the units at a bound
   // stay there while the others take the unconstrained optimum given them; a step that
   // would leave the box stops at the first bound; a bound unit whose gradient points into

@@ -4,13 +4,14 @@
 //
 // Forward, unit k at x_k gives the FAP values Σ_k x_k × column_k. Backward, a frame's
 // FAPs give the units in [0, max] whose FAPs come closest:
-//   min ‖D (A x − f)‖² + Σ_k ‖D a_k‖² (sparsity x_k + ridge x_k²)  over 0 ≤ x ≤ max,
+//   min ‖D (A x − f)‖² + ridge Σ_k ‖D a_k‖² x_k²  over 0 ≤ x ≤ max,
 // by cyclic coordinate descent. D scales each FAP row by 1 / its largest |entry| when
 // `scale_rows` is set, so that FAPs in different units (1e-5 rad, MNS/1024) weigh alike;
-// the sparsity term (relative to each unit's own size) picks the fewest units where several
-// explain the same motion (an eye that looks in and out at once, a lip stretch that a
-// smile and a frown together would also make), at the cost of lowering every unit by
-// sparsity / 2; a small ridge keeps those ties solvable.
+// the ridge (relative to each unit's own size) picks the smallest weights where several
+// units explain the same motion (an eye that looks in and out at once, a shape and its
+// mirror image), at the cost of shrinking every answer by 1 / (1 + ridge). (A sparsity
+// term instead, which picks the fewest units, was tried: on a real capture, where every
+// shape is a little on, it dropped the small ones and the round trip got worse.)
 #pragma once
 
 #include <Eigen/Core>
@@ -28,7 +29,7 @@ struct UnitTerm {
 class UnitTable {
  public:
   UnitTable(const std::vector<std::vector<UnitTerm>>& columns, double max_unit, double ridge,
-            double sparsity, bool scale_rows);
+            bool scale_rows);
 
   const std::vector<int>& faps() const { return faps_; }  // the FAPs the table uses, ascending
   Eigen::Index units() const { return a_.cols(); }
@@ -44,7 +45,6 @@ class UnitTable {
   Eigen::VectorXd row_scale_;
   Eigen::MatrixXd normal_;   // (DA)ᵀ DA, its diagonal × (1 + ridge)
   Eigen::MatrixXd da_t_;     // (DA)ᵀ
-  Eigen::VectorXd penalty_;  // the sparsity term's gradient / 2
   double max_unit_;
 };
 
