@@ -27,6 +27,19 @@ std::string lower(std::string_view s) {
 bool weight_ok(double v) { return v >= -0.01 && v <= 1.01; }
 float weight(double v) { return static_cast<float>(std::clamp(v, 0.0, 1.0)); }
 
+// One CSV row's weights, from the shapes' columns (-1: the file has none, 0).
+void read_weights(const csv::Lines& lines, const std::vector<int>& columns, ArkitWeights& w) {
+  for (std::size_t k = 0; k < kShapes; ++k) {
+    w[k] = 0;
+    if (columns[k] < 0) continue;
+    const auto c = static_cast<std::size_t>(columns[k]);
+    const double v = lines.number(c);
+    if (!weight_ok(v))
+      lines.fail(c, "expected a weight in [0, 1], found " + std::string(lines.cells()[c]));
+    w[k] = weight(v);
+  }
+}
+
 ArkitWeights no_weights() {
   ArkitWeights w;
   w.fill(std::numeric_limits<float>::quiet_NaN());
@@ -110,14 +123,7 @@ void read_live_link_values(const csv::Lines& lines, const LiveLinkColumns& col, 
     return;
   }
   lines.expect_header_width();
-  for (std::size_t k = 0; k < kShapes; ++k) {
-    s.weights[k] = 0;
-    if (col.shape[k] < 0) continue;
-    const auto c = static_cast<std::size_t>(col.shape[k]);
-    const double v = lines.number(c);
-    if (!weight_ok(v)) lines.fail(c, "expected a weight in [0, 1], found " + std::string(cells[c]));
-    s.weights[k] = weight(v);
-  }
+  read_weights(lines, col.shape, s.weights);
   auto angle = [&](int c) { return lines.angle(static_cast<std::size_t>(c)); };
   if (col.has_head()) s.head = Eigen::Vector3d(angle(col.head[0]), -angle(col.head[1]), angle(col.head[2]));
   if (col.has_eyes())
@@ -204,14 +210,7 @@ ArkitCapture read_mediapipe_csv(csv::Lines& lines) {
     if (sec >= 0) s.time_s = lines.number(static_cast<std::size_t>(sec));
     if ((ms >= 0 || sec >= 0) && !(s.time_s >= 0 && s.time_s < 1e7))
       lines.fail(static_cast<std::size_t>(ms >= 0 ? ms : sec), "expected a time within 0..1e7 s");
-    for (std::size_t k = 0; k < kShapes; ++k) {
-      s.weights[k] = 0;
-      if (shape[k] < 0) continue;
-      const auto col = static_cast<std::size_t>(shape[k]);
-      const double v = lines.number(col);
-      if (!weight_ok(v)) lines.fail(col, "expected a weight in [0, 1]");
-      s.weights[k] = weight(v);
-    }
+    read_weights(lines, shape, s.weights);
     c.samples.push_back(s);
   }
   if (c.samples.empty()) throw Error("no rows after the header", src);
