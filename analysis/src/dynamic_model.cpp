@@ -136,6 +136,7 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
   DynamicModel finish() {
     check_format();
     if (!saw_frames_) throw Error("expected \"frames\": [{\"positions\": …}, …]", src_);
+    if (m_.frames.empty()) throw Error("the track has no frames", src_);
     for (const int v : m_.measured)
       if (v < 0 || v >= m_.node_count())
         throw Error("\"measured\" names node " + std::to_string(v) + " of " +
@@ -278,9 +279,9 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
         throw Error("\"depth\" holds finite depths in pixels", src_);
       numbers_.push_back(v);
     } else if (d == 5 && in_positions()) {
-      if (pair_ >= 2 || !std::isfinite(v))
+      if (pair_ >= 2 || !(std::abs(v) < 1e7))
         throw Error(frame() + ": position " + std::to_string(index_[3]) +
-                        (pair_ >= 2 ? " needs [x, y]" : " is not finite"),
+                        (pair_ >= 2 ? " needs [x, y]" : " is not a pixel position (|v| < 1e7)"),
                     src_);
       point_[pair_++] = v;
       if (pair_ == 2) positions_.push_back(point_);

@@ -18,7 +18,7 @@ Vertices pixels_to_up(const Vertices& p) {
 Vertices up_to_pixels(const Vertices& up) { return pixels_to_up(up); }
 
 FaceModel FittedFace::as_model(const FaceModel& base) const {
-  check_matches(*this, base, image);
+  check_matches(*this, base, origin());
   FaceModel m = base;
   m.vertices = pixels_to_up(positions);
   m.uvs.clear();
@@ -76,6 +76,17 @@ FittedFace read_fitted_face(std::string_view text, std::string_view source) {
         check_vertices(static_cast<std::int64_t>(ps.size()), src);
         f.positions = read_points<3>(ps, "position", src);
         if (!(f.scale > 0)) throw Error("scale must be > 0", src);
+        f.source = src;
+        // The face must be on its photo: a centre outside it is a face of another photo.
+        if (f.positions.rows() > 0) {
+          const Eigen::RowVector2d c = f.positions.leftCols(2).colwise().mean();
+          if (!(c.x() >= 0 && c.x() <= f.image_width && c.y() >= 0 && c.y() <= f.image_height))
+            throw Error("the face's centre (" + std::to_string(std::lround(c.x())) + ", " +
+                            std::to_string(std::lround(c.y())) + ") lies outside its " +
+                            std::to_string(f.image_width) + "x" + std::to_string(f.image_height) +
+                            " photo",
+                        src);
+        }
       });
 }
 

@@ -51,7 +51,7 @@ Timeline timeline(const LandmarkTrack& track, double min_confidence) {
                 std::to_string(count - rows) + " frames to interpolate between " +
                 std::to_string(rows) + " rows (at most " + std::to_string(kMaxFramesPerRow) +
                 " frames per row)");
-  check_frames(count, "the landmark track");
+  check_frames(count, "");
   t.frames.assign(static_cast<std::size_t>(count), nullptr);
   for (const LandmarkFrame& f : track.frames) {
     const auto i = static_cast<std::size_t>(f.number - t.first);
@@ -111,7 +111,7 @@ void image_size_from(const std::vector<Landmarks68>& frames, int& width, int& he
   const double margin = frames.empty() ? 0 : interocular(frames[0]) * 2;
   width = static_cast<int>(std::ceil(max_x + margin));
   height = static_cast<int>(std::ceil(max_y + margin));
-  check_image_size(width, height, "the landmark track");
+  check_image_size(width, height, "");
 }
 
 // Landmarks taken into the neutral's head frame by the rigid points' similarity.
@@ -215,6 +215,8 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
   m.image_height = o.image_height;
   if (m.image_width <= 0 || m.image_height <= 0)
     image_size_from(points, m.image_width, m.image_height);
+  else
+    check_image_size(m.image_width, m.image_height, "--image-size");
   FitSummary fit;
   FittedFace face = fit_face(model, landmarks_to_correspondences(neutral, model), m.image_width,
                              m.image_height, {}, &fit);

@@ -81,7 +81,7 @@ Animation apply_stream(const FapStream& stream, const FaceModel& base, const Fit
 Animation clone_expression(const DynamicModel& source, const FaceModel& base,
                            const FittedFace& target) {
   if (source.frames.empty()) throw Error("the source dynamic model has no frames");
-  check_matches(target, base, target.image);
+  check_matches(target, base, target.origin());
   if (source.node_count() != base.vertex_count())
     throw Error("the source has " + std::to_string(source.node_count()) + " nodes, model '" +
                 base.name + "' has " + std::to_string(base.vertex_count()));

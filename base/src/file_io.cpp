@@ -9,6 +9,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/base/output_plan.h"
 
 namespace fapkit {
 
@@ -29,6 +30,7 @@ std::string read_file(const std::filesystem::path& path) {
   in.seekg(0);
   in.read(data.data(), size);
   if (!in) throw Error("cannot read", path.string());
+  note_input(path);
   return data;
 }
 
@@ -50,11 +52,12 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view data)
       throw Failure("cannot write (disk full?)", path.string());
     }
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
+  try {
+    move_into_place(tmp, path);
+  } catch (...) {
+    std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw Failure("cannot rename the temporary file into place", path.string());
+    throw;
   }
 }
 

@@ -16,6 +16,10 @@ namespace fapkit::cli {
 struct Verb {
   CLI::App* app = nullptr;
   std::function<int()> run;
+  // The run's outputs go into place together when it succeeds, or none do
+  // (fapkit/base/output_plan.h). False for the verbs that read what they write (demo, synth):
+  // they clean up after themselves.
+  bool staged = true;
 };
 
 // Each verb file defines one of these; main.cpp calls them all.
@@ -30,6 +34,11 @@ void add_import_verbs(CLI::App& app, std::vector<Verb>& verbs);
 
 // --model and --fdp-map.
 void add_model_flags(CLI::App* app, pipeline::ModelSpec& spec);
+
+// A number option's check: finite, within [lo, hi] (above lo, not at it, with `above_lo`).
+// CLI::Range lets NaN through and prints its bounds as long decimals; this says
+// "--fps: expected a number above 0 and at most 1000, found nan".
+CLI::Validator within(double lo, double hi, bool above_lo = false);
 
 // Prints "warning: <path>: <w>" on stderr for each of `warnings`.
 void print_warnings(const std::string& path, const std::vector<std::string>& warnings);

@@ -2,10 +2,12 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #include "cli.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/base/output_plan.h"
 
 namespace {
 
@@ -14,16 +16,21 @@ void add_limit_options(CLI::App& app, fapkit::Limits& limits) {
   const char* const group = "Limits (any verb)";
   app.add_option("--max-frames", limits.frames,
                  "refuse streams, tracks, animations and videos longer than this")
-      ->check(CLI::PositiveNumber)
+      ->check(fapkit::cli::within(1, 9e18))
       ->capture_default_str()
       ->group(group);
   app.add_option("--max-vertices", limits.vertices, "refuse face models with more vertices")
-      ->check(CLI::PositiveNumber)
+      ->check(fapkit::cli::within(1, 9e18))
       ->capture_default_str()
       ->group(group);
   app.add_option("--max-image-size", limits.image_side,
                  "refuse images and videos wider or taller (pixels)")
-      ->check(CLI::PositiveNumber)
+      ->check(fapkit::cli::within(1, 9e18))
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--max-image-pixels", limits.image_pixels,
+                 "refuse images and video frames with more pixels (width x height)")
+      ->check(fapkit::cli::within(1, 9e18))
       ->capture_default_str()
       ->group(group);
   app.add_option("--max-file-size", limits.file_bytes,
@@ -52,8 +59,8 @@ int main(int argc, char** argv) {
   add_limit_options(app, limits);
   app.fallthrough();
   app.footer(
-      "Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size and\n"
-      "--max-file-size (see fapkit --help).");
+      "Every verb also takes the limit options --max-frames, --max-vertices, --max-image-size,\n"
+      "--max-image-pixels and --max-file-size (see fapkit --help).");
   std::vector<fapkit::cli::Verb> verbs;
   fapkit::cli::add_fap_verbs(app, verbs);
   fapkit::cli::add_model_verbs(app, verbs);
@@ -93,7 +100,11 @@ int main(int argc, char** argv) {
     if (verb.app->get_parent() && verb.app->get_parent()->get_parent())
       name = verb.app->get_parent()->get_name() + " " + name;
     try {
-      return verb.run();
+      std::optional<fapkit::OutputPlan> plan;
+      if (verb.staged) plan.emplace();
+      const int rc = verb.run();
+      if (plan) plan->commit();
+      return rc;
     } catch (const fapkit::Failure& e) {  // the machine failed, not the input
       std::cerr << "fapkit " << name << ": error: " << e.what() << "\n";
       return 1;

@@ -24,7 +24,7 @@ std::vector<std::string> split_commas(const std::string& s) {
 }
 
 void print_fit(const pipeline::FitOptions& o, const pipeline::FitSummary& s) {
-  for (const std::string& w : s.warnings) std::fprintf(stderr, "fit: warning: %s\n", w.c_str());
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "fit: warning: %s\n", printable(w).c_str());
   std::string how, confidence;
   if (o.automatic) {
     how = " (auto: " + s.found_by + ")";
@@ -71,7 +71,7 @@ struct TrackArgs {
 void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
                  const pipeline::TrackSummary& s) {
   const fapkit::TrackSummary& t = s.tracker;
-  for (const std::string& w : t.warnings) std::fprintf(stderr, "track: warning: %s\n", w.c_str());
+  for (const std::string& w : t.warnings) std::fprintf(stderr, "track: warning: %s\n", printable(w).c_str());
   const double fps = t.track_seconds > 0 ? (t.frames - 1) / t.track_seconds : 0;
   if (o.tracker.method == TrackMethod::Model)
     std::printf(
@@ -131,8 +131,12 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
       ->capture_default_str();
   cmd->add_flag("--no-deform", a->no_deform,
                 "with --method klt: plain KLT, without the deformation (the paper's baseline)");
-  cmd->add_option("--window", flags.tracker.window, "KLT window (pixels)")->capture_default_str();
-  cmd->add_option("--levels", flags.tracker.levels, "KLT pyramid levels")->capture_default_str();
+  cmd->add_option("--window", flags.tracker.window, "KLT window (pixels)")
+      ->check(within(3, 255))
+      ->capture_default_str();
+  cmd->add_option("--levels", flags.tracker.levels, "KLT pyramid levels")
+      ->check(within(0, 8))
+      ->capture_default_str();
   cmd->add_option("--overlay", flags.overlay,
                   "the tracked wireframe on the video (.mkv/.mp4/.avi or a folder)");
   cmd->add_option(
@@ -144,6 +148,7 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
                 "model-based: re-anchor to dlib's 68 landmarks periodically and when the "
                 "residual degrades");
   cmd->add_option("--anchor-every", flags.tracker.anchor_every, "frames between anchorings")
+      ->check(within(1, 1e6))
       ->capture_default_str();
   cmd->add_option("--landmark-model", a->landmark_model,
                   "dlib's 68-point shape predictor (Debian libdlib-data)")
@@ -151,15 +156,16 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--landmark-weight", flags.tracker.landmark_weight,
                   "with --anchor: the pull of every frame's landmarks (x mean curvature; 0: "
                   "only when anchoring)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(within(0, 100))
       ->capture_default_str();
   cmd->add_option("--landmark-noise", flags.tracker.landmark_noise,
                   "the landmarks' noise (x inter-ocular distance): further off, they pull less")
-      ->check(CLI::Range(0.001, 1.0))
+      ->check(within(0.001, 1))
       ->capture_default_str();
   cmd->add_option("--compare-landmarks", flags.compare_every,
                   "afterwards, measure the track against dlib's detections on every N-th frame "
-                  "not anchored on");
+                  "not anchored on")
+      ->check(within(1, 1e6));
   cmd->add_option("-o,--output", flags.output, "dynamic model JSON")->required();
   verbs.push_back({cmd, [a] {
                      pipeline::TrackOptions o = a->o;
@@ -183,7 +189,9 @@ void add_synth(CLI::App& app, std::vector<Verb>& verbs) {
   auto a = std::make_shared<Args>();
   pipeline::SynthOptions& flags = a->o;
   cmd->add_option("-o,--output", flags.dir, "output folder")->required();
-  cmd->add_option("--persons", flags.persons, "number of persons")->capture_default_str();
+  cmd->add_option("--persons", flags.persons, "number of persons")
+      ->check(within(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--expressions", a->expressions,
                   "comma-separated subset of anger,disgust,fear,joy,sadness,surprise");
   cmd->add_option("--seed", flags.seed, "random seed")->capture_default_str();
@@ -219,7 +227,7 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--fap", o->fap, "the stream made from the video (.fap, .csv or .json)")
       ->required();
   cmd->add_option("--every", o->every, "compare every N-th frame")
-      ->check(CLI::Range(1, 1000000))
+      ->check(within(1, 1e6))
       ->capture_default_str();
   cmd->add_option("--landmark-model", o->landmark_model,
                   "dlib's 68-point shape predictor (Debian libdlib-data)")

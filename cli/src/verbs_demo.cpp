@@ -53,7 +53,9 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   auto o = std::make_shared<pipeline::DemoOptions>();
   o->out = "demo-out";
   cmd->add_option("-o,--output", o->out, "output folder")->capture_default_str();
-  cmd->add_option("--persons", o->persons, "persons in the population")->capture_default_str();
+  cmd->add_option("--persons", o->persons, "persons in the population")
+      ->check(within(1, 1000))
+      ->capture_default_str();
   cmd->add_flag("--quick", o->quick, "a small, fast run (4 persons, 320x240)");
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
   cmd->add_option("--guard-model", o->guard_model,
@@ -74,7 +76,8 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                      };
                      print_demo(*o, media_verbs().demo(*o, progress));
                      return 0;
-                   }});
+                   },
+                   false});
 }
 
 }  // namespace fapkit::cli

@@ -46,6 +46,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--bake", flags.gltf.bake, "one keyframe per frame (default: keyframe reduction)");
   cmd->add_option("--tolerance", flags.gltf.tolerance,
                   "keyframe reduction tolerance, in weight units")
+      ->check(within(0, 1))
       ->capture_default_str();
   cmd->add_option("--targets", a->targets, "used (the stream's FAP directions), all, or arkit (the 52 ARKit shapes, by their names)")
       ->capture_default_str();
@@ -63,7 +64,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       ->check(CLI::IsMember({"glb", "gltf"}))
       ->capture_default_str();
   cmd->add_option("-j,--jobs", flags.jobs, "with --output-dir: inputs exported at once")
-      ->check(CLI::Range(1, 256))
+      ->check(within(1, 256))
       ->capture_default_str();
   verbs.push_back(
       {cmd, [a] {

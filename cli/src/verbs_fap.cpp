@@ -1,4 +1,6 @@
 // fapkit info | validate | convert — FAP files.
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -135,13 +137,14 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
                 "read OpenFace action-unit intensities (CSV with AU01_r ...) and write FAPs");
   cmd->add_flag("--to-au", a->o.to_au,
                 "write the FAPs as action-unit intensities (CSV, OpenFace's AU columns)");
-  cmd->add_option("--face-id", a->o.face_id, "with --from-au: the face (files with several)");
+  cmd->add_option("--face-id", a->o.face_id, "with --from-au: the face (files with several)")
+      ->check(within(0, 2147483647));
   cmd->add_flag("--from-arkit", a->o.from_arkit,
                 "read a blendshape capture (Live Link Face CSV, MediaPipe JSON or CSV) and write "
                 "FAPs: the ARKit shapes, head and eye angles");
   cmd->add_option("--fps", a->o.fps,
                   "with --from-arkit: output frame rate (default: the capture's timecodes, else 30)")
-      ->check(CLI::Range(0.001, 1000.0));
+      ->check(within(0.01, 1000));
   cmd->add_option("files", a->files,
                   "INPUT OUTPUT (.fap, .csv or .json); with -o, every argument is an input "
                   "(files, or folders of them)")
@@ -152,7 +155,7 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
       ->check(CLI::IsMember({"fap", "csv", "json"}))
       ->capture_default_str();
   cmd->add_option("-j,--jobs", a->o.jobs, "with -o: inputs converted at once")
-      ->check(CLI::Range(1, 256))
+      ->check(within(1, 256))
       ->capture_default_str();
   add_read_flags(cmd, a->o.read);
   verbs.push_back({cmd, [a] {
@@ -183,6 +186,25 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
 }
 
 }  // namespace
+
+CLI::Validator within(double lo, double hi, bool above_lo) {
+  auto text = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return std::string(b);
+  };
+  const std::string range =
+      (above_lo ? "above " : "at least ") + text(lo) + " and at most " + text(hi);
+  return CLI::Validator(
+      [=](const std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        const bool ok = !s.empty() && end == s.c_str() + s.size() && std::isfinite(v) &&
+                        v <= hi && (above_lo ? v > lo : v >= lo);
+        return ok ? std::string() : "expected a number " + range + ", found " + printable(s, 40);
+      },
+      "in " + std::string(above_lo ? "(" : "[") + text(lo) + ", " + text(hi) + "]");
+}
 
 void print_warnings(const std::string& path, const std::vector<std::string>& warnings) {
   for (const std::string& w : warnings)

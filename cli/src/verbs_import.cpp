@@ -27,12 +27,14 @@ void add_import(CLI::App& app, std::vector<Verb>& verbs) {
                              "68-point track in iBUG order: CSV frame,x0,y0,…,x67,y67 or JSON "
                              "[{\"frame\": n, \"points\": [[x, y] × 68]}] (fapkit landmarks)");
   of->excludes(lm);
-  cmd->add_option("--face-id", a->o.face_id, "OpenFace: the face to import (files with several)");
+  cmd->add_option("--face-id", a->o.face_id, "OpenFace: the face to import (files with several)")
+      ->check(within(0, 2147483647));
   cmd->add_option("--min-confidence", a->o.import.min_confidence,
                   "frames below it (or with success 0) are interpolated")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(within(0, 1))
       ->capture_default_str();
-  cmd->add_option("--fps", a->o.fps, "frame rate (default: OpenFace's timestamps, else 25)");
+  cmd->add_option("--fps", a->o.fps, "frame rate (default: OpenFace's timestamps, else 25)")
+      ->check(within(0.01, 1000));
   cmd->add_option("--image-size", a->size,
                   "WxH of the video (default: the landmarks' extent and a margin)");
   cmd->add_flag("--keep-head-motion", a->o.import.keep_head_motion,
@@ -75,7 +77,7 @@ void add_landmarks(CLI::App& app, std::vector<Verb>& verbs) {
       ->capture_default_str();
   cmd->add_option("--detect-every", o->detect_every,
                   "run the face detector on every N-th frame (between: refit in its box)")
-      ->check(CLI::Range(1, 100000))
+      ->check(within(1, 100000))
       ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "landmarks JSON")->required();
   verbs.push_back(
@@ -84,6 +86,8 @@ void add_landmarks(CLI::App& app, std::vector<Verb>& verbs) {
          const pipeline::LandmarksSummary s = media_verbs().landmarks(*o, std::ref(bar));
          std::printf("found the face in %d of %d frames (%d detector runs) in %.1f s -> %s\n",
                      s.found, s.frames, s.detections, s.seconds, o->output.c_str());
+         for (const std::string& w : s.warnings)
+           std::fprintf(stderr, "landmarks: warning: %s\n", printable(w).c_str());
          return 0;
        }});
 }

@@ -37,7 +37,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                   "photo that textures the face (through the model's UVs)");
   cmd->add_option("--background", flags.background, "background colour #RRGGBB or image");
   cmd->add_option("--size", a->size, "output size WIDTHxHEIGHT")->capture_default_str();
-  cmd->add_option("--fps", flags.fps, "output frame rate (default: the stream's)");
+  cmd->add_option("--fps", flags.fps, "output frame rate (default: the stream's)")
+      ->check(within(0.01, 1000));
   cmd->add_option("--camera", a->camera, "ortho or persp")->capture_default_str();
   cmd->add_flag("--wireframe", flags.wireframe, "draw the mesh edges over the face");
   cmd->add_flag("--fdp-points", flags.fdp_points, "draw the FDP points");
@@ -52,7 +53,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--contact-sheet", flags.contact_sheet,
                   "also write a contact sheet PNG of every k-th frame");
   cmd->add_option("--every", flags.every,
-                  "contact sheet: every k-th frame (default: 24 thumbnails in all)");
+                  "contact sheet: every k-th frame (default: 24 thumbnails in all)")
+      ->check(within(1, 1e6));
   auto* out = cmd->add_option("-o,--output", flags.output,
                               "a folder (frame_%05d.png) or a .mp4/.avi/.mkv video");
   cmd->add_option("inputs", flags.inputs,

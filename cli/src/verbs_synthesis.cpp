@@ -41,9 +41,13 @@ void add_analyze(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--manifest", o->manifest, "dataset manifest (fapkit synth writes one)")
       ->required();
   cmd->add_option("--alpha", o->analysis.alpha, "share trimmed per displacement set, eq. (6)")
+      ->check(within(0, 0.49))
       ->capture_default_str();
-  cmd->add_option("--fps", o->fps, "frame rate of the .fap streams")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "frame rate of the .fap streams")
+      ->check(within(0.01, 1000))
+      ->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "seconds from neutral to apex in the .fap streams")
+      ->check(within(0, 3600, true))
       ->capture_default_str();
   cmd->add_option("-o,--output", o->out, "output folder")->required();
   verbs.push_back({cmd, [o] {
@@ -69,9 +73,12 @@ void add_encode(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--track", o->track, "dynamic model (fapkit track, or a representative.json)")
       ->required();
   cmd->add_option("--model", o->model, "model (default: the one in the track file)");
-  cmd->add_option("--fps", o->encoding.fps, "output frame rate")->capture_default_str();
+  cmd->add_option("--fps", o->encoding.fps, "output frame rate")
+      ->check(within(0.01, 1000))
+      ->capture_default_str();
   cmd->add_option("--duration", o->encoding.duration_s,
-                  "spread the frames over this many seconds (PCHIP); 0 keeps them");
+                  "spread the frames over this many seconds (PCHIP); 0 keeps them")
+      ->check(within(0, 3600));
   cmd->add_option("-o,--output", o->output, "output .fap (or .csv/.json)")->required();
   verbs.push_back({cmd, [o] {
                      const pipeline::EncodeSummary s = pipeline::run_encode(*o);

@@ -52,6 +52,20 @@ double Lines::number(std::size_t column) const {
   return v;
 }
 
+double Lines::number(std::size_t column, double lo, double hi, const char* what) const {
+  const double v = number(column);
+  if (!(v >= lo && v <= hi)) {
+    char range[64];
+    if (lo == -hi)
+      std::snprintf(range, sizeof range, "within ±%g", hi);
+    else
+      std::snprintf(range, sizeof range, "within %g..%g", lo, hi);
+    fail(column, std::string("expected ") + what + " " + range + ", found '" +
+                     std::string(cells_[column]) + "'");
+  }
+  return v;
+}
+
 std::int64_t Lines::whole(std::size_t column) const {
   const double v = number(column);
   constexpr double kLimit = 9007199254740992.0;  // 2⁵³: every whole double below is exact

@@ -27,6 +27,8 @@ class Lines {
   void set_header(std::vector<std::string> names) { header_ = std::move(names); }
   // Cell `column` as a finite number; a clear error naming the line and column otherwise.
   double number(std::size_t column) const;
+  // The same, within [lo, hi]: "expected a pixel coordinate within ±1e+06, found '1e308'".
+  double number(std::size_t column, double lo, double hi, const char* what = "a number") const;
   // Cell `column` as a whole number within ±2⁵³ (a frame number, an id): 1e30 or 2.5 is an
   // error naming the line and column, not an undefined cast.
   std::int64_t whole(std::size_t column) const;

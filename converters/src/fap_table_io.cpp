@@ -92,7 +92,7 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
     }
     check_frames(static_cast<std::int64_t>(s.frames.size()) + 1, src, line_no);
     FapFrame f;
-    f.number = static_cast<std::int64_t>(lines.number(0));
+    f.number = lines.whole(0);
     auto group = [&](std::size_t first, int n, auto field_of, int fap) {
       int present = 0;
       for (int i = 0; i < n; ++i) present += !cells[first + i].empty();
@@ -100,7 +100,8 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
       if (present != n)
         throw Error("FAP " + std::to_string(fap) + ": fill all its fields or none", src, line_no);
       f.mask.set(fap - 1);
-      for (int i = 0; i < n; ++i) *field_of(i) = static_cast<int>(lines.number(first + i));
+      for (int i = 0; i < n; ++i)
+        *field_of(i) = static_cast<int>(lines.number(first + i, -1e9, 1e9, "a field value"));
     };
     group(
         1, 4, [&](int i) { return viseme_field(f.viseme, i); }, 1);
@@ -108,7 +109,8 @@ FapStream read_fap_csv(std::string_view text, std::string_view source) {
         5, 6, [&](int i) { return expression_field(f.expression, i); }, 2);
     for (int fap = 3; fap <= kNumFaps; ++fap) {
       const std::size_t column = 11 + fap - 3;
-      if (!cells[column].empty()) f.set(fap, static_cast<float>(lines.number(column)));
+      if (!cells[column].empty())
+        f.set(fap, static_cast<float>(lines.number(column, -1e9, 1e9, "a FAP value")));
     }
     s.frames.push_back(f);
   }

@@ -9,6 +9,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/image_header.h"
 
 // stb's PNG writer for the head's atlas, compiled into this file only.
 #define STB_IMAGE_WRITE_STATIC
@@ -83,8 +84,15 @@ void bounds(const std::vector<float>& xyz, std::vector<double>& lo, std::vector<
 }
 
 // A float array as a buffer view and its accessor.
+// Every float array of the file passes here (add_floats, a sparse target's values).
+void require_finite(const std::vector<float>& v) {
+  if (!std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); }))
+    throw Error("the glTF would hold a number that is not finite (a degenerate mesh or timing?)");
+}
+
 int add_floats(tinygltf::Model& g, const std::vector<float>& v, int type, std::size_t count,
                std::vector<double> min = {}, std::vector<double> max = {}, int target = 0) {
+  require_finite(v);
   return add_accessor(g, add_view(g, v.data(), v.size() * 4, target), TINYGLTF_COMPONENT_TYPE_FLOAT,
                       type, count, std::move(min), std::move(max));
 }
@@ -174,6 +182,7 @@ int morph_target(tinygltf::Model& g, const Vertices& t, double k, int& sparse_ta
   acc.sparse.indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
   acc.sparse.indices.byteOffset = 0;  // tinygltf 2.7 leaves these uninitialised
   acc.sparse.values.byteOffset = 0;
+  require_finite(values);
   acc.sparse.values.bufferView = add_view(g, values.data(), values.size() * 4);
   g.accessors.push_back(acc);
   ++sparse_targets;
@@ -202,7 +211,10 @@ tinygltf::Material material(tinygltf::Model& g, const std::string& texture, bool
     return mat;
   }
   if (!has_uvs) throw Error("a texture needs UVs, and the mesh has none");
-  if (!texture.empty()) bytes = read_file(texture);
+  if (!texture.empty()) {
+    bytes = read_file(texture);
+    check_image_file(bytes, texture);  // a glTF viewer decodes it: whole, and within limits
+  }
   tinygltf::Image img;
   if (bytes.size() > 8 && std::memcmp(bytes.data(), "\x89PNG", 4) == 0)
     img.mimeType = "image/png";
@@ -363,7 +375,7 @@ GltfSummary write_gltf(const fs::path& path, const MorphAnimation& a, const Gltf
   summary.vertices = static_cast<int>(a.neutral.rows());
   summary.triangles = static_cast<int>(a.triangles.size());
   summary.targets = static_cast<int>(a.targets.size());
-  summary.bytes = fs::file_size(path);
+  summary.bytes = bytes.view().size();
   return summary;
 }
 

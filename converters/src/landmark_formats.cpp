@@ -16,6 +16,14 @@
 namespace fapkit {
 namespace {
 
+constexpr double kMaxSeconds = 1e7;  // 116 days: a timestamp past it is not a video's
+constexpr double kMaxPixel = 1e6;    // a landmark further out is not in any frame
+
+Eigen::Vector2d pixel(const csv::Lines& lines, std::size_t x, std::size_t y) {
+  return {lines.number(x, -kMaxPixel, kMaxPixel, "a pixel coordinate"),
+          lines.number(y, -kMaxPixel, kMaxPixel, "a pixel coordinate")};
+}
+
 std::string au_name(int au, char kind) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "AU%02d_%c", au, kind);
@@ -98,7 +106,9 @@ OpenFaceLayout openface_layout(const std::vector<std::string>& header, const csv
   return l;
 }
 
-double fps_from_times(const std::vector<LandmarkFrame>& frames) {
+// The median frame step of the timestamps as a rate; 25 without timestamps. Throws naming
+// `source` when the steps give no frame rate a video has (0.01 to 1000 per second).
+double fps_from_times(const std::vector<LandmarkFrame>& frames, std::string_view source) {
   std::vector<double> dt;
   for (std::size_t i = 1; i < frames.size(); ++i) {
     const double d =
@@ -108,8 +118,12 @@ double fps_from_times(const std::vector<LandmarkFrame>& frames) {
   }
   if (dt.empty()) return 25;
   std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  const double fps = 1 / dt[dt.size() / 2];
-  return fps > 0 && fps <= 1e4 ? std::round(fps * 1000) / 1000 : 25;
+  const double fps = std::round(1000 / dt[dt.size() / 2]) / 1000;
+  if (!(fps >= 0.01 && fps <= 1000))
+    throw Error("the timestamps step " + std::to_string(dt[dt.size() / 2]) +
+                    " s per frame: not a frame rate within 0.01..1000 per second",
+                std::string(source));
+  return fps;
 }
 
 std::string list(const std::set<std::int64_t>& ids) {
@@ -141,12 +155,12 @@ LandmarkTrack read_openface_csv(std::string_view text, std::string_view source, 
                  lines.line_number());
     LandmarkFrame f;
     f.number = lines.whole(l.frame);
-    if (l.timestamp >= 0) f.time_s = lines.number(l.timestamp);
-    if (l.confidence >= 0) f.confidence = lines.number(l.confidence);
+    if (l.timestamp >= 0) f.time_s = lines.number(l.timestamp, 0, kMaxSeconds, "a time in seconds");
+    if (l.confidence >= 0) f.confidence = lines.number(l.confidence, 0, 1, "a confidence");
     if (l.success >= 0) f.success = lines.number(l.success) != 0;
     if (l.has_points) {
       Landmarks68 p;
-      for (int i = 0; i < 68; ++i) p[i] = {lines.number(l.x[i]), lines.number(l.y[i])};
+      for (int i = 0; i < 68; ++i) p[i] = pixel(lines, l.x[i], l.y[i]);
       f.points = p;
     }
     if (l.pose[0] >= 0 && l.pose[1] >= 0 && l.pose[2] >= 0)
@@ -155,7 +169,7 @@ LandmarkTrack read_openface_csv(std::string_view text, std::string_view source, 
     if (l.gaze[0] >= 0 && l.gaze[1] >= 0)
       f.gaze = Eigen::Vector2d(lines.angle(l.gaze[0]), lines.angle(l.gaze[1]));
     for (std::size_t k = 0; k < l.au.size(); ++k)
-      if (l.au[k] >= 0) f.action_units[k] = lines.number(l.au[k]);
+      if (l.au[k] >= 0) f.action_units[k] = lines.number(l.au[k], 0, 5, "an AU intensity");
     track.frames.push_back(f);
   }
   if (face_id < 0 && faces.size() > 1)
@@ -165,7 +179,7 @@ LandmarkTrack read_openface_csv(std::string_view text, std::string_view source, 
                     (faces.empty() ? " (the file has no rows)" : " (faces: " + list(faces) + ")"),
                 lines.source());
   if (track.frames.empty()) throw Error("no rows after the header", lines.source());
-  track.fps = fps_from_times(track.frames);
+  track.fps = fps_from_times(track.frames, lines.source());
   return track;
 }
 
@@ -188,7 +202,7 @@ LandmarkTrack read_landmarks_csv(std::string_view text, std::string_view source)
     LandmarkFrame f;
     f.number = lines.whole(0);
     Landmarks68 p;
-    for (int i = 0; i < 68; ++i) p[i] = {lines.number(1 + 2 * i), lines.number(2 + 2 * i)};
+    for (int i = 0; i < 68; ++i) p[i] = pixel(lines, 1 + 2 * i, 2 + 2 * i);
     f.points = p;
     track.frames.push_back(f);
   }

@@ -91,6 +91,8 @@ void FaceModel::validate(const std::string& source) const {
   auto bad = [&](const std::string& what) { throw Error(what, source); };
   if (n == 0) bad("model has no vertices");
   if (!vertices.allFinite()) bad("model has non-finite vertex coordinates");
+  if (n > 1 && !((vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).maxCoeff() > 1e-9))
+    bad("model's vertices all lie at one point");
   auto check = [&](int v, const std::string& where) {
     if (v < 0 || v >= n)
       bad(where + " refers to vertex " + std::to_string(v) + ", outside 0.." +

@@ -195,8 +195,8 @@ class Reader {
     double fps = 0, frames = 0;
     const std::string_view fps_token = tokens_[tokens_.size() - 2];
     const std::string_view count_token = tokens_.back();
-    if (!parse_number(fps_token, fps) || !(fps > 0) || fps > 1e6)
-      fail("expected a frame rate > 0 as the header's second-to-last field, found '" +
+    if (!parse_number(fps_token, fps) || !(fps >= 0.01) || fps > 1e6)  // 1 frame in 100 s …
+      fail("expected a frame rate within 0.01..1e6 as the header's second-to-last field, found '" +
            std::string(fps_token) + "'");
     if (!parse_number(count_token, frames) || frames < 0 || frames != std::floor(frames) ||
         frames > 9e15)

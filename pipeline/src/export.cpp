@@ -1,3 +1,4 @@
+#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/export.h"
 
 #include <chrono>
@@ -68,9 +69,7 @@ void export_many(const ExportOptions& o, ExportSummary& summary) {
     throw Error("with several inputs and --output-dir, give no --fap or --anim");
   const std::vector<std::string> inputs = expand_inputs(o.inputs, {".fap", ".csv", ".json"});
   const std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
-  std::error_code ec;
-  std::filesystem::create_directories(o.output_dir, ec);
-  if (ec) throw Error("cannot create the output folder", o.output_dir);
+  make_output_folder(o.output_dir);
   GltfOptions gltf = o.gltf;
   const FaceModel m = export_model(o, gltf);
   const FaceAnimator animator(m);

@@ -9,6 +9,7 @@
 #include "fapkit/face/action_units.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/base/parallel.h"
 #include "fapkit/pipeline/inputs.h"
 
@@ -60,10 +61,7 @@ ConvertSummary convert_many(const ConvertOptions& o, const Progress& progress) {
     throw Error(std::string(o.arkit ? "--arkit" : "--to-au") + " writes CSV: add --to csv");
   const std::vector<std::string> inputs = expand_inputs(o.inputs, kStreamExtensions);
   const std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
-  std::error_code ec;
-  fs::create_directories(o.output_dir, ec);
-  if (ec || !fs::is_directory(o.output_dir))
-    throw Error("cannot create the output folder", o.output_dir);
+  make_output_folder(o.output_dir);
   ConvertSummary summary;
   summary.files.resize(inputs.size());
   const int n = static_cast<int>(inputs.size());

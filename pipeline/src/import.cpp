@@ -26,12 +26,9 @@ ImportSummary run_import(const ImportOptions& o, const Progress& progress) {
   ImportSummary s;
   FittedFace face;
   DynamicModel m;
-  try {
-    m = track_from_landmarks(track, model, o.model.model, o.import, &face, &s.report);
-  } catch (const Error& e) {
-    if (!e.file().empty()) throw;
-    throw Error(e.reason(), o.input);  // what is wrong is in this file
-  }
+  m = naming(o.input, [&] {  // what is wrong is in this file
+    return track_from_landmarks(track, model, o.model.model, o.import, &face, &s.report);
+  });
   m.sequence = fs::path(o.input).stem().string();
   m.expression = o.expression;
   m.person = o.person;

@@ -15,6 +15,7 @@
 #include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;
@@ -142,8 +143,7 @@ ExpressionResult analyse_expression(const std::string& expression,
   for (std::size_t i = 0; i < models.size(); ++i)
     if (c.planted.at(expression)[i]) r.planted_outliers.push_back(models[i].id);
   const fs::path dir = o.out / expression;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
+  make_output_folder(dir);
   r.representative = dir / "representative.json";
   const DynamicModel nominal = to_nominal(r.analysis.median);
   write_file_atomic(r.representative, write_dynamic_model(nominal, &topology));
@@ -210,9 +210,7 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o, const Progress& progress) {
   c.dataset = read_dataset(o.manifest);
   if (c.dataset.items.empty())
     throw Error("the manifest lists no items: nothing to analyse", o.manifest.string());
-  std::error_code ec;
-  fs::create_directories(o.out, ec);
-  if (ec) throw Error("cannot create the output folder", o.out.string());
+  make_output_folder(o.out);
   AnalyzeSummary summary;
   // Progress counts the items, then the expression classes (known from the manifest).
   std::set<std::string> expressions;

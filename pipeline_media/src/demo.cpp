@@ -39,11 +39,13 @@ using Clock = std::chrono::steady_clock;
 
 // The points a person would click (paper §2: 5–8 correspondences), with noise.
 constexpr double kClickNoisePx = 1.0;
+constexpr const char* kClickPoints[] = {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4", "4.1", "4.2"};
+
 std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& truth,
                                          std::mt19937& rng) {
   std::normal_distribution<double> g(0, kClickNoisePx);
   std::vector<Correspondence> out;
-  for (const char* n : {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4", "4.1", "4.2"}) {
+  for (const char* n : kClickPoints) {
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
     for (int v : m.fdp.at(n)) p += truth.row(v).transpose();
     p /= static_cast<double>(m.fdp.at(n).size());
@@ -494,8 +496,21 @@ DemoSummary demo_stages(const DemoOptions& o, const StageProgress& progress) {
 
 }  // namespace
 
+// Before any work: the guard model has what the demo uses of it — the FDP points the
+// simulated clicks fall on and those its FAPU are measured between.
+void check_guard_model(const fs::path& path) {
+  const FaceModel m = load_face_model(path.string());
+  for (const char* n : kClickPoints)
+    if (!m.fdp.count(n))
+      throw Error("the guard model has no FDP point " + std::string(n) + " (the demo clicks on " +
+                      "3.5, 3.6, 9.15, 2.1, 8.3, 8.4, 4.1 and 4.2)",
+                  path.string());
+  naming(path.string(), [&] { return m.fapu(); });
+}
+
 DemoSummary run_demo(const DemoOptions& o, const StageProgress& progress) {
   if (o.persons < 2 || o.persons > 200) throw Error("--persons must be within 2..200");
+  if (!o.guard_model.empty()) check_guard_model(o.guard_model);
   std::error_code ec;
   const bool made_root = !fs::exists(o.out, ec);
   const std::set<fs::path> before = made_root ? std::set<fs::path>{} : paths_under(o.out);

@@ -7,6 +7,7 @@
 #include "fapkit/vision/track.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 
@@ -37,8 +38,21 @@ std::vector<Correspondence> find_correspondences(const FitOptions& o, const cv::
                                                  const FaceModel& m, FitSummary& s) {
   if (!o.automatic) {
     s.found_by = "clicks";
-    return read_correspondences(read_file(o.points), o.points);
+    std::vector<Correspondence> clicks = read_correspondences(read_file(o.points), o.points);
+    for (const Correspondence& c : clicks)
+      if (!(c.pixel.x() >= 0 && c.pixel.x() <= photo.cols && c.pixel.y() >= 0 &&
+            c.pixel.y() <= photo.rows))
+        throw Error("'" + (c.fdp.empty() ? std::to_string(c.vertex) : c.fdp) + "' at (" +
+                        std::to_string(c.pixel.x()).substr(0, 12) + ", " +
+                        std::to_string(c.pixel.y()).substr(0, 12) + ") is outside the " +
+                        std::to_string(photo.cols) + "x" + std::to_string(photo.rows) + " photo",
+                    o.points);
+    return clicks;
   }
+  if (photo.cols < 32 || photo.rows < 32)
+    throw Error("the photo is " + std::to_string(photo.cols) + "x" + std::to_string(photo.rows) +
+                    ": too small to find a face in (at least 32x32)",
+                o.image);
   const LandmarkDetector detector(o.landmark_model);
   if (const auto lm = detector.detect(photo)) {
     s.found_by = "dlib landmarks";
@@ -47,13 +61,15 @@ std::vector<Correspondence> find_correspondences(const FitOptions& o, const cv::
   s.warnings.push_back("dlib finds no face in " + o.image +
                        "; Haar cascades and mean proportions instead");
   s.found_by = "Haar cascades";
-  return detect_correspondences(photo, o.cascades, &s.confidence);
+  return naming(o.image, [&] { return detect_correspondences(photo, o.cascades, &s.confidence); });
 }
 
 }  // namespace
 
 FitSummary run_fit(const FitOptions& o, const Progress& progress) {
   if (o.points.empty() == !o.automatic) throw Error("give either --points CLICKS.json or --auto");
+  check_writable(o.output);
+  if (!o.overlay.empty()) check_image_path(o.overlay, "--overlay");
   const FaceModel m = o.model.load();
   std::string photo_path;
   const cv::Mat photo = read_photo(o, photo_path);
@@ -61,7 +77,9 @@ FitSummary run_fit(const FitOptions& o, const Progress& progress) {
   s.model_name = m.name;
   const std::vector<Correspondence> clicks = find_correspondences(o, photo, m, s);
   fapkit::FitSummary fit;
-  FittedFace face = fit_face(m, clicks, photo.cols, photo.rows, {}, &fit);
+  // With clicks, what fit_face refuses (a point the model lacks) is in the clicks' file.
+  FittedFace face = naming(o.automatic ? o.image : o.points,
+                           [&] { return fit_face(m, clicks, photo.cols, photo.rows, {}, &fit); });
   face.model = o.model.model;
   face.image = fs::absolute(photo_path).string();  // found again from any folder
   face.confidence = s.confidence;

@@ -42,6 +42,7 @@ LandmarksSummary run_landmarks(const LandmarksOptions& o, const Progress& progre
     if (progress) progress(s.frames, frames.count());
   }
   if (s.frames == 0) throw Error("no frames", o.video);
+  s.warnings = frames.warnings();
   write_file_atomic(o.output, write_landmarks_json(track));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;

@@ -1,3 +1,4 @@
+#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/resynth.h"
 
 #include <chrono>
@@ -77,6 +78,9 @@ void write_outputs(const ResynthOptions& o, const ResynthSummary& s, int total) 
 
 ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   if (o.every < 1) throw Error("--every must be 1 or more (got " + std::to_string(o.every) + ")");
+  if (!o.output.empty()) check_writable(o.output);
+  if (!o.plot.empty()) check_image_path(o.plot, "--plot");
+  if (!o.sheet.empty()) check_image_path(o.sheet, "--sheet");
   const auto t0 = std::chrono::steady_clock::now();
   const FittedFace face = read_fitted_face_file(o.face);
   const FaceModel base = load_face_model(face.model);

@@ -13,6 +13,7 @@
 #include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/base/limits.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"
@@ -119,8 +120,7 @@ FittedFace true_fit(const SynthOptions& o, const DynamicModel& truth, const Face
 // Each expression's prototype, what the analysis should give back (intensity 1, symmetric).
 void write_prototypes(const SynthOptions& o, const fapkit::SynthOptions& synth,
                       const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
+  make_output_folder(dir);
   for (const std::string& e : synth.expressions) {
     Sequence s;
     s.expression = e;
@@ -137,9 +137,7 @@ SynthSummary run_synth(const SynthOptions& o, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
   if (o.persons < 1 || o.persons > 1000) throw Error("--persons must be within 1..1000");
   const fs::path root(o.dir);
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (ec) throw Error("cannot create the output folder", o.dir);
+  make_output_folder(root);
   const fapkit::SynthOptions synth = population(o);
   const auto persons = make_persons(synth);
   const auto sequences = plan_sequences(persons, synth);
@@ -164,7 +162,7 @@ SynthSummary run_synth(const SynthOptions& o, const Progress& progress) {
     for (const Sequence& s : sequences) {
       if (s.person != p.id) continue;
       const fs::path dir = root / s.id();
-      fs::create_directories(dir, ec);
+      make_output_folder(dir);
       DynamicModel truth = render_sequence(o, s, sitter, dir, rng, frame_done);
       truth.model = model_spec;
       write_file_atomic(dir / "truth.json", write_dynamic_model(truth, &base));

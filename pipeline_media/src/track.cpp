@@ -9,6 +9,7 @@
 #include "fapkit/face/model_io.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 
@@ -81,6 +82,11 @@ TruthComparison compare_with_truth(const TrackOptions& o, const DynamicModel& tr
 
 TrackSummary run_track(const TrackOptions& o, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
+  // Every output checked before the work.
+  check_writable(o.output);
+  if (!o.plot.empty() && o.truth.empty()) throw Error("--plot draws the errors against --truth: give both");
+  if (!o.plot.empty()) check_image_path(o.plot, "--plot");
+  if (!o.overlay.empty() && fs::path(o.overlay).has_extension()) check_writable(o.overlay, "--overlay");
   const FittedFace face = read_fitted_face_file(o.init);
   const FaceModel m =
       load_face_model(o.model.model.empty() ? face.model : o.model.model, o.model.fdp_map);

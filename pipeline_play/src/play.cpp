@@ -1,3 +1,4 @@
+#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/play.h"
 
 #include <algorithm>
@@ -131,9 +132,7 @@ PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
   std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
   if (o.to == "png")
     for (std::string& out : outputs) out = std::filesystem::path(out).replace_extension().string();
-  std::error_code ec;
-  std::filesystem::create_directories(o.output_dir, ec);
-  if (ec) throw Error("cannot create the output folder", o.output_dir);
+  make_output_folder(o.output_dir);
   PlaySummary summary;
   summary.sink = o.output_dir;
   std::unique_ptr<Renderer> renderer;
@@ -154,6 +153,7 @@ PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
       summary.seconds += s.seconds;
       summary.fps = sc.fps;
     } catch (const Error& e) {
+      std::error_code ec;
       std::filesystem::remove_all(outputs[i], ec);
       summary.files.push_back({inputs[i], outputs[i], 0, e.what()});
       ++summary.failed;
@@ -172,6 +172,7 @@ PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
       o.height_px > kMaxSidePx)
     throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" + std::to_string(o.width_px) +
                 "x" + std::to_string(o.height_px) + "')");
+  if (!o.contact_sheet.empty()) check_image_path(o.contact_sheet, "--contact-sheet");
   if (!o.output_dir.empty()) return play_many(o, progress);
   if (o.fap.empty() == o.anim.empty()) throw Error("give either --fap X.fap or --anim anim.json");
   const Scene sc = o.anim.empty() && o.face.empty() ? model_scene(o) : face_scene(o);

@@ -9,6 +9,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/base/plugin.h"
 
 namespace fs = std::filesystem;
@@ -35,6 +36,7 @@ class PngSink final : public FrameSink {
           "exists and is not a folder of frame_*.png from an earlier run; choose another output",
           folder_.string());
     fs::remove_all(tmp_, ec);
+    make_output_folder(tmp_.parent_path());
     if (!fs::create_directories(tmp_, ec) || ec)
       throw Failure("cannot create the output folder", folder_.string());
     const int n = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
@@ -55,10 +57,7 @@ class PngSink final : public FrameSink {
   void close() override {
     stop();
     if (failure_) std::rethrow_exception(failure_);
-    std::error_code ec;
-    fs::remove_all(folder_, ec);
-    fs::rename(tmp_, folder_, ec);
-    if (ec) throw Failure("cannot move the frames into place", folder_.string());
+    move_into_place(tmp_, folder_);
     closed_ = true;
   }
   std::string description() const override { return folder_.string() + "/frame_%05d.png"; }

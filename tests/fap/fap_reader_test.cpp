@@ -170,7 +170,7 @@ TEST(FapReader, ErrorsNameFileLineAndWhatWasExpected) {
             "t.fap:1: expected a header '<version> <name> <fps> <frames>' or a mask line of 68 "
             "bits, found 'hello world'");
   EXPECT_EQ(error_of("2.1 x 0 1\n"),
-            "t.fap:1: expected a frame rate > 0 as the header's second-to-last field, found '0'");
+            "t.fap:1: expected a frame rate within 0.01..1e6 as the header's second-to-last field, found '0'");
   EXPECT_EQ(error_of("2.1 x 25 -1\n"),
             "t.fap:1: expected a frame count (integer ≥ 0) as the header's last field, found '-1'");
   EXPECT_EQ(error_of("abc x 25 1\n"),

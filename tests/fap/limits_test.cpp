@@ -92,12 +92,12 @@ TEST(Limits, ReadFileRefusesLargerFilesWithoutReadingThem) {
 // it to 1000 fps would allocate 2·10^9 frames; the limit refuses it first.
 TEST(Limits, ResamplingCannotExplodeTheFrameCount) {
   const std::string m = mask_with(3);
-  const FapStream s = read_fap("2.1 slow 0.000001 2\n" + m + "0 1\n" + m + "1 2\n", "slow.fap");
-  EXPECT_EQ(message_of([&] { resample(s, 1000); }),
-            "resampling 'slow' to 1000 fps: too many frames (2000000000; the limit is 1000000, "
+  const FapStream s = read_fap("2.1 slow 0.01 2\n" + m + "0 1\n" + m + "1 2\n", "slow.fap");
+  EXPECT_EQ(message_of([&] { resample(s, 1e6); }),
+            "resampling 'slow' to 1e+06 fps: too many frames (200000000; the limit is 1000000, "
             "raise it with "
             "--max-frames)");
-  EXPECT_EQ(resample(s, 0.000002).frames.size(), 4u);
+  EXPECT_EQ(resample(s, 0.02).frames.size(), 4u);
 }
 
 }  // namespace

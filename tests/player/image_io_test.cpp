@@ -52,6 +52,7 @@ TEST(ReadImage, ClaimedSizeIsRefusedBeforeDecoding) {
                 "with --max-image-size)");
   Limits l;
   l.image_side = 200000;
+  l.image_pixels = std::int64_t{1} << 40;
   const test::ScopedLimits scoped(l);
   // Past the limit the decoder runs, and finds no data.
   EXPECT_EQ(message_of(p), p.string() + ": not an image fapkit can read (PNG, JPEG, BMP, TGA, GIF)");

@@ -319,7 +319,7 @@ TEST(TrackFile, StreamingReaderNamesWhatIsWrongAndSkipsWhatItDoesNotKnow) {
   EXPECT_EQ(message(head + R"({"positions":[[1,2,3]]}]})"),
             "t.json: frame 0: position 0 needs [x, y]");
   EXPECT_EQ(message(head + R"({"positions":[[1,null]]}]})"),
-            "t.json: frame 0: position 0 is not finite");
+            "t.json: frame 0: position 0 is not a pixel position (|v| < 1e7)");
   EXPECT_EQ(message(head + R"({"positions":[[1,2]]},{"positions":[]}]})"),
             "t.json: frame 1 has 0 nodes, frame 0 has 1");
   EXPECT_EQ(message(head + R"({"positions":[[1,2]],"lost":[0,1]}]})"),

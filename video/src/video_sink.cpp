@@ -5,6 +5,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/player/sinks.h"
 
 namespace fs = std::filesystem;
@@ -65,9 +66,7 @@ class VideoSink final : public FrameSink {
       throw Failure("the video was not written whole (" + std::to_string(static_cast<long>(count)) +
                         " of " + std::to_string(frames_) + " frames readable; disk full?)",
                     file_.string());
-    std::error_code ec;
-    fs::rename(tmp_, file_, ec);
-    if (ec) throw Failure("cannot move the video into place", file_.string());
+    move_into_place(tmp_, file_);
     closed_ = true;
   }
   std::string description() const override { return file_.string() + " (" + codec_ + ")"; }

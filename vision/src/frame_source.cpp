@@ -8,6 +8,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/vision/track.h"
 
@@ -23,6 +24,7 @@ struct FrameSource::Impl {
   std::vector<fs::path> files;
   std::size_t next = 0;
   int index = -1;
+  bool ended = false;  // the end came before the frame count the header declares
 };
 
 FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl>()) {
@@ -74,6 +76,10 @@ FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl
     return;
   }
   if (!fs::exists(input, ec)) throw Error("cannot open for reading", input);
+  if (!fs::is_regular_file(input, ec))
+    throw Error("is not a regular file (a FIFO, a device or a socket)", input);
+  check_file_bytes(fs::file_size(input, ec), input);
+  note_input(input);
   if (!impl_->video.open(input, cv::CAP_FFMPEG))
     throw Error("not a video OpenCV's FFmpeg backend can read", input);
   // The size the container declares, before the first frame is decoded (0 when unknown).
@@ -97,7 +103,14 @@ bool FrameSource::next(cv::Mat& frame) {
     ++s.index;
     return true;
   }
-  if (!s.video.read(frame) || frame.empty()) return false;
+  if (!s.video.read(frame) || frame.empty()) {
+    if (count_ > s.index + 1 && !s.ended) {
+      s.warnings.push_back(s.input + ": ended after " + std::to_string(s.index + 1) + " of the " +
+                           std::to_string(count_) + " frames its header declares (truncated?)");
+      s.ended = true;
+    }
+    return false;
+  }
   ++s.index;
   check_frames(s.index + 1, s.input);
   return true;

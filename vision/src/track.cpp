@@ -351,7 +351,7 @@ void check_fitted_on(const cv::Mat& first, const FittedFace& face, const std::st
 
 DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace& init,
                    const TrackOptions& o, TrackSummary* summary, const Progress& progress) {
-  check_matches(init, model, init.image);
+  check_matches(init, model, init.origin());
   const int n = model.vertex_count();
   DynamicModel out;
   out.model = init.model;
@@ -361,7 +361,6 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   TrackSummary local;
   TrackSummary& sum = summary ? *summary : local;
   sum = {};
-  sum.warnings = frames.warnings();
 
   cv::Mat frame, prev_grey;
   if (!frames.next(frame)) throw Error("the video has no frames", frames.input());
@@ -377,10 +376,7 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   else
     track_klt(frames, model, o, sum, progress, out, pos, prev_grey, index);
   sum.frames = static_cast<int>(out.frames.size());
-  if (frames.count() > sum.frames)
-    sum.warnings.push_back(frames.input() + ": ended after " + std::to_string(sum.frames) +
-                           " of the " + std::to_string(frames.count()) +
-                           " frames its header declares (truncated?)");
+  sum.warnings.insert(sum.warnings.begin(), frames.warnings().begin(), frames.warnings().end());
   return out;
 }
 

@@ -20,6 +20,10 @@ struct FittedFace {
   Vertices positions;     // N × 3: x, y in pixels (y down), z = depth in pixels
   double scale = 1;       // pixels per model unit (the similarity's scale)
   double confidence = 1;  // 1 for clicks; the detector's estimate for --auto
+  std::string source;     // the file it was read from (read_fitted_face); empty if made here
+
+  // What an error about this face names: its file, else its photo.
+  const std::string& origin() const { return source.empty() ? image : source; }
 
   // The model with this face's shape as its neutral, in the y-up image frame, with UVs
   // at the photo positions (v up, as FaceModel keeps them).

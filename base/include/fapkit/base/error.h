@@ -41,4 +41,18 @@ class Failure : public Error {
   using Error::Error;
 };
 
+// Runs `f`; an Error that names no file is thrown again naming `file`, the input at
+// fault ("no face found" → "photo.png: no face found"). Failures pass unchanged.
+template <class F>
+auto naming(const std::string& file, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Failure&) {
+    throw;
+  } catch (const Error& e) {
+    if (!e.file().empty()) throw;
+    throw Error(e.reason(), file);
+  }
+}
+
 }  // namespace fapkit

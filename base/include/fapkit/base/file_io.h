@@ -8,8 +8,9 @@
 
 namespace fapkit {
 
-// Reads a whole file; throws fapkit::Error("cannot read", path) on failure, or when the
-// file is larger than limits().file_bytes.
+// Reads a whole regular file (a FIFO or a device is refused at once); throws
+// fapkit::Error("cannot read", path) on failure, or when the file is larger than
+// limits().file_bytes. The active OutputPlan notes it as an input.
 std::string read_file(const std::filesystem::path& path);
 
 // The temporary name writers use before renaming into place: hidden, beside `path`,
@@ -17,9 +18,9 @@ std::string read_file(const std::filesystem::path& path);
 // format by it): dir/.name.part<pid>.ext
 std::filesystem::path temp_path_beside(const std::filesystem::path& path);
 
-// Writes `data` to a temporary file in the same folder, then renames it over `path`,
-// so readers never see a half-written file. Throws fapkit::Error on failure and leaves
-// nothing behind.
+// Writes `data` to a temporary file in the same folder, then renames it over `path`
+// (at once, or when the active OutputPlan commits: output_plan.h), so readers never see
+// a half-written file. Throws fapkit::Error on failure and leaves nothing behind.
 void write_file_atomic(const std::filesystem::path& path, std::string_view data);
 
 // A label that becomes part of a file name (an expression, a person, an item id): 1–100

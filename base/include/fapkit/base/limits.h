@@ -17,6 +17,9 @@ struct Limits {
   std::int64_t frames = 1'000'000;    // a stream, track, animation or video (11 h at 25 fps)
   std::int64_t vertices = 1'000'000;  // a face model
   std::int64_t image_side = 16'384;   // pixels per side of an image, video frame or declared size
+  // Pixels of one image or frame: 50 MP (a 48 MP phone photo) decodes to 150 MB; the
+  // 16384² the side limit allows would be 805 MB from a 300 KB PNG.
+  std::int64_t image_pixels = 50'000'000;
 };
 
 // The limits in force; set_limits replaces them (call it before work starts: it is not

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fapkit/analysis/track_options.h"
 #include "fapkit/base/progress.h"
@@ -21,6 +22,7 @@ struct LandmarksOptions {
 struct LandmarksSummary {
   int frames = 0, found = 0, detections = 0;
   double seconds = 0;
+  std::vector<std::string> warnings;  // the video's (FrameSource::warnings)
 };
 
 LandmarksSummary run_landmarks(const LandmarksOptions& options, const Progress& progress = {});

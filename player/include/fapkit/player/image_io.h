@@ -15,15 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include "fapkit/base/image_header.h"  // claimed_image_size
+
 namespace fapkit {
-
-struct ImageSize {
-  std::int64_t width = 0, height = 0;
-};
-
-// The size a PNG, JPEG or BMP file's header claims, read without decoding; nullopt for
-// other formats and for headers too broken to tell (the decoder then reports them).
-std::optional<ImageSize> claimed_image_size(std::string_view file_bytes);
 
 // An 8-bit BGR image; throws fapkit::Error naming the file when it cannot read one.
 cv::Mat read_image(const std::filesystem::path& path);
@@ -31,6 +25,10 @@ cv::Mat read_image(const std::filesystem::path& path);
 // PNG bytes of an 8-bit BGR or grey image at zlib level 1 with the Sub filter (fast);
 // throws fapkit::Failure on failure.
 std::vector<unsigned char> encode_png(const cv::Mat& image);
+
+// Before any work: `path` can take write_image's output — .png, .jpg or .jpeg, in a
+// folder that exists. Throws fapkit::Error naming `path` and `what` ("--overlay").
+void check_image_path(const std::filesystem::path& path, std::string_view what);
 
 // Writes an image atomically, PNG or JPEG (quality 92) by extension.
 void write_image(const std::filesystem::path& path, const cv::Mat& image);

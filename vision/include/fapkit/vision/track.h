@@ -38,7 +38,9 @@ class FrameSource {
   // Name of the frame last returned (file name, or "frame N").
   std::string current_name() const;
   // What the folder's file names say: frames sorted by their number rather than by
-  // name ("frame_10" after "frame_9"), and gaps in the numbering (dropped frames).
+  // name ("frame_10" after "frame_9"), and gaps in the numbering (dropped frames); and,
+  // once next() has returned false, a video that ended before the frame count its
+  // header declares.
   const std::vector<std::string>& warnings() const;
 
  private:
