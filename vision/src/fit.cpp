@@ -22,13 +22,16 @@ std::vector<Correspondence> detect_correspondences(const cv::Mat& bgr,
     throw Error("cannot load the Haar cascade (Debian package opencv-data)", face_file);
   if (!eye_cascade.load(eye_file))
     throw Error("cannot load the Haar cascade (Debian package opencv-data)", eye_file);
-  cv::Mat grey;
-  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
-  cv::equalizeHist(grey, grey);
-  // Detect at a working resolution of about 640 pixels wide; scale back.
-  const double k = std::min(1.0, 640.0 / grey.cols);
+  // Detect at a working resolution of about 640 pixels wide (made first, so a large photo
+  // is converted only once, small); scale back.
+  const double k = std::min(1.0, 640.0 / bgr.cols);
   cv::Mat small;
-  cv::resize(grey, small, {}, k, k, cv::INTER_AREA);
+  cv::resize(bgr, small,
+             {std::max(1, static_cast<int>(std::lround(bgr.cols * k))),
+              std::max(1, static_cast<int>(std::lround(bgr.rows * k)))},
+             0, 0, cv::INTER_AREA);
+  cv::cvtColor(small, small, cv::COLOR_BGR2GRAY);
+  cv::equalizeHist(small, small);
   std::vector<cv::Rect> faces;
   face_cascade.detectMultiScale(small, faces, 1.1, 4, 0, {48, 48});
   if (faces.empty()) throw Error("no face found (try clicked correspondences with --points)");

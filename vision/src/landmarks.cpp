@@ -3,9 +3,11 @@
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/opencv.h>
+#include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -48,14 +50,24 @@ Landmarks68 to_points(const dlib::full_object_detection& s) {
 std::optional<Landmarks68> LandmarkDetector::detect(const cv::Mat& bgr, cv::Rect* box) const {
   if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("landmarks need an 8-bit BGR image");
   const dlib::cv_image<dlib::bgr_pixel> img(bgr);
-  const std::vector<dlib::rectangle> faces = impl_->detector(img);
+  // The detector's cost grows with the pixels (a 49 MP photo: 7 s): it looks at a copy at
+  // most 1280 pixels on its longer side, where a face of a photo's subject is still far
+  // above its 80-pixel minimum; the landmarks are then found at full resolution.
+  constexpr double kDetectSide = 1280;
+  const double k = std::min(1.0, kDetectSide / std::max(bgr.cols, bgr.rows));
+  cv::Mat small;
+  if (k < 1) cv::resize(bgr, small, {}, k, k, cv::INTER_AREA);
+  const std::vector<dlib::rectangle> faces =
+      k < 1 ? impl_->detector(dlib::cv_image<dlib::bgr_pixel>(small)) : impl_->detector(img);
   if (faces.empty()) return std::nullopt;
-  const auto largest = std::max_element(
+  const auto l = *std::max_element(
       faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.area() < b.area(); });
+  const auto at = [&](long v) { return static_cast<long>(std::lround(static_cast<double>(v) / k)); };
+  const dlib::rectangle largest(at(l.left()), at(l.top()), at(l.right()), at(l.bottom()));
   if (box)
-    *box = cv::Rect(static_cast<int>(largest->left()), static_cast<int>(largest->top()),
-                    static_cast<int>(largest->width()), static_cast<int>(largest->height()));
-  return to_points(impl_->predictor(img, *largest));
+    *box = cv::Rect(static_cast<int>(largest.left()), static_cast<int>(largest.top()),
+                    static_cast<int>(largest.width()), static_cast<int>(largest.height()));
+  return to_points(impl_->predictor(img, largest));
 }
 
 Landmarks68 LandmarkDetector::fit_in(const cv::Mat& bgr, const cv::Rect& box) const {
