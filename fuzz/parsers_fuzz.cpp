@@ -15,6 +15,9 @@
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/image_header.h"
+#include "fapkit/base/text.h"
 
 namespace {
 
@@ -41,6 +44,14 @@ void parse(std::string_view text) {
 #elif defined(FAPKIT_FUZZ_IMAGE_HEADER)
   const auto size = fapkit::claimed_image_size(text);
   if (size && (size->width <= 0 || size->height <= 0)) __builtin_trap();
+  fapkit::check_image_file(text, "fuzz.png");  // passes it whole, or throws fapkit::Error
+#elif defined(FAPKIT_FUZZ_BOUNDARY)
+  // The command line's boundary: an option's number, a label that becomes a file name.
+  if (fapkit::number_problem(text, 0.01, 1000).empty()) {
+    const double v = std::stod(std::string(text));
+    if (!(v >= 0.01 && v <= 1000)) __builtin_trap();
+  }
+  fapkit::check_file_label(text, "label", "fuzz.json");
 #elif defined(FAPKIT_FUZZ_FAP_CSV)
   fapkit::read_fap_csv(text, "fuzz.csv");
   fapkit::read_fap_json(text, "fuzz.json");

@@ -13,7 +13,7 @@ cd "$root"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json fitted track anim manifest clicks fap_csv image_header openface landmarks arkit)
+[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json fitted track anim manifest clicks fap_csv image_header openface landmarks arkit boundary)
 shared="$root/../shared"
 
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 2; }
@@ -30,6 +30,9 @@ if [ ! -d "$seeds" ]; then
   $fapkit convert samples/fap/smile.fap "$seeds/smile.csv" >/dev/null
   $fapkit convert samples/fap/smile.fap "$seeds/smile.json" >/dev/null
   printf '{"2.1": [160, 200], "3.5": [130, 120], "3.6": [190, 120], "8.3": [135, 170]}\n' >"$seeds/clicks.json"
+  mkdir -p "$seeds/boundary"
+  i=0
+  for v in 25 0.01 1e3 nan -5 joy ../../x "p 01" 1e-300; do printf '%s' "$v" >"$seeds/boundary/$i"; i=$((i + 1)); done
 fi
 seed_of() {
   case "$1" in
@@ -44,6 +47,7 @@ seed_of() {
     fap_csv) echo "$seeds/smile.csv" "$seeds/smile.json" ;;
     image_header) echo "$seeds"/demo/dataset/p00_anger/frames "$seeds"/demo/tracking_error.png ;;
     arkit) echo "$shared/samples/arkit" ;;
+    boundary) echo "$seeds/boundary" ;;
   esac
 }
 

@@ -25,7 +25,8 @@ fapkit_test(fap_tests
   LIBS fapkit::fap)
 fapkit_test(converters_tests converters/fap_table_io_test.cpp converters/gltf_test.cpp
   converters/arkit_test.cpp converters/landmark_formats_test.cpp LIBS fapkit::converters)
-fapkit_test(cli_tests cli/cli_test.cpp LIBS fapkit::fap fapkit::converters)
+fapkit_test(cli_tests cli/cli_test.cpp cli/hostile_test.cpp
+  LIBS fapkit::fap fapkit::converters fapkit::player nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests fapkit)
 
 # The installed package, consumed the way a user would: install into the build tree,

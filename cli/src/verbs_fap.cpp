@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "fapkit/base/error.h"
+#include "fapkit/base/text.h"
 #include "fapkit/fap/tables.h"
 #include "fapkit/pipeline/fap_files.h"
 
@@ -188,22 +189,10 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
 }  // namespace
 
 CLI::Validator within(double lo, double hi, bool above_lo) {
-  auto text = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return std::string(b);
-  };
-  const std::string range =
-      (above_lo ? "above " : "at least ") + text(lo) + " and at most " + text(hi);
+  char range[64];
+  std::snprintf(range, sizeof range, "in %s%g, %g]", above_lo ? "(" : "[", lo, hi);
   return CLI::Validator(
-      [=](const std::string& s) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(s.c_str(), &end);
-        const bool ok = !s.empty() && end == s.c_str() + s.size() && std::isfinite(v) &&
-                        v <= hi && (above_lo ? v > lo : v >= lo);
-        return ok ? std::string() : "expected a number " + range + ", found " + printable(s, 40);
-      },
-      "in " + std::string(above_lo ? "(" : "[") + text(lo) + ", " + text(hi) + "]");
+      [=](const std::string& s) { return number_problem(s, lo, hi, above_lo); }, range);
 }
 
 void print_warnings(const std::string& path, const std::vector<std::string>& warnings) {

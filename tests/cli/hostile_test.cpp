@@ -1,0 +1,378 @@
+// Hostile input through the real binary, one case per way a file or an option can be
+// wrong (issue #28's list): each must end with exit 2 (bad input) and one line
+// "fapkit <verb>: error: <file>: …" that names the file or option at fault, echo no
+// terminal escape, and leave nothing behind — no new file, no changed input.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "fapkit/face/model_io.h"
+#include "fapkit/player/image_io.h"
+#include "run_cli.h"
+#include "shared_data.h"
+#include "truth_landmarks.h"
+
+namespace fapkit {
+namespace {
+
+namespace fs = std::filesystem;
+
+// `args` run in `dir` (quote paths yourself); stdout and stderr together.
+test::CliResult run_in(const fs::path& dir, const std::string& args) {
+  const std::string command =
+      "cd '" + dir.string() + "' && " + std::string(FAPKIT_BINARY) + " " + args + " 2>&1";
+  test::CliResult r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every file under `dir` with its size and content hash: what a run may not change.
+std::map<std::string, std::size_t> snapshot(const fs::path& dir) {
+  std::map<std::string, std::size_t> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = fs::relative(e.path(), dir).string();
+    out[name] = e.is_regular_file() ? std::hash<std::string>{}(slurp(e.path())) : 0;
+  }
+  return out;
+}
+
+nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(slurp(p)); }
+void put_json(const fs::path& p, const nlohmann::json& j) { put(p, j.dump()); }
+
+// A real PNG of w × h grey pixels.
+std::string png(int w, int h) {
+  const std::vector<unsigned char> b = encode_png(cv::Mat(h, w, CV_8UC3, cv::Scalar::all(128)));
+  return {b.begin(), b.end()};
+}
+
+// Only a PNG's signature and header, claiming w × h: what a reader must refuse unread.
+std::string png_header(std::uint32_t w, std::uint32_t h) {
+  auto be = [](std::string& s, std::uint32_t v) {
+    for (int k = 24; k >= 0; k -= 8) s += static_cast<char>((v >> k) & 255);
+  };
+  std::string s = "\x89PNG\r\n\x1a\n";
+  be(s, 13);
+  s += "IHDR";
+  be(s, w);
+  be(s, h);
+  s += std::string("\x08\x02\x00\x00\x00", 5);
+  be(s, 0);
+  return s;
+}
+
+// The inputs every case starts from, made once: frames of the built-in head playing the
+// sample smile, a fitted face on the first, clicks, a 68-point landmark CSV of the head's
+// true points, an OpenFace CSV, a track, AU rows, a short video.
+class Hostile : public ::testing::Test {
+ protected:
+  // One per process: ctest runs each case in a process of its own, two at a time.
+  static fs::path base() {
+    return fs::temp_directory_path() / ("fapkit_hostile_base_" + std::to_string(::getpid()));
+  }
+  // A fatal failure in SetUpTestSuite would mark every case skipped, not failed: the
+  // inputs are made here, and each case fails on what went wrong.
+  static std::string make_inputs() {
+    const fs::path b = base();
+    fs::remove_all(b);
+    fs::create_directories(b);
+    fs::copy_file(test::source_dir() / "samples/fap/smile.fap", b / "smile.fap");
+    auto ok = [&](const std::string& args) {
+      const test::CliResult r = run_in(b, args);
+      return r.exit_code == 0 ? std::string() : "making the inputs, `fapkit " + args + "`: " + r.output;
+    };
+    if (auto e = ok("play --fap smile.fap --size 320x240 --no-antialias -o frames"); !e.empty()) return e;
+    fs::copy_file(b / "frames/frame_00000.png", b / "photo.png");
+    put(b / "clicks.json",
+        R"({"3.5": [130, 100], "3.6": [190, 100], "9.15": [160, 135], "2.1": [160, 200]})");
+    if (auto e = ok("fit --image photo.png --points clicks.json -o fitted.json"); !e.empty()) return e;
+    const FaceModel& m = builtin_face();
+    const Landmarks68 l = test::truth_landmarks(test::frontal_pixels(m, 50), m);
+    std::string lm = "frame", of = "frame, face_id, timestamp, confidence, success";
+    for (int i = 0; i < 68; ++i) lm += ",x" + std::to_string(i) + ",y" + std::to_string(i);
+    for (int i = 0; i < 68; ++i) of += ", x_" + std::to_string(i);
+    for (int i = 0; i < 68; ++i) of += ", y_" + std::to_string(i);
+    of += ", pose_Rx, pose_Ry, pose_Rz\n";
+    lm += "\n";
+    for (int f = 0; f < 4; ++f) {
+      lm += std::to_string(f);
+      std::string xs, ys;
+      for (const Eigen::Vector2d& p : l) {
+        lm += "," + std::to_string(p.x()) + "," + std::to_string(p.y());
+        xs += ", " + std::to_string(p.x());
+        ys += ", " + std::to_string(p.y());
+      }
+      lm += "\n";
+      of += std::to_string(f + 1) + ", 0, " + std::to_string(f * 0.04) + ", 0.98, 1" + xs + ys +
+            ", 0.01, 0.02, 0\n";
+    }
+    put(b / "lm.csv", lm);
+    put(b / "of.csv", of);
+    if (auto e = ok("import --landmarks lm.csv -o track.json"); !e.empty()) return e;
+    put(b / "au.csv", "frame,timestamp,AU01_r,AU12_r\n1,0,1,2\n2,0.04,2,3\n3,0.08,0,1\n");
+    return ok("play --fap smile.fap --size 160x120 -o v.avi");
+  }
+  static void SetUpTestSuite() { setup_error() = make_inputs(); }
+  static std::string& setup_error() {
+    static std::string e;
+    return e;
+  }
+  static void TearDownTestSuite() { fs::remove_all(base()); }
+  static std::string frames() { return (base() / "frames").string(); }
+
+  void SetUp() override {
+    ASSERT_EQ(setup_error(), "");
+    dir_ = fs::temp_directory_path() /
+           ("fapkit_hostile_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    for (const char* f : {"smile.fap", "photo.png", "clicks.json", "fitted.json", "lm.csv",
+                          "of.csv", "track.json", "au.csv", "v.avi"})
+      fs::copy_file(base() / f, dir_ / f);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // Runs `args` in the case's folder and checks the promise: exit 2, one error line
+  // naming `names` (a file or option) and saying `says`, no escape, nothing changed.
+  void refused(const std::string& args, const std::string& names, const std::string& says) {
+    const auto before = snapshot(dir_);
+    const test::CliResult r = run_in(dir_, args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    const std::size_t at = r.output.find(": error: ");
+    ASSERT_NE(at, std::string::npos) << args << "\n" << r.output;
+    const std::string line = r.output.substr(at + 9, r.output.find('\n', at) - at - 9);
+    EXPECT_EQ(line.rfind(names, 0), 0u) << "the error names '" << names << "' first: " << line;
+    EXPECT_NE(line.find(says), std::string::npos) << line;
+    EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << "a raw escape reached the terminal";
+    EXPECT_EQ(r.output.find("OpenCV("), std::string::npos) << "library text: " << line;
+    EXPECT_LE(line.size(), 2100u);
+    EXPECT_EQ(snapshot(dir_), before) << args << ": the failed run changed or left files";
+  }
+  fs::path dir_;
+};
+
+std::string replace_frame_cell(const std::string& csv, int row, const std::string& value) {
+  std::istringstream in(csv);
+  std::string line, out;
+  for (int i = 0; std::getline(in, line); ++i) {
+    if (i == row) line = value + line.substr(line.find(','));
+    out += line + "\n";
+  }
+  return out;
+}
+
+// --- path traversal and overwritten inputs -------------------------------------------
+
+TEST_F(Hostile, OutputsThatAreInputsAreRefused) {
+  refused("import --landmarks lm.csv -o lm.csv", "lm.csv", "would overwrite lm.csv");
+  refused("import --openface of.csv -o ./of.csv", "./of.csv", "would overwrite of.csv");
+  refused("convert --from-au au.csv au.csv", "au.csv", "would overwrite");
+  refused("convert smile.fap ./smile.fap", "./smile.fap", "would overwrite");
+  refused("import --landmarks lm.csv --fitted o.json -o o.json", "o.json", "--fitted would overwrite");
+  refused("encode --track track.json -o track.json", "track.json", "would overwrite");
+}
+
+TEST_F(Hostile, ConvertIntoTheInputsFolderKeepsTheInputs) {
+  fs::create_directories(dir_ / "d");
+  fs::copy_file(dir_ / "smile.fap", dir_ / "d/x.fap");
+  ASSERT_EQ(run_in(dir_, "convert d/x.fap d/x.csv").exit_code, 0);
+  refused("convert d/x.fap -o d", "d/x.fap", "would overwrite");
+  refused("convert --arkit d -o d --to csv", "d/x.csv", "would overwrite");
+}
+
+// --- costs: crashes, hangs and blow-ups -------------------------------------------------
+
+TEST_F(Hostile, FrameNumbersThatWouldCrashOrExplodeAreRefusedAtOnce) {
+  const std::string lm = slurp(dir_ / "lm.csv");
+  std::string rows = lm.substr(0, lm.find('\n') + 1);
+  const std::string row1 = lm.substr(lm.find('\n') + 1, lm.find('\n', lm.find('\n') + 1) - lm.find('\n'));
+  put(dir_ / "int64.csv", rows + "-9223372036854775808" + row1.substr(row1.find(',')) +
+                              "9223372036854775807" + row1.substr(row1.find(',')));
+  refused("import --landmarks int64.csv -o t.json", "int64.csv:2", "whole number within ±2^53");
+  put(dir_ / "far.csv", rows + "0" + row1.substr(row1.find(',')) + "200000" + row1.substr(row1.find(',')));
+  refused("import --landmarks far.csv -o t.json", "far.csv", "frames to interpolate");
+  put(dir_ / "huge.csv", replace_frame_cell(lm, 1, std::string(1 << 20, '9')));
+  refused("import --landmarks huge.csv -o t.json", "huge.csv:2", "expected a number");
+}
+
+TEST_F(Hostile, FifosAndDevicesAreRefusedWithoutBlocking) {
+  ASSERT_EQ(::mkfifo((dir_ / "ff.fap").c_str(), 0600), 0);
+  refused("info ff.fap", "ff.fap", "not a regular file");
+  refused("convert --from-au ff.fap o.fap", "ff.fap", "not a regular file");
+  refused("import --landmarks ff.fap -o t.json", "ff.fap", "not a regular file");
+  refused("landmarks --video ff.fap -o l.json", "ff.fap", "not a regular file");
+}
+
+TEST_F(Hostile, HugeImagesAreRefusedFromTheirHeader) {
+  put(dir_ / "big.png", png_header(16384, 16384));
+  refused("fit --image big.png --auto -o f.json", "big.png", "--max-image-pixels");
+  put(dir_ / "lie.png", png_header(100000, 100000));
+  refused("export --texture lie.png -o o.glb", "lie.png", "--max-image-size");
+  put(dir_ / "cut.png", slurp(dir_ / "photo.png").substr(0, 200));
+  refused("export --texture cut.png -o o.glb", "cut.png", "truncated");
+  put(dir_ / "wide.png", png(16384, 1));
+  refused("fit --image wide.png --auto -o f.json", "wide.png", "too small");
+}
+
+// --- never a non-finite number out -------------------------------------------------
+
+TEST_F(Hostile, NumbersThatWouldWriteInfOrNanAreRefused) {
+  std::string of = slurp(dir_ / "of.csv");
+  of.replace(of.find(", 0.01, 0.02, 0\n"), 6, ", 1e308");
+  put(dir_ / "pose.csv", of);
+  refused("import --openface pose.csv -o t.json", "pose.csv:2", "within ±π");
+  put(dir_ / "a.csv", "frame,timestamp,AU01_r\n1,0,1\n2,1e300,2\n");
+  refused("convert --from-au a.csv o.fap", "a.csv:3", "a time in seconds");
+  nlohmann::json track = json_of(dir_ / "track.json");
+  track["frames"][0]["positions"][0][0] = 1e300;
+  put_json(dir_ / "t2.json", track);
+  refused("encode --track t2.json -o o.fap", "t2.json", "not a pixel position");
+  put(dir_ / "c.json", R"({"2.1": [1e308, 200], "3.5": [130, 100], "3.6": [190, 100]})");
+  refused("fit --image photo.png --points c.json -o f.json", "c.json", "outside the 320x240 photo");
+  std::string fap = slurp(dir_ / "smile.fap");
+  const std::size_t h = fap.find("\n2.1 ") + 1;
+  const std::size_t end = fap.find('\n', h);
+  std::string header = fap.substr(h, end - h);
+  header.replace(header.rfind(' ', header.rfind(' ') - 1) + 1,
+                 header.rfind(' ') - header.rfind(' ', header.rfind(' ') - 1) - 1, "1e-300");
+  put(dir_ / "tiny.fap", fap.substr(0, h) + header + fap.substr(end));
+  refused("export --fap tiny.fap -o o.glb", "tiny.fap", "frame rate within 0.01");
+  ASSERT_EQ(run_in(dir_, "model export --model builtin m.json").exit_code, 0);
+  nlohmann::json model = json_of(dir_ / "m.json");
+  for (auto& v : model["vertices"]) v = {0, 0, 0};
+  put_json(dir_ / "m.json", model);
+  refused("export --model m.json -o o.glb", "m.json", "all lie at one point");
+}
+
+TEST_F(Hostile, RatesAndSizesOutsideAFacesRangeAreRefused) {
+  for (const char* fps : {"0", "-5", "nan", "inf", "1e6"})
+    refused("import --landmarks lm.csv -o t.json --fps " + std::string(fps), "--fps", "at least 0.01");
+  refused("import --landmarks lm.csv -o t.json --image-size 100000x100000", "--image-size",
+          "image too large");
+  for (const char* fps : {"0", "-1", "nan", "1e-9"})
+    refused("play --fap smile.fap -o o --fps " + std::string(fps), "--fps", "at least 0.01");
+}
+
+// --- a failed run leaves nothing -----------------------------------------------------
+
+TEST_F(Hostile, AFailedRunLeavesNothingBehind) {
+  refused("fit --image photo.png --points clicks.json --overlay o.txt -o f.json", "o.txt",
+          "unknown image format");
+  refused("track --video " + frames() + " --init fitted.json --plot p.png -o t.json", "--plot",
+          "give both");
+  refused("play --fap smile.fap --size 64x64 --contact-sheet nope/cs.png -o v.mp4", "nope/cs.png",
+          "does not exist");
+  put(dir_ / "manifest.json",
+      R"({"format": "fapkit.dataset", "version": 1, "fps": 25, "image_size": [320, 240], )"
+      R"("items": [{"id": "a", "person": "p", "expression": "joy", "track": "track.json"}, )"
+      R"({"id": "b", "person": "q", "expression": "joy", "track": "nope/track.json"}]})");
+  refused("analyze --manifest manifest.json -o out", "nope/track.json", "cannot open");
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// --- messages: escapes, names, library text ------------------------------------------
+
+TEST_F(Hostile, MessagesQuoteWhatTheyEchoAndNameTheFile) {
+  put(dir_ / "esc.csv", "frame,timestamp,AU01_r\n1,\x1b[2J,1\n");
+  refused("convert --from-au esc.csv o.fap", "esc.csv:2", "\\x1B[2J");
+  put(dir_ / "osc.csv", "frame,timestamp,AU01_r\n1,\x1b]0;pwn\x07,1\n");
+  refused("convert --from-au osc.csv o.fap", "osc.csv:2", "\\x1B]0;pwn\\x07");
+  const std::string lm = slurp(dir_ / "lm.csv");
+  put(dir_ / "dup.csv", replace_frame_cell(lm, 2, "0"));
+  refused("import --landmarks dup.csv -o t.json", "dup.csv", "frame numbers must increase");
+  put(dir_ / "e20.csv", replace_frame_cell(lm, 2, "1e20"));
+  refused("import --landmarks e20.csv -o t.json", "e20.csv:3", "whole number");
+  std::string coord = lm;
+  const std::size_t c = coord.find(',', coord.find('\n') + 1) + 1;
+  coord.replace(c, coord.find(',', c) - c, "1e308");
+  put(dir_ / "coord.csv", coord);
+  refused("import --landmarks coord.csv -o t.json", "coord.csv:2", "a pixel coordinate");
+  put(dir_ / "c.json", R"({"999999": [160, 200], "3.5": [130, 100], "3.6": [190, 100]})");
+  refused("fit --image photo.png --points c.json -o f.json", "c.json", "vertex 999999");
+  put(dir_ / "one.png", png(1, 1));
+  refused("fit --image one.png --auto -o f.json", "one.png", "");
+  nlohmann::json fitted = json_of(dir_ / "fitted.json");
+  fitted["positions"].erase(fitted["positions"].begin() + 10, fitted["positions"].end());
+  put_json(dir_ / "few.json", fitted);
+  refused("play --fap smile.fap --face few.json -o o", "few.json", "vertices");
+  nlohmann::json track = json_of(dir_ / "track.json");
+  track["frames"] = nlohmann::json::array();
+  put_json(dir_ / "empty.json", track);
+  refused("encode --track empty.json -o o.fap", "empty.json", "no frames");
+}
+
+TEST_F(Hostile, OptionsOutsideTheirRangeGetOneLineNotLibraryText) {
+  refused("track --video " + frames() + " --init fitted.json --method klt --window 0 -o t.json", "--window",
+          "at least 3");
+  refused("track --video " + frames() + " --init fitted.json --method klt --window 100000 -o t.json",
+          "--window", "at most 255");
+  refused("track --video " + frames() + " --init fitted.json --method klt --levels -1 -o t.json", "--levels",
+          "at least 0");
+  refused("track --video " + frames() + " --init fitted.json --compare-landmarks 0 -o t.json",
+          "--compare-landmarks", "at least 1");
+  refused("track --video " + frames() + " --init fitted.json --anchor --anchor-every -1 -o t.json",
+          "--anchor-every", "at least 1");
+  const test::CliResult r = run_in(dir_, "--max-frames -1 info smile.fap");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_LT(r.output.size(), 200u) << r.output;
+}
+
+TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
+  nlohmann::json f = json_of(dir_ / "fitted.json");
+  for (auto& p : f["positions"]) p[0] = p[0].get<double>() + 5000;  // the centre leaves the photo
+  put_json(dir_ / "off.json", f);
+  refused("track --video " + frames() + " --init off.json -o t.json", "off.json", "lies outside");
+}
+
+// --- limits ------------------------------------------------------------------------
+
+TEST_F(Hostile, TheFileSizeLimitHoldsForVideosToo) {
+  refused("--max-file-size 10000 landmarks --video v.avi -o l.json", "v.avi", "--max-file-size");
+}
+
+TEST_F(Hostile, ATruncatedVideoIsReportedByLandmarks) {
+  const std::string v = slurp(dir_ / "v.avi");
+  put(dir_ / "cut.avi", v.substr(0, v.size() / 3));
+  const test::CliResult r = run_in(dir_, "landmarks --video cut.avi -o l.json");
+  EXPECT_NE(r.output.find("cut.avi: ended after "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(truncated?)"), std::string::npos) << r.output;
+}
+
+TEST_F(Hostile, TheGuardModelIsCheckedBeforeTheDemoStarts) {
+  ASSERT_EQ(run_in(dir_, "model export --model builtin m.json").exit_code, 0);
+  nlohmann::json m = json_of(dir_ / "m.json");
+  ASSERT_TRUE(m["fdp"].contains("8.3"));
+  m["fdp"].erase("8.3");
+  put_json(dir_ / "m.json", m);
+  refused("demo --quick --guard-model m.json -o out", "m.json", "no FDP point 8.3");
+}
+
+}  // namespace
+}  // namespace fapkit
