@@ -18,8 +18,10 @@ namespace {
 
 // The points no FAP moves: nose bridge and eye corners.
 constexpr int kRigid[] = {27, 28, 36, 39, 42, 45};
-// Interpolation fills skipped frame numbers, up to this many frames per row of the file.
-constexpr std::int64_t kMaxFramesPerRow = 64;
+// Interpolation fills skipped frame numbers: up to 4 frames per row of the file and 250
+// more (10 s at 25 fps: a face lost for a while), so the track stays in proportion to
+// the file (1 MB of rows 64 frames apart made a 253 MB track in 2.4 s and 925 MB).
+constexpr std::int64_t kMaxFramesPerRow = 4, kMaxFramesMore = 250;
 
 // Per frame of the dense timeline (first to last frame number): the tool's frame, or null
 // where it skipped the number; and whether it measured the face there.
@@ -45,12 +47,12 @@ Timeline timeline(const LandmarkTrack& track, double min_confidence) {
                 std::to_string(track.frames.back().number) + " span too many frames");
   const std::int64_t count = span + 1;
   const auto rows = static_cast<std::int64_t>(track.frames.size());
-  if (count > kMaxFramesPerRow * rows + kMaxFramesPerRow)
+  if (count > kMaxFramesPerRow * rows + kMaxFramesMore)
     throw Error("frame numbers " + std::to_string(t.first) + " to " +
                 std::to_string(track.frames.back().number) + " leave " +
                 std::to_string(count - rows) + " frames to interpolate between " +
                 std::to_string(rows) + " rows (at most " + std::to_string(kMaxFramesPerRow) +
-                " frames per row)");
+                " per row and " + std::to_string(kMaxFramesMore) + " more)");
   check_frames(count, "");
   t.frames.assign(static_cast<std::size_t>(count), nullptr);
   for (const LandmarkFrame& f : track.frames) {

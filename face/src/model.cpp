@@ -1,5 +1,7 @@
 #include "fapkit/face/model.h"
 
+#include <optional>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -118,6 +120,19 @@ void FaceModel::validate(const std::string& source) const {
       bad("drives name FAP " + std::to_string(fap) + ", outside 3..68");
     for (const FapDrive& d : ds) check(d.vertex, "FAP " + std::to_string(fap) + " drive");
   }
+  // A model with the FDP points FAPU are measured between must give each a length: FDP
+  // points on one spot would make every FAP's motion 0/0.
+  std::optional<Fapu> units;
+  try {
+    units = fapu();
+  } catch (const Error&) {  // lacks the points: a mesh that FAPs do not animate
+  }
+  if (units && !(units->es0 > 0 && units->ens0 > 0 && units->mns0 > 0 && units->mw0 > 0 &&
+                 units->irisd0 > 0))
+    bad("model's FAPU are not all positive (ES0 " + std::to_string(units->es0) + ", ENS0 " +
+        std::to_string(units->ens0) + ", MNS0 " + std::to_string(units->mns0) + ", MW0 " +
+        std::to_string(units->mw0) + ", IRISD0 " + std::to_string(units->irisd0) +
+        "): do FDP points coincide?");
 }
 
 std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangles) {
