@@ -29,10 +29,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `args` run in `dir` (quote paths yourself); stdout and stderr together.
+// `args` run in `dir` (quote paths yourself); stdout and stderr together. A run blocked on
+// a FIFO (before the fix, `landmarks --video fifo` waited for ever) is cut after 120 s.
 test::CliResult run_in(const fs::path& dir, const std::string& args) {
   const std::string command =
-      "cd '" + dir.string() + "' && " + std::string(FAPKIT_BINARY) + " " + args + " 2>&1";
+      "cd '" + dir.string() + "' && timeout 120 " + std::string(FAPKIT_BINARY) + " " + args +
+      " 2>&1";  // a hang ends as exit 124, a failure, not a stuck test
   test::CliResult r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
