@@ -6,9 +6,7 @@
 
 #include <sys/stat.h>
 #include <unistd.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -29,21 +27,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `args` run in `dir` (quote paths yourself); stdout and stderr together. A run blocked on
-// a FIFO (before the fix, `landmarks --video fifo` waited for ever) is cut after 120 s.
+// `args` run in `dir`. A run blocked on a FIFO (before the fix, `landmarks --video fifo`
+// waited for ever) is cut after 120 s and fails.
 test::CliResult run_in(const fs::path& dir, const std::string& args) {
-  const std::string command =
-      "cd '" + dir.string() + "' && timeout 120 " + std::string(FAPKIT_BINARY) + " " + args +
-      " 2>&1";  // a hang ends as exit 124, a failure, not a stuck test
-  test::CliResult r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_fapkit(args, dir.string(), 120);
 }
 
 void put(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }

@@ -14,9 +14,14 @@ struct CliResult {
   std::string output;  // stdout and stderr together
 };
 
-// `args` is appended to the binary's path as-is (quote paths yourself).
-inline CliResult run_fapkit(const std::string& args) {
-  const std::string command = std::string(FAPKIT_BINARY) + " " + args + " 2>&1";
+// `args` is appended to the binary's path as-is (quote paths yourself). With `dir`, run
+// there; with `timeout_s`, a run still going after that long is killed (exit 124), so a
+// hang fails the test instead of stalling it.
+inline CliResult run_fapkit(const std::string& args, const std::string& dir = {},
+                            int timeout_s = 0) {
+  const std::string command = (dir.empty() ? "" : "cd '" + dir + "' && ") +
+                              (timeout_s > 0 ? "timeout " + std::to_string(timeout_s) + " " : "") +
+                              std::string(FAPKIT_BINARY) + " " + args + " 2>&1";
   CliResult r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
