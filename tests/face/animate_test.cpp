@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "fapkit/face/model_io.h"
+#include "fapkit/fap/tables.h"
 #include "fapkit/base/error.h"
 #include "shared_data.h"
 
@@ -132,6 +133,46 @@ TEST(FaceAnimator, CandideBothModesMoveTheChinByMns) {
     EXPECT_GT(moved(a, a.shape(frame({{18, 200}})), "2.10").y(), 0);
   }
   EXPECT_THROW(FaceAnimator(builtin_face(), AnimationMode::AnimationUnits), Error);
+}
+
+// The standard's definition, for every FAP a model moves through a field: FAP value v
+// moves its FDP point by v × FAPU along the FAP's axis and sign (ISO/IEC 14496-2 C.3),
+// within 5 %, and not across it. Both models: the built-in one and Candide-3.
+void expect_every_fap_moves_its_point_by_its_fapu(const FaceModel& m) {
+  const FaceAnimator a(m);
+  int checked = 0;
+  for (int fap = 3; fap <= kNumFaps; ++fap) {
+    const FapInfo& info = fap_info(fap);
+    if (info.kind != FapKind::Translation || !a.has_field(fap) || info.fdp.empty()) continue;
+    const std::string fdp(info.fdp);
+    if (!m.fdp.count(fdp)) continue;
+    constexpr float kValue = 200;
+    const Eigen::Vector3d d = moved(a, a.deform(frame({{fap, kValue}})), fdp.c_str());
+    const int axis = info.axis == Axis::X ? 0 : info.axis == Axis::Y ? 1 : 2;
+    const double want = info.sign * kValue * a.fapu().unit(info.unit);
+    EXPECT_NEAR(d[axis] / want, 1.0, 0.05)
+        << m.name << ": FAP " << fap << " " << info.name << " moves FDP " << fdp << " by "
+        << d[axis] << " along its axis, the standard says " << want;
+    // Across the axis, in the face's plane; depth may follow the surface (a lid slides
+    // over the eyeball: Candide-3's lids move 10 % of their travel in z, as a lid does).
+    Eigen::Vector3d across = d;
+    across[axis] = 0;
+    if (axis != 2) across.z() = 0;
+    EXPECT_LE(across.norm(), 0.05 * std::abs(want))
+        << m.name << ": FAP " << fap << " " << info.name << " moves FDP " << fdp << " by " << d.transpose()
+        << ", across its axis";
+    ++checked;
+  }
+  EXPECT_GE(checked, 30) << m.name << ": too few FAPs checked";
+}
+
+TEST(FaceAnimator, EveryFapMovesItsFdpPointByItsValueInFapu) {
+  expect_every_fap_moves_its_point_by_its_fapu(builtin_face());
+}
+
+TEST(FaceAnimator, EveryFapMovesCandidesFdpPointByItsValueInFapu) {
+  FAPKIT_REQUIRE_SHARED(kCandide);
+  expect_every_fap_moves_its_point_by_its_fapu(load_face_model(kCandide.string()));
 }
 
 }  // namespace
