@@ -18,14 +18,15 @@ shared="$root/../shared"
 
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 2; }
 cmake --preset fuzz >/dev/null && cmake --build --preset fuzz
-[ -x build/dev/cli/fapkit ] || { cmake --preset dev >/dev/null && cmake --build --preset dev --target fapkit; }
+# The seeds come from a run of the dev build's fapkit: the binary and the libraries it opens.
+cmake --preset dev >/dev/null && cmake --build --preset dev --target fapkit fapkit_pipeline_media fapkit_pipeline_play fapkit_video
 
 # Seeds, once: files fapkit writes, plus the real data beside the checkout.
 seeds=build/fuzz/seeds
 if [ ! -d "$seeds" ]; then
   mkdir -p "$seeds"
   fapkit=build/dev/cli/fapkit
-  $fapkit demo --quick -o "$seeds/demo" >/dev/null 2>&1
+  $fapkit demo --quick -o "$seeds/demo" >/dev/null || { echo "fuzz: the seeds' demo run failed" >&2; exit 1; }
   $fapkit model export --model builtin "$seeds/builtin.json" >/dev/null
   $fapkit convert samples/fap/smile.fap "$seeds/smile.csv" >/dev/null
   $fapkit convert samples/fap/smile.fap "$seeds/smile.json" >/dev/null
