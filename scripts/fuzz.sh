@@ -18,12 +18,13 @@ shared="$root/../shared"
 
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 2; }
 cmake --preset fuzz >/dev/null && cmake --build --preset fuzz
-# The seeds come from a run of the dev build's fapkit: the binary and the libraries it opens.
-cmake --preset dev >/dev/null && cmake --build --preset dev --target fapkit fapkit_pipeline_media fapkit_pipeline_play fapkit_video
 
 # Seeds, once: files fapkit writes, plus the real data beside the checkout.
 seeds=build/fuzz/seeds
 if [ ! -d "$seeds" ]; then
+  # A run of the dev build's fapkit: the binary and the libraries it opens, up to date.
+  cmake --preset dev >/dev/null &&
+    cmake --build --preset dev --target fapkit fapkit_pipeline_media fapkit_pipeline_play fapkit_video
   mkdir -p "$seeds"
   fapkit=build/dev/cli/fapkit
   $fapkit demo --quick -o "$seeds/demo" >/dev/null || { echo "fuzz: the seeds' demo run failed" >&2; exit 1; }
