@@ -71,7 +71,16 @@ void OutputPlan::commit() {
 
 void move_into_place(const fs::path& tmp, const fs::path& final) {
   if (!active) return rename_over(tmp, final);
+  // Refused as soon as it is written, before the verb reports success: an output onto a
+  // file the run has read (commit() checks again, for inputs read after).
+  const fs::path place = canonical_or_self(final);
   std::lock_guard lock(active->mutex);
+  if (active->inputs.count(place)) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw Error("the output would overwrite an input of this run; choose another output",
+                final.string());
+  }
   active->staged.emplace_back(tmp, final);
 }
 

@@ -186,6 +186,12 @@ TEST_F(Hostile, OutputsThatAreInputsAreRefused) {
   refused("convert smile.fap ./smile.fap", "./smile.fap", "would overwrite");
   refused("import --landmarks lm.csv --fitted o.json -o o.json", "o.json", "--fitted would overwrite");
   refused("encode --track track.json -o track.json", "track.json", "would overwrite");
+  // Caught by the output plan, which knows what the run read: the photo as --overlay.
+  refused("fit --image photo.png --points clicks.json --overlay ./photo.png -o f.json",
+          "./photo.png", "would overwrite an input of this run");
+  const test::CliResult r =
+      run_in(dir_, "fit --image photo.png --points clicks.json --overlay ./photo.png -o f.json");
+  EXPECT_EQ(r.output.find("fitted "), std::string::npos) << "no success reported: " << r.output;
 }
 
 TEST_F(Hostile, ConvertIntoTheInputsFolderKeepsTheInputs) {
