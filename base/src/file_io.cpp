@@ -39,19 +39,22 @@ std::filesystem::path temp_path_beside(const std::filesystem::path& path) {
                                path.extension().string());
 }
 
+void write_file_here(const std::filesystem::path& path, std::string_view data,
+                     const std::filesystem::path& shown) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error("cannot open for writing", shown.string());
+  out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  out.close();
+  if (!out) {
+    std::error_code ec;
+    std::filesystem::remove(path, ec);
+    throw Failure("cannot write (disk full?)", shown.string());
+  }
+}
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view data) {
   const std::filesystem::path tmp = temp_path_beside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot open for writing", path.string());
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw Failure("cannot write (disk full?)", path.string());
-    }
-  }
+  write_file_here(tmp, data, path);
   try {
     move_into_place(tmp, path);
   } catch (...) {

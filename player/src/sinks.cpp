@@ -82,8 +82,10 @@ class PngSink final : public FrameSink {
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
         const std::vector<unsigned char> png = encode_png(job.image);
-        write_file_atomic(tmp_ / name,
-                          std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+        // Straight into the sink's own temporary folder: it moves into place as a whole.
+        write_file_here(tmp_ / name,
+                        std::string_view(reinterpret_cast<const char*>(png.data()), png.size()),
+                        folder_ / name);
       } catch (...) {
         std::lock_guard lock(mutex_);
         if (!failure_) failure_ = std::current_exception();

@@ -18,6 +18,12 @@ std::string read_file(const std::filesystem::path& path);
 // format by it): dir/.name.part<pid>.ext
 std::filesystem::path temp_path_beside(const std::filesystem::path& path);
 
+// Writes `data` to `path` as it is, no temporary: for files inside a folder that is itself
+// a temporary of this run (a frame sink's), which moves into place as a whole. Errors name
+// `shown` (the place the user asked for). Throws fapkit::Error; removes a partial file.
+void write_file_here(const std::filesystem::path& path, std::string_view data,
+                     const std::filesystem::path& shown);
+
 // Writes `data` to a temporary file in the same folder, then renames it over `path`
 // (at once, or when the active OutputPlan commits: output_plan.h), so readers never see
 // a half-written file. Throws fapkit::Error on failure and leaves nothing behind.
