@@ -84,6 +84,9 @@ void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
         "excluding decoding -> %s (%.2f s)\n",
         t.frames, o.tracker.deform ? " + deformation" : " only", 100 * t.lost_fraction, fps,
         o.output.c_str(), s.seconds);
+  if (!o.landmarks.empty())
+    std::printf("anchored on %d of the %d frames looked at, with the landmarks of %s\n", s.anchored,
+                t.anchor_attempts, o.landmarks.c_str());
   if (a.anchor) {
     std::printf("anchored on %d of %d frames the detector looked at (%.1f ms per look)", s.anchored,
                 t.anchor_attempts,
@@ -147,6 +150,11 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--anchor", a->anchor,
                 "model-based: re-anchor to dlib's 68 landmarks periodically and when the "
                 "residual degrades");
+  cmd->add_option("--landmarks", flags.landmarks,
+                  "model-based: another tool's 68 landmarks of this video (OpenFace 2.0 CSV, a "
+                  "68-point CSV/JSON, fapkit landmarks) in the objective and anchored on, "
+                  "instead of dlib's; the file's first frame is the video's first")
+      ->excludes("--anchor");
   cmd->add_option("--anchor-every", flags.tracker.anchor_every, "frames between anchorings")
       ->check(within(1, 1e6))
       ->capture_default_str();
@@ -154,7 +162,7 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
                   "dlib's 68-point shape predictor (Debian libdlib-data)")
       ->capture_default_str();
   cmd->add_option("--landmark-weight", flags.tracker.landmark_weight,
-                  "with --anchor: the pull of every frame's landmarks (x mean curvature; 0: "
+                  "with --anchor or --landmarks: the pull of every frame's landmarks (x mean curvature; 0: "
                   "only when anchoring)")
       ->check(within(0, 100))
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "fapkit/converters/landmark_formats.h"
 #include "fapkit/vision/landmarks.h"
 #include "fapkit/vision/track.h"
 #include "fapkit/face/model_io.h"
@@ -93,9 +94,14 @@ TrackSummary run_track(const TrackOptions& o, const Progress& progress) {
   check_matches(face, m, o.init);
   if (!o.tracker.deform && o.tracker.method != TrackMethod::Klt)
     throw Error("--no-deform goes with --method klt");
+  fapkit::TrackOptions to = o.tracker;
+  if (!o.landmarks.empty()) {
+    if (to.method != TrackMethod::Model) throw Error("--landmarks goes with the model-based tracker");
+    to.landmarks = std::make_shared<const LandmarkTrack>(read_landmarks_file(o.landmarks));
+  }
   FrameSource frames(o.video);
   TrackSummary s;
-  const DynamicModel tracked = track(frames, m, face, o.tracker, &s.tracker, progress);
+  const DynamicModel tracked = track(frames, m, face, to, &s.tracker, progress);
   write_file_atomic(o.output, write_dynamic_model(tracked, &m));
   s.anchored = static_cast<int>(tracked.anchored.size());
   if (!o.overlay.empty()) write_overlay(o.video, m, tracked, o.overlay);

@@ -5,6 +5,7 @@ does not use (face-api, through face-judge.cjs), beside dlib's own per-frame lan
 
     scripts/judge/landmark-agreement.py --video V.mp4 --track T.json [--dlib L.json]
                                         [--every 5] [--jitter-frames 150] [--json out.json]
+                                        [--cache faceapi.json]
 
 Compared points: eye corners (3.12, 3.8, 3.11, 3.7), mouth corners (8.4, 8.3), nose tip
 and base (9.3, 9.15); per frame the mean distance over the reference's inter-ocular
@@ -61,8 +62,24 @@ def read_dlib(path):
     return out
 
 
-def judge(video, frames):
-    """face-api's 68 points on the given frame numbers: {frame: (points, iod)}."""
+def judge(video, frames, cache=None):
+    """face-api's 68 points on the given frame numbers: {frame: (points, iod)}. With a
+    cache file, the frames it holds are read from it and the others added to it."""
+    known = {}
+    if cache and os.path.exists(cache):
+        with open(cache) as f:
+            known = {int(k): (np.array(v[0]), v[1]) if v else None for k, v in json.load(f).items()}
+    todo = [k for k in frames if k not in known]
+    if todo:
+        known.update(judge_frames(video, todo))
+        if cache:
+            with open(cache, "w") as f:
+                json.dump({k: [v[0].tolist(), v[1]] if v else None for k, v in known.items()}, f)
+    return {k: known[k] for k in frames if known.get(k) is not None}
+
+
+def judge_frames(video, frames):
+    """face-api on the frames: {frame: (points, iod) or None where it found no face}."""
     cap = cv2.VideoCapture(video)
     wanted = set(frames)
     with tempfile.TemporaryDirectory() as tmp:
@@ -85,8 +102,7 @@ def judge(video, frames):
                                  text=True, check=True)
             for k, line in zip(batch, res.stdout.splitlines()):
                 r = json.loads(line)
-                if r["found"]:
-                    out[k] = (fdp_from_68(r["landmarks"]), iod(r["landmarks"]))
+                out[k] = (fdp_from_68(r["landmarks"]), iod(r["landmarks"])) if r["found"] else None
         return out
 
 
@@ -108,12 +124,13 @@ def main():
     ap.add_argument("--every", type=int, default=5)
     ap.add_argument("--jitter-frames", type=int, default=150)
     ap.add_argument("--json")
+    ap.add_argument("--cache", help="face-api's points per frame, kept between runs (JSON)")
     a = ap.parse_args()
     track = read_track(a.track)
     dlib = read_dlib(a.dlib) if a.dlib else {}
     n = len(track)
     frames = sorted(set(range(0, n, a.every)) | set(range(min(a.jitter_frames, n))))
-    ref = judge(a.video, frames)
+    ref = judge(a.video, frames, a.cache)
     report = {"frames_judged": len(frames), "reference_found": len(ref)}
     sources = {"fapkit": {k: track[k] for k in range(n)}}
     if dlib:

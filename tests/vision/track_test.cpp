@@ -176,6 +176,72 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
   fs::remove_all(dir);
 }
 
+// Motion no FAP field makes — the outer eye corners drawn 3 px apart, as another face's
+// proportions would — rendered on the fitted face (its photo as texture), with a perfect
+// landmark track given (track --landmarks): the FAP fields alone cannot put the corners
+// there; the per-vertex offsets follow the landmarks.
+TEST(TrackLocal, FollowsLandmarksWhereTheFapFieldsCannotGo) {
+  const fs::path dir = synth_one("fapkit_local_test", "joy", 2);
+  const FittedFace face = read_fitted_face_file(dir / "p00_joy" / "fitted_truth.json");
+  const cv::Mat photo = cv::imread(face.image);
+  ASSERT_FALSE(photo.empty());
+  RenderOptions ro;
+  ro.width = ro.image_width = face.image_width;
+  ro.height = ro.image_height = face.image_height;
+  Renderer renderer(face.as_model(builtin_face()), ro);
+  renderer.set_background(photo);
+  renderer.set_texture(photo, face.photo_uvs());
+  const FaceModel& m = builtin_face();
+  const int left = m.fdp.at("3.7")[0], right = m.fdp.at("3.12")[0];
+  const double sigma = 0.15 * face.scale;
+  auto pulled = [&](int v, int corner) {
+    const Eigen::Vector2d d =
+        face.positions.row(v).head<2>().transpose() - face.positions.row(corner).head<2>().transpose();
+    return std::exp(-d.squaredNorm() / (2 * sigma * sigma));
+  };
+  constexpr int kRamp = 10, kFrames = 16;  // 10 frames apart, then held
+  LandmarkTrack given;
+  std::vector<Points2> truth;
+  const fs::path frames = dir / "corners";
+  fs::create_directories(frames);
+  for (int f = 0; f < kFrames; ++f) {
+    const double t = 3.0 * std::min(1.0, f / (kRamp - 1.0));
+    Vertices shape = face.positions;
+    for (int v = 0; v < m.vertex_count(); ++v)
+      shape(v, 0) += t * (pulled(v, left) - pulled(v, right));  // 3.7 is on the image's right
+    truth.push_back(shape.leftCols(2));
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%05d.png", f);
+    cv::imwrite((frames / file).string(), renderer.render(pixels_to_up(shape)));
+    // What a perfect landmark tool reports: every mapped point where the FDP point is.
+    Landmarks68 lm;
+    lm.fill(shape.leftCols(2).colwise().mean().transpose());
+    for (const LandmarkFdp& e : landmark_fdp_map())
+      if (const auto p = m.fdp_position(e.fdp, shape); p && !e.estimate)
+        for (int i : e.landmarks) lm[i] = p->head<2>();
+    LandmarkFrame lf;
+    lf.number = f + 1;  // OpenFace counts from 1: the first is the video's frame 0
+    lf.points = lm;
+    given.frames.push_back(lf);
+  }
+  auto error = [&](int local_iterations) {
+    TrackOptions o;
+    o.local_iterations = local_iterations;
+    o.landmarks = std::make_shared<const LandmarkTrack>(given);
+    FrameSource source(frames.string());
+    const DynamicModel t = track(source, m, face, o);
+    double worst = 0;
+    for (int v : {left, right})
+      worst = std::max(worst, (t.frames.back().row(v) - truth.back().row(v)).norm());
+    return worst;
+  };
+  const double fields_alone = error(0), with_offsets = error(TrackOptions{}.local_iterations);
+  printf("%f %f\n", fields_alone, with_offsets);
+  EXPECT_GT(fields_alone, 1.5) << "the FAP fields cannot draw the eye corners apart";
+  EXPECT_LT(with_offsets, 0.5 * fields_alone);
+  fs::remove_all(dir);
+}
+
 // A patch over a fifth of the nodes for five frames: the robust weights keep the face,
 // and it is back within a pixel of the truth after the occlusion.
 TEST_F(TrackTest, RecoversFromAnOcclusion) {

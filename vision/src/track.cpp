@@ -167,32 +167,52 @@ void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& 
 // landmarks place, not the pupils, which they only estimate.
 class LandmarkFeed {
  public:
-  LandmarkFeed(const FaceModel& model, const TrackOptions& o)
-      : model_(model), o_(o), detector_(o.landmark_model) {
+  LandmarkFeed(const FaceModel& model, const TrackOptions& o) : model_(model), o_(o) {
     for (const LandmarkFdp& e : landmark_fdp_map())
       if (const auto it = model.fdp.find(e.fdp);
           !e.estimate && it != model.fdp.end() && it->second.size() == 1)
         vertex_[e.fdp] = it->second[0];
+    if (o.landmarks) {
+      // Another tool's: its first frame number is the video's frame 0.
+      const auto& frames = o.landmarks->frames;
+      if (frames.empty()) throw Error("the landmark track has no frames");
+      for (const LandmarkFrame& f : frames)
+        if (f.success && f.points && f.confidence >= 0.75)
+          given_[f.number - frames.front().number] = &*f.points;
+    } else {
+      detector_.emplace(o.landmark_model);
+    }
   }
   // The first box: the face on the neutral frame.
   void start(const cv::Mat& frame) {
-    if (o_.landmark_weight > 0) detect(frame);
+    if (o_.landmark_weight > 0 && detector_) detect(frame);
     targets_.clear();
   }
-  // A frame between detections: the predictor refitted in the box.
-  void refit(const cv::Mat& frame, TrackSummary& sum) {
+  // A frame between detections: the predictor refitted in the box (or the given frame's).
+  void refit(const cv::Mat& frame, std::int64_t index, TrackSummary& sum) {
     targets_.clear();
-    if (!box_ || !(o_.landmark_weight > 0)) return;
+    if (!(o_.landmark_weight > 0)) return;
+    if (!detector_) {
+      if (const Landmarks68* lm = given(index)) pull_to(*lm);
+      return;
+    }
+    if (!box_) return;
     const auto t0 = Clock::now();
-    pull_to(detector_.fit_in(frame, *box_));
+    pull_to(detector_->fit_in(frame, *box_));
     ++sum.refits;
     sum.anchor_seconds += since(t0);
   }
   // A frame the detector looks at; its landmarks, if it finds a face.
-  std::optional<Landmarks68> look(const cv::Mat& frame, TrackSummary& sum) {
+  std::optional<Landmarks68> look(const cv::Mat& frame, std::int64_t index, TrackSummary& sum) {
     targets_.clear();
-    const auto t0 = Clock::now();
     ++sum.anchor_attempts;
+    if (!detector_) {
+      const Landmarks68* lm = given(index);
+      if (!lm) return std::nullopt;
+      if (o_.landmark_weight > 0) pull_to(*lm);
+      return *lm;
+    }
+    const auto t0 = Clock::now();
     const auto lm = detect(frame);
     sum.detect_seconds += since(t0);
     sum.anchor_seconds += since(t0);
@@ -202,6 +222,7 @@ class LandmarkFeed {
     return targets_.empty() ? nullptr : &targets_;
   }
   double noise_px() const { return noise_px_; }
+  const char* source() const { return detector_ ? "dlib finds" : "the landmark file has"; }
 
  private:
   static cv::Rect2d points_box(const Landmarks68& lm) {
@@ -213,7 +234,7 @@ class LandmarkFeed {
   }
   std::optional<Landmarks68> detect(const cv::Mat& frame) {
     cv::Rect found;
-    const auto lm = detector_.detect(frame, &found);
+    const auto lm = detector_->detect(frame, &found);
     if (lm) {
       const cv::Rect2d pb = points_box(*lm);
       box_in_points_ = {(found.x - pb.x) / pb.width, (found.y - pb.y) / pb.height,
@@ -235,9 +256,15 @@ class LandmarkFeed {
                              static_cast<int>(box_in_points_[3] * pb.height)));
   }
 
+  const Landmarks68* given(std::int64_t index) const {
+    const auto it = given_.find(index);
+    return it == given_.end() ? nullptr : it->second;
+  }
+
   const FaceModel& model_;
   const TrackOptions& o_;
-  LandmarkDetector detector_;
+  std::optional<LandmarkDetector> detector_;   // dlib's, or
+  std::map<std::int64_t, const Landmarks68*> given_;  // another tool's, by video frame
   std::map<std::string, int> vertex_;  // FDP point → its vertex
   std::optional<cv::Rect> box_;
   cv::Vec4d box_in_points_;  // (x0, y0, w, h) of the box in units of the points' box
@@ -285,7 +312,7 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
   auto t0 = Clock::now();
   ModelTracker tracker(model, init, prev_grey, o);
   std::unique_ptr<LandmarkFeed> feed;
-  if (!o.landmark_model.empty()) {
+  if (!o.landmark_model.empty() || o.landmarks) {
     feed = std::make_unique<LandmarkFeed>(model, o);
     feed->start(frame);
   }
@@ -302,17 +329,17 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
     std::vector<std::pair<int, Eigen::Vector2d>> anchors;
     const bool degraded = !recent.empty() && recent.back() > o.anchor_residual * median_of(recent);
     if (feed && (index % std::max(1, o.anchor_every) == 0 || degraded)) {
-      if (const auto lm = feed->look(frame, sum)) {
+      if (const auto lm = feed->look(frame, index, sum)) {
         anchors = anchor_on(*lm, pos, frame, model, o, tracker, sum);
         if (!anchors.empty()) out.anchored.push_back(index);
       } else if (!warned_no_face) {
         warned_no_face = true;
         sum.warnings.push_back(
-            frames.current_name() +
-            ": dlib finds no face here; tracking goes on without anchoring where it finds none");
+            frames.current_name() + ": " + feed->source() +
+            " no face here; tracking goes on without anchoring where it finds none");
       }
     } else if (feed) {
-      feed->refit(frame, sum);
+      feed->refit(frame, index, sum);
     }
     double residual = 0;
     bool lost = false;

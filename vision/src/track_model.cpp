@@ -279,6 +279,69 @@ double ModelTracker::Impl::align(const Level& lv, int l, int iterations) {
   return rms;
 }
 
+void ModelTracker::Impl::make_membrane(const FaceModel& model) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (const auto& [u, v] : mesh_edges(model.triangles))
+    for (int c = 0; c < 2; ++c) {
+      const int a = 2 * u + c, b = 2 * v + c;
+      t.emplace_back(a, a, 1.0);
+      t.emplace_back(b, b, 1.0);
+      t.emplace_back(a, b, -1.0);
+      t.emplace_back(b, a, -1.0);
+    }
+  for (int i = 0; i < 2 * n; ++i) t.emplace_back(i, i, 0.05);  // and weakly to 0
+  membrane.resize(2 * n, 2 * n);
+  membrane.setFromTriplets(t.begin(), t.end());
+}
+
+// The 2N × 2N system of the offsets, lower triangle: H_P's vertex blocks (the vertex
+// pairs sharing a triangle: the membrane's pattern too), the membrane, the pull to the
+// last frame's offsets on the diagonal.
+Eigen::SparseMatrix<double> ModelTracker::Impl::local_system(double stiff, double still) const {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(4 * blocks.size());
+  for (const auto& [u, v] : blocks)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        const int r = 2 * v + b, c = 2 * u + a;  // v ≥ u: below the diagonal
+        if (u == v && r < c) continue;
+        t.emplace_back(r, c, HP(r, c) + stiff * membrane.coeff(r, c) + (r == c ? still : 0.0));
+      }
+  Eigen::SparseMatrix<double> A(2 * n, 2 * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+double ModelTracker::Impl::refine_local(const Level& lv, int iterations, const Points2& local_before) {
+  Residuals rs;
+  double rms = 0;
+  const auto N2 = static_cast<Eigen::Index>(2 * n);
+  for (int it = 0; it < iterations; ++it) {
+    const Points2 P = tracked();
+    residuals(lv, 0, P, rs);
+    const double mad = median_abs(rs.res, rs.valid);
+    if (!std::isfinite(mad)) return mad;
+    rms = accumulate(samples[0], rs, o.tukey_c * std::max(1.4826 * mad, 0.5));
+    add_pulls(0, P);
+    const double curvature = HP.diagonal().head(N2).mean();
+    const double stiff = o.local_stiffness * curvature, still = o.local_temporal * curvature;
+    Eigen::VectorXd d(N2), since(N2);
+    for (int v = 0; v < n; ++v)
+      for (int c = 0; c < 2; ++c)
+        d(2 * v + c) = local(v, c), since(2 * v + c) = local(v, c) - local_before(v, c);
+    const Eigen::SparseMatrix<double> A = local_system(stiff, still);
+    if (!local_pattern_known) local_solver.analyzePattern(A), local_pattern_known = true;
+    local_solver.factorize(A);
+    if (local_solver.info() != Eigen::Success) break;
+    const Eigen::VectorXd step =
+        -local_solver.solve(gP.head(N2) + stiff * (membrane * d) + still * since);
+    if (!step.allFinite()) break;
+    for (int v = 0; v < n; ++v) local(v, 0) += step(2 * v), local(v, 1) += step(2 * v + 1);
+    if (step.cwiseAbs().maxCoeff() < o.converged_px) break;
+  }
+  return rms;
+}
+
 ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
                            const cv::Mat& first_grey, const TrackOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -316,6 +379,8 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
   m.build_samples(levels, model);
   m.find_slit_samples();
   m.find_lip_pairs(model, levels[0]);
+  m.local = Points2::Zero(m.n, 2);
+  if (m.o.local_iterations > 0) m.make_membrane(model);
   if (m.samples[0].size() < 100)
     throw Error("the fitted face covers too little textured image to track (" +
                 std::to_string(m.samples[0].size()) + " samples)");
@@ -329,6 +394,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
                              double noise_px) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
+  const Points2 local_before = m.local;
   m.anchors = anchors ? *anchors : std::vector<std::pair<int, Eigen::Vector2d>>{};
   m.landmarks = landmarks ? *landmarks : std::vector<std::pair<int, Eigen::Vector2d>>{};
   m.landmark_noise_px = std::max(noise_px, 0.25);
@@ -344,7 +410,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     m.theta = before;
     if (lost) *lost = true;
     if (residual) *residual = 0;
-    return m.shape(m.theta);
+    return m.tracked();
   }
   make_levels(grey, roi, levels);
   double rms = 0;
@@ -352,15 +418,19 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
     rms = m.align(levels[l], l, m.o.iterations);
   }
+  if (m.o.local_iterations > 0 && std::isfinite(rms)) {
+    const double refined = m.refine_local(levels[0], m.o.local_iterations, local_before);
+    if (std::isfinite(refined)) rms = refined;
+  }
   // Not the face any more (a black frame, a cut, a hand over all of it): the light it
   // would take is implausible or nothing matches. Held where it was.
   const double gain = 1 + m.theta(m.dims() - 2);
   const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
-  if (gone) m.theta = before;
+  if (gone) m.theta = before, m.local = local_before;
   m.previous = before;
   if (lost) *lost = gone;
   if (residual) *residual = rms;
-  return m.shape(m.theta);
+  return m.tracked();
 }
 
 Eigen::Vector3d ModelTracker::head() const {
@@ -389,6 +459,7 @@ void ModelTracker::reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anc
   m.theta.head<Impl::kPose>() << pose(0), pose(1), std::hypot(1 + pose(2), pose(3)) - 1,
       std::atan2(pose(3), 1 + pose(2)), 0, 0;
   m.theta.segment(Impl::kPose, m.K).setZero();
+  m.local.setZero();
   m.previous.resize(0);  // no speed to carry over
 }
 

@@ -14,9 +14,20 @@
 // frame's parameters. Aligning with frame 0 rather than the previous frame is what keeps
 // it from drifting. The normal equations are formed in vertex space (each sample touches
 // three vertices) and projected on the parameters: H = Bᵀ H_P B.
+//
+// A face is not the model: its motion does not lie in the FAP fields (another face's
+// proportions, a fold, a cheek). After the pose and FAPs, each vertex takes a small offset
+// of its own, δ_v (pixels, on the posed shape), solved on the same objective — the
+// appearance and the landmark terms, in vertex space, so H_P itself — plus a membrane
+// over the mesh's edges, Σ |δ_u − δ_v|² (× `local_stiffness`), and a pull to the last
+// frame's offsets (× `local_temporal`) that keeps the detector's jitter out. Without
+// landmarks the appearance alone moves the offsets little: a free vertex slides along the
+// texture's edges (measured: face-api's error on cap13 0.027 → 0.039 with the landmark
+// term left out of this stage), so they are weak, and the landmarks keep them honest.
 #pragma once
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -145,6 +156,13 @@ struct ModelTracker::Impl {
   int K = 0;
   Eigen::MatrixXd HP;  // scratch: the vertex-space normal equations
   Eigen::VectorXd gP;
+  // Beyond the FAP fields: a small per-vertex offset (pixels) on the posed shape, what
+  // the fields cannot say (another face's motion), kept smooth by a membrane over the
+  // mesh's edges and weakly pulled to 0.
+  Points2 local;
+  Eigen::SparseMatrix<double> membrane;  // 2N × 2N: Σ_edges |δ_u − δ_v|² + ε Σ |δ_v|²
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> local_solver;
+  bool local_pattern_known = false;
 
   static constexpr int kPose = 6;  // tx, ty, ρ, roll, yaw, pitch
   int dims() const { return kPose + K + 2; }
@@ -235,6 +253,12 @@ struct ModelTracker::Impl {
   void add_pulls(int l, const Points2& P);
   Eigen::VectorXd step_of(const Eigen::MatrixXd& B) const;
   double align(const Level& lv, int l, int iterations);
+  // After the FAPs and pose: the per-vertex offsets, Gauss–Newton on the same objective
+  // plus the membrane, the FAPs, pose and light held.
+  void make_membrane(const FaceModel& model);
+  Eigen::SparseMatrix<double> local_system(double stiff, double still) const;
+  double refine_local(const Level& lv, int iterations, const Points2& local_before);
+  Points2 tracked() const { return shape(theta) + local; }
 };
 
 }  // namespace fapkit

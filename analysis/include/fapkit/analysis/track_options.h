@@ -3,8 +3,11 @@
 // pipeline's headers, the CLI) needs none.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "fapkit/face/landmark_track.h"
 
 namespace fapkit {
 
@@ -45,8 +48,20 @@ struct TrackOptions {
   // appearance fit cannot leave the landmarks. 0: landmarks only when anchoring.
   double landmark_weight = 20;
   double landmark_noise = 0.05;
+  // Another tool's landmarks instead of dlib's (a 68-point track, fapkit/face/
+  // landmark_track.h): the file's first frame number is the video's frame 0. Its frames
+  // are anchored on and pulled to as dlib's detections would be; frames it did not find
+  // the face in, or found it in with confidence below 0.75, have none.
+  std::shared_ptr<const LandmarkTrack> landmarks;
   double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
   double prior = 3e-4;           // weak pull of the FAP values towards 0 (× their own curvature)
+  // Freedom beyond the FAP fields: after them, every vertex may move by a small offset
+  // of its own (fapkit/vision/src/track_model_impl.h), kept smooth by a membrane of
+  // `local_stiffness` (× mean curvature) over the mesh's edges and steady by a pull of
+  // `local_temporal` to the last frame's. 0 iterations: the FAP fields alone.
+  int local_iterations = 3;
+  double local_stiffness = 0.05;
+  double local_temporal = 5;  // pull of each offset to its last frame's (× mean curvature)
   // KLT (+ deformation).
   bool deform = true;            // false: plain KLT, the paper's comparison baseline
   int window = 21;               // KLT window (pixels)

@@ -16,6 +16,7 @@ struct TrackOptions {
   std::string init;              // fitted face of the first frame (fapkit fit)
   ModelSpec model = {"", ""};    // model.model empty: the one the face was fitted with
   fapkit::TrackOptions tracker;  // tracker.landmark_model set: anchoring on
+  std::string landmarks;  // another tool's 68 landmarks (CSV/JSON): in the objective, not dlib's
   std::string output;            // dynamic model JSON
   std::string overlay;  // optional: the wireframe on the video (.mkv/.mp4/.avi or a folder)
   // > 0: afterwards, against dlib's detections on every N-th frame not anchored on, with a
