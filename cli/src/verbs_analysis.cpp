@@ -162,8 +162,8 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
                   "dlib's 68-point shape predictor (Debian libdlib-data)")
       ->capture_default_str();
   cmd->add_option("--landmark-weight", flags.tracker.landmark_weight,
-                  "with --anchor or --landmarks: the pull of every frame's landmarks (x mean curvature; 0: "
-                  "only when anchoring)")
+                  "with --anchor or --landmarks: the pull of every frame's landmarks (x mean "
+                  "curvature; 0: only when anchoring)")
       ->check(within(0, 100))
       ->capture_default_str();
   cmd->add_option("--landmark-noise", flags.tracker.landmark_noise,

@@ -1,5 +1,6 @@
 #include "fapkit/pipeline/track.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -96,8 +97,15 @@ TrackSummary run_track(const TrackOptions& o, const Progress& progress) {
     throw Error("--no-deform goes with --method klt");
   fapkit::TrackOptions to = o.tracker;
   if (!o.landmarks.empty()) {
-    if (to.method != TrackMethod::Model) throw Error("--landmarks goes with the model-based tracker");
-    to.landmarks = std::make_shared<const LandmarkTrack>(read_landmarks_file(o.landmarks));
+    if (to.method != TrackMethod::Model)
+      throw Error("--landmarks goes with the model-based tracker");
+    to.landmarks = std::make_shared<const LandmarkTrack>(naming(o.landmarks, [&] {
+      LandmarkTrack t = read_landmarks_file(o.landmarks);
+      const auto has_points = [](const LandmarkFrame& f) { return f.points.has_value(); };
+      if (std::none_of(t.frames.begin(), t.frames.end(), has_points))
+        throw Error("no frame with 68 landmarks");
+      return t;
+    }));
   }
   FrameSource frames(o.video);
   TrackSummary s;

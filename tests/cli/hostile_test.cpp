@@ -346,6 +346,19 @@ TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
   refused("track --video " + frames() + " --init off.json -o t.json", "off.json", "lies outside");
 }
 
+// Another tool's landmarks given to track: read and checked before any frame is tracked.
+TEST_F(Hostile, ALandmarkTrackGivenToTrackIsCheckedFirst) {
+  put(dir_ / "bad.csv", "frame,face_id,x_0\n1,0,abc\n");
+  refused("track --video " + frames() + " --init fitted.json --landmarks bad.csv -o t.json",
+          "bad.csv", "");
+  put(dir_ / "none.json", "[]");
+  refused("track --video " + frames() + " --init fitted.json --landmarks none.json -o t.json",
+          "none.json", "");
+  refused("track --video " + frames() +
+              " --init fitted.json --method klt --landmarks none.json -o t.json",
+          "--landmarks", "model-based");
+}
+
 // --- limits ------------------------------------------------------------------------
 
 TEST_F(Hostile, TheFileSizeLimitHoldsForVideosToo) {

@@ -195,8 +195,7 @@ TEST(TrackLocal, FollowsLandmarksWhereTheFapFieldsCannotGo) {
   const int left = m.fdp.at("3.7")[0], right = m.fdp.at("3.12")[0];
   const double sigma = 0.15 * face.scale;
   auto pulled = [&](int v, int corner) {
-    const Eigen::Vector2d d =
-        face.positions.row(v).head<2>().transpose() - face.positions.row(corner).head<2>().transpose();
+    const Eigen::Vector2d d = (face.positions.row(v) - face.positions.row(corner)).head<2>();
     return std::exp(-d.squaredNorm() / (2 * sigma * sigma));
   };
   constexpr int kRamp = 10, kFrames = 16;  // 10 frames apart, then held
@@ -236,7 +235,6 @@ TEST(TrackLocal, FollowsLandmarksWhereTheFapFieldsCannotGo) {
     return worst;
   };
   const double fields_alone = error(0), with_offsets = error(TrackOptions{}.local_iterations);
-  printf("%f %f\n", fields_alone, with_offsets);
   EXPECT_GT(fields_alone, 1.5) << "the FAP fields cannot draw the eye corners apart";
   EXPECT_LT(with_offsets, 0.5 * fields_alone);
   fs::remove_all(dir);

@@ -312,7 +312,8 @@ Eigen::SparseMatrix<double> ModelTracker::Impl::local_system(double stiff, doubl
   return A;
 }
 
-double ModelTracker::Impl::refine_local(const Level& lv, int iterations, const Points2& local_before) {
+double ModelTracker::Impl::refine_local(const Level& lv, int iterations,
+                                        const Points2& local_before) {
   Residuals rs;
   double rms = 0;
   const auto N2 = static_cast<Eigen::Index>(2 * n);
