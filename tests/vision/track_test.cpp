@@ -168,9 +168,10 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (const FapFrame& f : s.frames)
         for (int fap : observable_faps(builtin_face()))
           if (std::abs(f.get(fap)) > worst) worst = std::abs(f.get(fap)), worst_fap = fap;
-      // The issue asks ±20; measured: 24 for the upper lid at +0.15 rad of pitch (the full
-      // head's smooth lids foreshorten unlike the control mesh's flat triangles), ≤ 18
-      // elsewhere. The bound here holds what was reached, not the goal.
+      // The issue asks ±20; measured: 23 for the upper lid at +0.15 rad of pitch, alone and
+      // with the other two (the full head's smooth lids foreshorten unlike the control
+      // mesh's flat triangles), ≤ 16 elsewhere. The bound here holds what was reached, not
+      // the goal.
       EXPECT_LE(worst, 30) << name << ": " << fap_info(worst_fap).name;
     }
   fs::remove_all(dir);
