@@ -42,6 +42,19 @@ fs::path synth_one(const std::string& name, const std::string& expression, int f
   return dir;
 }
 
+// The fitted face's renderer with its photo as texture and background (the full head).
+std::unique_ptr<Renderer> photo_renderer(const FittedFace& face) {
+  const cv::Mat photo = cv::imread(face.image);
+  if (photo.empty()) throw Error("cannot read " + face.image);
+  RenderOptions ro;
+  ro.width = ro.image_width = face.image_width;
+  ro.height = ro.image_height = face.image_height;
+  auto r = std::make_unique<Renderer>(face.as_model(builtin_face()), ro);
+  r->set_background(photo);
+  r->set_texture(photo, face.photo_uvs());
+  return r;
+}
+
 class TrackTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { dir_ = synth_one("fapkit_track_test", "surprise", 24); }
@@ -124,14 +137,7 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
   const fs::path dir = synth_one("fapkit_head_pose_test", "joy", 2);
   const fs::path seq = dir / "p00_joy";
   const FittedFace face = read_fitted_face_file(seq / "fitted_truth.json");
-  const cv::Mat photo = cv::imread(face.image);
-  ASSERT_FALSE(photo.empty());
-  RenderOptions ro;
-  ro.width = ro.image_width = face.image_width;
-  ro.height = ro.image_height = face.image_height;
-  Renderer renderer(face.as_model(builtin_face()), ro);
-  renderer.set_background(photo);
-  renderer.set_texture(photo, face.photo_uvs());
+  const std::unique_ptr<Renderer> renderer = photo_renderer(face);
   constexpr int kFrames = 16;
   constexpr double kAngle = 15000;  // 0.15 rad
   const std::vector<std::vector<int>> cases = {{48}, {49}, {50}, {48, 49, 50}};
@@ -153,7 +159,7 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (int f = 0; f < kFrames; ++f) {
         char file[32];
         std::snprintf(file, sizeof file, "frame_%05d.png", f);
-        cv::imwrite((frames / file).string(), renderer.render(pixels_to_up(a.frames[f])));
+        cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(a.frames[f])));
       }
       FrameSource source(frames.string());
       const FapStream s = encode_dynamic_model(track(source, builtin_face(), face), builtin_face());
@@ -184,14 +190,7 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
 TEST(TrackLocal, FollowsLandmarksWhereTheFapFieldsCannotGo) {
   const fs::path dir = synth_one("fapkit_local_test", "joy", 2);
   const FittedFace face = read_fitted_face_file(dir / "p00_joy" / "fitted_truth.json");
-  const cv::Mat photo = cv::imread(face.image);
-  ASSERT_FALSE(photo.empty());
-  RenderOptions ro;
-  ro.width = ro.image_width = face.image_width;
-  ro.height = ro.image_height = face.image_height;
-  Renderer renderer(face.as_model(builtin_face()), ro);
-  renderer.set_background(photo);
-  renderer.set_texture(photo, face.photo_uvs());
+  const std::unique_ptr<Renderer> renderer = photo_renderer(face);
   const FaceModel& m = builtin_face();
   const int left = m.fdp.at("3.7")[0], right = m.fdp.at("3.12")[0];
   const double sigma = 0.15 * face.scale;
@@ -212,7 +211,7 @@ TEST(TrackLocal, FollowsLandmarksWhereTheFapFieldsCannotGo) {
     truth.push_back(shape.leftCols(2));
     char file[32];
     std::snprintf(file, sizeof file, "frame_%05d.png", f);
-    cv::imwrite((frames / file).string(), renderer.render(pixels_to_up(shape)));
+    cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(shape)));
     // What a perfect landmark tool reports: every mapped point where the FDP point is.
     Landmarks68 lm;
     lm.fill(shape.leftCols(2).colwise().mean().transpose());
