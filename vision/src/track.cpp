@@ -164,7 +164,8 @@ void track_klt(FrameSource& frames, const FaceModel& model, const TrackOptions& 
 // between, the shape predictor refitted in the face's box — the last detection's box
 // carried by the landmarks since (its offset and size relative to their bounding box).
 // Each frame's landmarks become the landmark term's targets: every FDP point the 68
-// landmarks place, not the pupils, which they only estimate.
+// landmarks place, not the pupils, which they only estimate. With another tool's track
+// (TrackOptions::landmarks) its frame stands in for both the detection and the refit.
 class LandmarkFeed {
  public:
   LandmarkFeed(const FaceModel& model, const TrackOptions& o) : model_(model), o_(o) {
