@@ -58,7 +58,7 @@ Timeline timeline(const LandmarkTrack& track, double min_confidence) {
   for (const LandmarkFrame& f : track.frames) {
     const auto i = static_cast<std::size_t>(f.number - t.first);
     t.frames[i] = &f;
-    if (f.points && f.success && f.confidence >= min_confidence)
+    if (is_confident(f, min_confidence))
       t.measured.push_back(static_cast<int>(i));
   }
   if (t.measured.empty())

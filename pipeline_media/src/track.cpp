@@ -101,9 +101,9 @@ TrackSummary run_track(const TrackOptions& o, const Progress& progress) {
       throw Error("--landmarks goes with the model-based tracker");
     to.landmarks = std::make_shared<const LandmarkTrack>(naming(o.landmarks, [&] {
       LandmarkTrack t = read_landmarks_file(o.landmarks);
-      const auto has_points = [](const LandmarkFrame& f) { return f.points.has_value(); };
-      if (std::none_of(t.frames.begin(), t.frames.end(), has_points))
-        throw Error("no frame with 68 landmarks");
+      if (std::none_of(t.frames.begin(), t.frames.end(),
+                       [](const LandmarkFrame& f) { return is_confident(f); }))
+        throw Error("no frame has the face with its 68 landmarks at confidence ≥ 0.75");
       return t;
     }));
   }

@@ -175,11 +175,8 @@ class LandmarkFeed {
         vertex_[e.fdp] = it->second[0];
     if (o.landmarks) {
       // Another tool's: its first frame number is the video's frame 0.
-      const auto& frames = o.landmarks->frames;
-      if (frames.empty()) throw Error("the landmark track has no frames");
-      for (const LandmarkFrame& f : frames)
-        if (f.success && f.points && f.confidence >= 0.75)
-          given_[f.number - frames.front().number] = &*f.points;
+      for (const LandmarkFrame& f : o.landmarks->frames)
+        if (is_confident(f)) given_[f.number - o.landmarks->frames.front().number] = &*f.points;
     } else {
       detector_.emplace(o.landmark_model);
     }

@@ -50,8 +50,8 @@ struct TrackOptions {
   double landmark_noise = 0.05;
   // Another tool's landmarks instead of dlib's (a 68-point track, fapkit/face/
   // landmark_track.h): the file's first frame number is the video's frame 0. Its frames
-  // are anchored on and pulled to as dlib's detections would be; frames it did not find
-  // the face in, or found it in with confidence below 0.75, have none.
+  // are anchored on and pulled to as dlib's detections would be; frames that are not
+  // is_confident (landmark_track.h) have none.
   std::shared_ptr<const LandmarkTrack> landmarks;
   double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
   double prior = 3e-4;           // weak pull of the FAP values towards 0 (× their own curvature)

@@ -53,6 +53,13 @@ struct LandmarkFrame {
   LandmarkFrame() { action_units.fill(std::numeric_limits<double>::quiet_NaN()); }
 };
 
+// A frame to trust: the tool found the face (success), with its 68 points, at a confidence
+// of at least `min_confidence` (OpenFace's own threshold, 0.75, by default).
+inline constexpr double kMinLandmarkConfidence = 0.75;
+inline bool is_confident(const LandmarkFrame& f, double min_confidence = kMinLandmarkConfidence) {
+  return f.points && f.success && f.confidence >= min_confidence;
+}
+
 struct LandmarkTrack {
   double fps = 25;
   std::vector<LandmarkFrame> frames;
