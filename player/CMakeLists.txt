@@ -8,6 +8,9 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(glm REQUIRED)
 find_library(ISAL_LIBRARY isal REQUIRED)  # Debian libisal-dev
 fapkit_module(player SOURCES src/renderer.cpp src/renderer_gl.cpp src/sinks.cpp src/play.cpp src/image_io.cpp
+  src/face_judge.cpp
   DEPS fapkit::face opencv_core PRIVATE_DEPS PkgConfig::OSMESA glm::glm opencv_imgproc ${ISAL_LIBRARY}
-  Threads::Threads)
+  Threads::Threads nlohmann_json::nlohmann_json)
+# face_judge.cpp runs the source tree's scripts/judge/face-judge.cjs (FAPKIT_FACE_JUDGE overrides).
+target_compile_definitions(fapkit_player PRIVATE FAPKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(fapkit_player PUBLIC ${OpenCV_INCLUDE_DIRS})

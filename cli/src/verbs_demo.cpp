@@ -30,6 +30,15 @@ void print_demo(const pipeline::DemoOptions& o, const pipeline::DemoSummary& s) 
                 s.real_video->video.filename().string().c_str(), s.real_video->frames,
                 s.real_video->track_fps, s.real_video->median, s.real_video->still_median,
                 s.real_video->ratio, s.real_video->compared);
+  if (!s.verdicts.empty())
+    std::printf("%-10s %-9s %22s %22s\n", "classifier", "expected", "built-in head reads",
+                "target reads");
+  for (const pipeline::DemoVerdict& v : s.verdicts)
+    std::printf("%-10s %-9s %15s %.2f %s %15s %.2f %s\n", v.expression.c_str(), v.expected.c_str(),
+                v.head.read.empty() ? "no face" : v.head.read.c_str(), v.head.p_read,
+                v.head.recognized ? "yes" : " no",
+                v.target.read.empty() ? "no face" : v.target.read.c_str(), v.target.p_read,
+                v.target.recognized ? "yes" : " no");
   if (!s.motion.empty())
     std::printf(
         "motion followed (median per FDP point): least %.2f (%s) model-based, KLT + "

@@ -27,7 +27,9 @@
 #include "fapkit/pipeline/resynth.h"
 #include "fapkit/pipeline/track.h"
 #include "fapkit/pipeline/synth.h"
+#include "fapkit/player/face_judge.h"
 #include "fapkit/player/play.h"
+#include "fapkit/player/sinks.h"
 #include "synth_camera.h"
 
 namespace fs = std::filesystem;
@@ -416,7 +418,23 @@ RenderOptions target_camera(const DemoRun& run, const Target& t) {
   return ro;
 }
 
-// 4–5. Apply and play each representative expression on the target; export it.
+// Plays `shapes` into DIR/E_frames/, DIR/E.mp4 and DIR/E_sheet.png, in one pass.
+void play_media(const std::vector<Vertices>& shapes, Renderer& renderer, const fs::path& dir,
+                const std::string& e, double fps, cv::Size size) {
+  constexpr int kSheetThumbnails = 12, kSheetColumns = 6, kThumbnailWidthPx = 160;
+  fapkit::PlayOptions po;
+  po.contact_every = std::max(1, static_cast<int>(shapes.size()) / kSheetThumbnails);
+  std::vector<std::unique_ptr<FrameSink>> sinks;
+  sinks.push_back(make_png_sink(dir / (e + "_frames")));
+  sinks.push_back(make_video_sink(dir / (e + ".mp4"), fps, size));
+  const auto sink = make_tee_sink(std::move(sinks));
+  const fapkit::PlaySummary ps = play_shapes(shapes, renderer, *sink, po);
+  write_image(dir / (e + "_sheet.png"),
+              contact_sheet(ps.kept, ps.kept_numbers, kSheetColumns, kThumbnailWidthPx));
+}
+
+// 4–5. Apply and play each representative expression on the target, and on the built-in
+// head beside it (OUT/head); export the target's as .glb.
 void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
   const RenderOptions ro = target_camera(run, t);
   Renderer renderer(t.model, ro);
@@ -424,7 +442,13 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
   renderer.set_background(t.photo);
   const FaceAnimator animator(t.model);
   const GltfHead head = gltf_head(t.model, true);  // the photo's face, and the mouth
-  constexpr int kSheetThumbnails = 12, kSheetColumns = 6, kThumbnailWidthPx = 160;
+  RenderOptions head_camera;  // the full head, as `fapkit play` draws it
+  head_camera.width = head_camera.height = run.o.quick ? 256 : 512;
+  Renderer head_renderer(builtin_face(), head_camera);
+  const FaceAnimator head_animator(builtin_face());
+  const fs::path head_dir = run.o.out / "head";
+  std::error_code ec;
+  fs::create_directories(head_dir, ec);
   int done = 0;
   const int total = static_cast<int>(run.analysis.expressions.size());
   for (const ExpressionResult& r : run.analysis.expressions) {
@@ -432,16 +456,12 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
     const FapStream stream = read_fap_file(r.fap);
     const Animation anim = apply_stream(stream, builtin_face(), t.face);
     write_file_atomic(dir / (e + "_anim.json"), write_animation(anim));
-    std::vector<Vertices> shapes_y_up;
+    std::vector<Vertices> shapes_y_up, head_shapes;
     for (const Vertices& f : anim.frames) shapes_y_up.push_back(pixels_to_up(f));
-    fapkit::PlayOptions po;
-    po.contact_every = std::max(1, static_cast<int>(shapes_y_up.size()) / kSheetThumbnails);
-    auto frames_sink = make_png_sink(dir / (e + "_frames"));
-    const fapkit::PlaySummary ps = play_shapes(shapes_y_up, renderer, *frames_sink, po);
-    write_image(dir / (e + "_sheet.png"),
-                contact_sheet(ps.kept, ps.kept_numbers, kSheetColumns, kThumbnailWidthPx));
-    auto video = make_video_sink(dir / (e + ".mp4"), stream.fps, {ro.width, ro.height});
-    play_shapes(shapes_y_up, renderer, *video, {});
+    for (const FapFrame& f : stream.frames) head_shapes.push_back(head_animator.shape(f));
+    play_media(shapes_y_up, renderer, dir, e, stream.fps, {ro.width, ro.height});
+    play_media(head_shapes, head_renderer, head_dir, e, stream.fps,
+               {head_camera.width, head_camera.height});
     GltfOptions go;
     go.texture = t.face.image;
     write_gltf(dir / (e + ".glb"), with_head(fap_morph_animation(animator, &stream), head), go);
@@ -450,8 +470,67 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
     run.summary.faps.push_back(r.fap);
     if (run.progress) run.progress("apply + play + export", ++done, total);
   }
-  run.finish_stage("apply, play (PNG, video, contact sheet) and export (.glb) for " +
-                   std::to_string(total) + " expressions");
+  run.finish_stage("apply, play (PNG, video, contact sheet; the target and the built-in head) "
+                   "and export (.glb) for " + std::to_string(total) + " expressions");
+}
+
+// Up to 8 of a stream's apex frames (fapkit/player/face_judge.h), evenly spread.
+std::vector<int> judged_frames(const FapStream& stream) {
+  constexpr std::size_t kJudged = 8;
+  const std::vector<int> apex = apex_frames(stream);
+  if (apex.size() <= kJudged) return apex;
+  std::vector<int> pick;
+  for (std::size_t k = 0; k < kJudged; ++k) pick.push_back(apex[k * apex.size() / kJudged]);
+  return pick;
+}
+
+DemoJudged judged(const ExpressionVerdict& v) {
+  return {v.read, v.p_read, v.p_expected, v.found, v.judged, v.recognized()};
+}
+
+// 6. What an expression classifier fapkit does not use reads in the played frames.
+void judge_stage(DemoRun& run, const fs::path& target_dir) {
+  run.summary.judge_missing = face_judge_missing();
+  if (!run.summary.judge_missing.empty()) {
+    run.finish_stage("expression classifier: not run (" + run.summary.judge_missing + ")");
+    return;
+  }
+  const fs::path dirs[2] = {run.o.out / "head", target_dir};
+  std::vector<fs::path> images;
+  std::vector<std::size_t> count;  // images per expression and face
+  for (const ExpressionResult& r : run.analysis.expressions) {
+    const std::vector<int> frames = judged_frames(read_fap_file(r.fap));
+    for (const fs::path& d : dirs) {
+      for (int i : frames)
+        images.push_back(d / (r.analysis.expression + "_frames") / png_frame_name(i));
+      count.push_back(frames.size());
+    }
+  }
+  std::vector<FaceJudgement> all;
+  try {
+    all = judge_faces(images);
+  } catch (const Failure& f) {  // the judge is optional: the report says it failed
+    run.summary.judge_missing = f.what();
+    run.finish_stage("expression classifier: failed");
+    return;
+  }
+  int head_recognized = 0, target_recognized = 0;
+  std::size_t at = 0, k = 0;
+  for (const ExpressionResult& r : run.analysis.expressions) {
+    DemoVerdict v{r.analysis.expression, face_api_class(r.analysis.expression), {}, {}};
+    for (DemoJudged* j : {&v.head, &v.target}) {
+      const std::vector<FaceJudgement> part(all.begin() + at, all.begin() + at + count[k]);
+      at += count[k++];
+      *j = judged(expression_verdict(v.expression, part));
+    }
+    head_recognized += v.head.recognized;
+    target_recognized += v.target.recognized;
+    run.summary.verdicts.push_back(v);
+  }
+  const std::string n = std::to_string(run.summary.verdicts.size());
+  run.finish_stage("expression classifier (face-api): " + std::to_string(head_recognized) +
+                   " of " + n + " recognized on the built-in head, " +
+                   std::to_string(target_recognized) + " of " + n + " on the target");
 }
 
 }  // namespace
@@ -491,6 +570,7 @@ DemoSummary demo_stages(const DemoOptions& o, const StageProgress& progress) {
   if (!o.real_video.empty()) real_video_stage(run);
   const Target target = target_stage(run, o.out / "target");
   synthesis_stage(run, target, o.out / "target");
+  judge_stage(run, o.out / "target");
   run.summary.report = o.out / "index.html";
   write_file_atomic(run.summary.report, demo_report_html(o, run.summary, run.analysis, run.alpha));
   run.summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();

@@ -57,18 +57,53 @@ std::string dispersion_rows(const AnalyzeSummary& analysis) {
   return rows;
 }
 
-std::string media_cards(const AnalyzeSummary& analysis, std::string& representatives) {
+// "happy 0.81 ✓" (the class read, its probability, whether it is the expected one).
+std::string judged_text(const DemoJudged& j) {
+  if (j.read.empty()) return format("no face in %d frames ✗", j.judged);
+  return format("%s %.2f %s", j.read.c_str(), j.p_read, j.recognized ? "✓" : "✗");
+}
+
+std::string verdict_rows(const DemoSummary& s) {
+  std::string rows;
+  int head = 0, target = 0;
+  for (const DemoVerdict& v : s.verdicts) {
+    rows += format(
+        "<tr><td class=\"name\">%s</td><td class=\"name\">%s</td><td>%s</td><td>%.2f</td>"
+        "<td>%d of %d</td><td>%s</td><td>%.2f</td><td>%d of %d</td></tr>\n",
+        v.expression.c_str(), v.expected.c_str(), judged_text(v.head).c_str(), v.head.p_expected,
+        v.head.found, v.head.judged, judged_text(v.target).c_str(), v.target.p_expected,
+        v.target.found, v.target.judged);
+    head += v.head.recognized;
+    target += v.target.recognized;
+  }
+  return rows + format("<tr><th class=\"name\" colspan=\"2\">recognized</th><th>%d of %zu</th>"
+                       "<th></th><th></th><th>%d of %zu</th><th></th><th></th></tr>\n",
+                       head, s.verdicts.size(), target, s.verdicts.size());
+}
+
+// Per representative: the built-in head and the fitted target side by side.
+std::string media_cards(const DemoSummary& s, const AnalyzeSummary& analysis,
+                        std::string& representatives) {
   std::string cards;
   for (const ExpressionResult& r : analysis.expressions) {
     const std::string e = r.analysis.expression;
     representatives +=
         "<p><img src=\"analysis/" + r.picture.filename().string() + "\" alt=\"" + e + "\"></p>\n";
-    cards += "<div class=\"card\"><h3>" + e + "</h3><video src=\"target/" + e +
-             ".mp4\" controls loop muted playsinline></video><img src=\"target/" + e +
-             "_sheet.png\" alt=\"" + e + " contact sheet\"><p><a href=\"analysis/" + e + ".fap\">" +
-             e + ".fap</a> · <a href=\"target/" + e + ".glb\">" + e +
-             ".glb</a> · <a href=\"target/" + e +
-             "_frames/frame_00000.png\">frames</a></p></div>\n";
+    std::string verdict;
+    for (const DemoVerdict& v : s.verdicts)
+      if (v.expression == e)
+        verdict = "<p class=\"verdict\">face-api reads: " + judged_text(v.head) + " | " +
+                  judged_text(v.target) + "</p>";
+    cards += "<div class=\"card\"><h3>" + e + "</h3><div class=\"pair\">";
+    for (const char* d : {"head", "target"})
+      cards += std::string("<div><video src=\"") + d + "/" + e +
+               ".mp4\" controls loop muted playsinline></video><img src=\"" + d + "/" + e +
+               "_sheet.png\" alt=\"" + e + " on the " + d + "\"></div>";
+    cards += "</div>" + verdict + "<p><a href=\"analysis/" + e + ".fap\">" + e +
+             ".fap</a> · <a href=\"target/" + e + ".glb\">" + e +
+             ".glb</a> · frames: <a href=\"head/" + e +
+             "_frames/frame_00000.png\">head</a>, <a href=\"target/" + e +
+             "_frames/frame_00000.png\">target</a></p></div>\n";
   }
   return cards;
 }
@@ -116,7 +151,7 @@ std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
                       html_escape(st.name).c_str(), st.seconds);
     total += st.seconds;
   }
-  const std::string cards = media_cards(analysis, representatives);
+  const std::string cards = media_cards(s, analysis, representatives);
   std::string real;
   if (s.real_video) {
     const DemoRealVideo& r = *s.real_video;
@@ -149,9 +184,14 @@ std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
        {"representatives", representatives},
        {"synthesis_cards", cards},
        {"real_video_summary", real},
+       {"verdict_rows", verdict_rows(s)},
+       {"judge_missing", html_escape(s.judge_missing)},
        {"timing_rows", timings},
        {"total_seconds", format("%.2f", total)}},
-      {{"guard", !s.guard_round_trip.empty()}, {"real_video", s.real_video.has_value()}});
+      {{"guard", !s.guard_round_trip.empty()},
+       {"real_video", s.real_video.has_value()},
+       {"verdicts", !s.verdicts.empty()},
+       {"no_verdicts", s.verdicts.empty()}});
 }
 
 }  // namespace fapkit::pipeline

@@ -79,8 +79,7 @@ class PngSink final : public FrameSink {
         space_.notify_one();
       }
       try {
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%05d.png", job.index);
+        const std::string name = png_frame_name(job.index);
         const std::vector<unsigned char> png = encode_png(job.image);
         // Straight into the sink's own temporary folder: it moves into place as a whole.
         write_file_here(tmp_ / name,
@@ -128,9 +127,42 @@ std::unique_ptr<FrameSink> make_video_sink(const fs::path& file, double fps, cv:
   return std::unique_ptr<FrameSink>(factory(file, fps, size));
 }
 
+std::string png_frame_name(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", index);
+  return name;
+}
+
 std::unique_ptr<FrameSink> make_sink(const fs::path& output, double fps, cv::Size size) {
   if (output.extension().empty()) return make_png_sink(output);
   return make_video_sink(output, fps, size);
+}
+
+namespace {
+
+class TeeSink : public FrameSink {
+ public:
+  explicit TeeSink(std::vector<std::unique_ptr<FrameSink>> sinks) : sinks_(std::move(sinks)) {}
+  void write(const cv::Mat& bgr) override {
+    for (auto& s : sinks_) s->write(bgr);
+  }
+  void close() override {
+    for (auto& s : sinks_) s->close();
+  }
+  std::string description() const override {
+    std::string d;
+    for (const auto& s : sinks_) d += (d.empty() ? "" : " and ") + s->description();
+    return d;
+  }
+
+ private:
+  std::vector<std::unique_ptr<FrameSink>> sinks_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSink> make_tee_sink(std::vector<std::unique_ptr<FrameSink>> sinks) {
+  return std::make_unique<TeeSink>(std::move(sinks));
 }
 
 cv::Mat contact_sheet(const std::vector<cv::Mat>& frames, const std::vector<int>& numbers,

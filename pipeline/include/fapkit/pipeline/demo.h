@@ -7,7 +7,9 @@
 //  3. analyze both sets of tracks: normalise, trim, generalized median, MAD; six .fap
 //     streams at 25 fps each, compared FAP by FAP with the prototypes;
 //  4. a target face outside the population: fit, apply each stream, play to PNG
-//     frames, a video and a contact sheet;
+//     frames, a video and a contact sheet, and the same on the built-in head (OUT/head);
+//     where face-api is installed (scripts/install-deps.sh), its expression classifier
+//     reads both at each stream's apex;
 //  5. export each as .glb with the target's photo;
 //  6. OUT/index.html with the table, plots, pictures, videos and links.
 //
@@ -78,6 +80,20 @@ struct DemoMotion {
   double followed_klt = 0;
 };
 
+// What face-api's expression classifier (fapkit/player/face_judge.h, not used by fapkit's
+// fitter or tracker) reads at a representative's apex.
+struct DemoJudged {
+  std::string read;  // the class of highest mean probability ("" when no face was found)
+  double p_read = 0, p_expected = 0;
+  int found = 0, judged = 0;  // apex frames with a face; apex frames judged
+  bool recognized = false;
+};
+
+struct DemoVerdict {
+  std::string expression, expected;  // anger, angry
+  DemoJudged head, target;           // played on the built-in head; on the fitted target
+};
+
 struct DemoSummary {
   std::vector<DemoStage> stages;
   int sequences = 0, frames = 0, outliers = 0;
@@ -88,6 +104,8 @@ struct DemoSummary {
   std::vector<DemoMotion> motion;  // per moving FDP point, least followed first
   std::optional<DemoRealVideo> real_video;
   std::vector<std::filesystem::path> faps, glbs, videos;
+  std::vector<DemoVerdict> verdicts;  // per expression; empty when the judge is missing
+  std::string judge_missing;          // why the classifier did not run
   std::filesystem::path report;
   double seconds = 0;
 };

@@ -9,6 +9,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "fapkit/player/image_io.h"
 
@@ -27,6 +28,8 @@ class FrameSink {
 // `folder/frame_00000.png`, … The folder is created (or replaced if it holds only
 // frame_*.png files from an earlier run). `threads` = 0: one per core.
 std::unique_ptr<FrameSink> make_png_sink(const std::filesystem::path& folder, int threads = 0);
+// frame_00042.png: the name of frame `index` in such a folder.
+std::string png_frame_name(int index);
 
 // A video through OpenCV's FFmpeg backend, codec by extension: .mp4 → avc1 (H.264,
 // plays in browsers; mp4v where libx264 is missing), .avi → MJPG, .mkv → FFV1 (lossless). Throws
@@ -37,6 +40,10 @@ std::unique_ptr<FrameSink> make_video_sink(const std::filesystem::path& file, do
 // A folder (no extension) or a video file, by `output`'s extension.
 std::unique_ptr<FrameSink> make_sink(const std::filesystem::path& output, double fps,
                                      cv::Size size);
+
+// Each frame to every one of `sinks`, in order (PNG frames and a video from one render);
+// close() closes them all.
+std::unique_ptr<FrameSink> make_tee_sink(std::vector<std::unique_ptr<FrameSink>> sinks);
 
 // A grid of frames, each labelled with its frame number, `columns` wide, each scaled
 // to `thumb_width` pixels.
