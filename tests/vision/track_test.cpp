@@ -178,13 +178,13 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (const FapFrame& f : s.frames)
         for (int fap : observable_faps(builtin_face()))
           if (std::abs(f.get(fap)) > worst) worst = std::abs(f.get(fap)), worst_fap = fap;
-      // The issue asks ±20; measured: 23 for the upper lid at +0.15 rad of pitch, alone and
-      // with the other two (the full head's smooth lids foreshorten unlike the control
-      // mesh's flat triangles), ≤ 16 elsewhere. The bound here holds what was reached, not
-      // the goal.
-      std::printf("%s: worst expression FAP %d (%s) %.0f\n", name.c_str(), worst_fap,
+      // The issue's ±20. Measured: 20 for the left upper lid at +0.15 rad of pitch with the
+      // other two angles (the full head's smooth lids foreshorten unlike the control mesh's
+      // flat triangles, and both lids read it alike), 18 at pitch alone, ≤ 12 elsewhere;
+      // 23 before the lids were coupled (TrackOptions::lid_coupling).
+      std::printf("%s: worst expression FAP %d (%s) %.1f\n", name.c_str(), worst_fap,
                   std::string(fap_info(worst_fap).name).c_str(), worst);
-      EXPECT_LE(worst, 30) << name << ": " << fap_info(worst_fap).name;
+      EXPECT_LE(worst, 20) << name << ": " << fap_info(worst_fap).name;
     }
   fs::remove_all(dir);
 }

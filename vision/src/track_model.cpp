@@ -249,10 +249,13 @@ Eigen::VectorXd ModelTracker::Impl::step_of(const Eigen::MatrixXd& B) const {
   // a millimetre or two apart: a pull on the difference of their FAPs (12 and 59, 6 and
   // 53, …), in FAP units, keeps the inner corner, a sliver the image hardly shows, with
   // the outer one.
-  for (const auto& [i, j] : lip_twins) {
+  // Likewise the two eyes' lids: blinks and the expressions' lid actions are bilateral, and
+  // a pitched head foreshortens the lids, which one eye's sliver of image can take for a lid
+  // moving on its own.
+  for (const auto& [i, j, weight] : twins) {
     const int a = kPose + i, b = kPose + j;
     const double pa = peak[i], pb = peak[j];
-    const double c = o.lip_coupling * 0.5 * (H(a, a) * pa * pa + H(b, b) * pb * pb);
+    const double c = weight * 0.5 * (H(a, a) * pa * pa + H(b, b) * pb * pb);
     const double u = theta(a) / pa - theta(b) / pb;
     H(a, a) += c / (pa * pa);
     H(b, b) += c / (pb * pb);
@@ -384,10 +387,15 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     depth_cols.push_back(f.col(2) / peak);
   }
   m.K = static_cast<int>(cols.size());
-  for (int k = 0; k < m.K; ++k)  // the inner lip corners' FAPs (6, 7, 12, 13), the outer's
-    if (m.faps[k] == 6 || m.faps[k] == 7 || m.faps[k] == 12 || m.faps[k] == 13)
-      for (int j = 0; j < m.K; ++j)
-        if (m.faps[j] == m.faps[k] + 47) m.lip_twins.push_back({k, j});
+  for (int k = 0; k < m.K; ++k)
+    for (int j = 0; j < m.K; ++j) {
+      const int a = m.faps[k], b = m.faps[j];
+      // the inner lip corners' FAPs (6, 7, 12, 13) and the outer's (53, 54, 59, 60)
+      if ((a == 6 || a == 7 || a == 12 || a == 13) && b == a + 47)
+        m.twins.push_back({k, j, m.o.lip_coupling});
+      // the upper lids (19, 20) and the lower (21, 22)
+      if ((a == 19 || a == 21) && b == a + 1) m.twins.push_back({k, j, m.o.lid_coupling});
+    }
   m.fields.resize(2 * m.n, m.K);
   m.depth_fields.resize(m.n, m.K);
   for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k], m.depth_fields.col(k) = depth_cols[k];

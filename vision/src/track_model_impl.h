@@ -145,7 +145,14 @@ struct ModelTracker::Impl {
   Eigen::Vector2d center;
   std::vector<int> faps;         // FAP of each deformation column
   std::vector<double> peak;      // its largest vertex displacement per FAP unit (pixels)
-  std::vector<std::array<int, 2>> lip_twins;  // columns of an inner-lip FAP and its outer one
+  // Pairs of columns pulled together on their difference in FAP units, and the pull: an
+  // inner lip corner's FAP and its outer one's (lip_coupling), a lid's and the other eye's
+  // (lid_coupling).
+  struct Twins {
+    int a, b;
+    double weight;
+  };
+  std::vector<Twins> twins;
   Eigen::MatrixXd fields;        // 2N × K pixel displacement (x, y) per parameter unit
   Eigen::VectorXd depth;         // N: the neutral's depth (pixels, +z towards the camera)
   Eigen::MatrixXd depth_fields;  // N × K: its change per parameter unit
