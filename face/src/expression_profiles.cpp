@@ -107,7 +107,7 @@ const std::vector<ExpressionProfile>& expression_profiles() {
   static const std::vector<ExpressionProfile> profiles = {
       from_units("anger", {4, 5, 7, 23}, "EMFACS 4+5+7+23"),
       from_units("disgust", {9, 15, 25}, "EMFACS 9+16+15, AU 25 for AU 16"),
-      from_units("fear", {1, 2, 4, 5, 7, 20, 26}, "EMFACS 1+2+4+5+7+20+26"),
+      from_units("fear", {1, 2, 4, 5, 7, 20, 25}, "EMFACS 1+2+4+5+7+20+25 (25, 26 or 27)"),
       from_units("joy", {6, 12}, "EMFACS 6+12"),
       from_units("sadness", {1, 4, 15}, "EMFACS 1+4+15"),
       from_units("surprise", {1, 2, 5, 26}, "EMFACS 1+2+5B+26"),

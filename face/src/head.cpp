@@ -2,6 +2,8 @@
 
 #include "head_builder.h"
 
+#include <algorithm>
+
 namespace fapkit {
 namespace head_build {
 namespace {
@@ -300,6 +302,36 @@ std::vector<Eigen::Vector2d> HeadMesh::carry_uvs(const std::vector<Eigen::Vector
   for (int v = 0; v < face_vertices; ++v)
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(from_control, v); it; ++it)
       out[v] += it.value() * uv[it.col()];
+  return out;
+}
+
+std::vector<float> HeadMesh::compression(const Vertices& head_shape) const {
+  const int n = face_vertices;
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  auto skin_edges = [&](auto&& visit) {
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      if (parts[t] != HeadPart::Skin) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int u = triangles[t][k], v = triangles[t][(k + 1) % 3];
+        if (u < n && v < n) visit(u, v);
+      }
+    }
+  };
+  skin_edges([&](int u, int v) {
+    const double rest = (neutral.row(u) - neutral.row(v)).norm();
+    if (!(rest > 0)) return;
+    const double c = std::max(0.0, 1 - (head_shape.row(u) - head_shape.row(v)).norm() / rest);
+    sum[u] += c, sum[v] += c;
+    ++count[u], ++count[v];
+  });
+  std::vector<double> own(n, 0.0);
+  for (int v = 0; v < n; ++v) own[v] = count[v] ? sum[v] / count[v] : 0;
+  std::vector<double> ring(n, 0.0);
+  skin_edges([&](int u, int v) { ring[u] += own[v], ring[v] += own[u]; });
+  std::vector<float> out(n, 0.f);
+  for (int v = 0; v < n; ++v)
+    out[v] = static_cast<float>(count[v] ? 0.5 * own[v] + 0.5 * ring[v] / count[v] : 0);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "renderer_impl.h"
 
+#include <algorithm>
+
 namespace fapkit {
 
 using namespace render_gl;
@@ -78,6 +80,7 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
   Impl& s = *impl_;
   s.model = model;
   s.use_head = options_.head;
+  s.folds = options_.folds;
   if (s.use_head) {
     s.head = build_head(model);
     s.atlas_vertex.assign(s.head.vertex_count(), false);
@@ -161,17 +164,25 @@ void Renderer::set_background(const cv::Mat& bgr) {
 
 // The head is drawn indexed: one record per head vertex (5 617 for the built-in head)
 // instead of one per triangle corner; llvmpipe shades each vertex once.
+// Compressed skin darkens by up to kFoldDepth: the folds and wrinkles it makes.
 void Renderer::Impl::head_records(const Vertices& control) {
+  constexpr float kFoldDepth = 0.45f, kFoldFrom = 0.02f, kFoldFull = 0.15f;
   const Vertices shape = head.shape(control);
   const Vertices normals = vertex_normals(shape, head.triangles);
+  const std::vector<float> compressed = folds ? head.compression(shape) : std::vector<float>{};
   for (int v = 0; v < head.vertex_count(); ++v) {
     VertexRecord r{};
+    const bool photo = textured && v < head.face_vertices;
+    float shade = 1.f;
+    if (v < static_cast<int>(compressed.size())) {
+      const float x = std::clamp((compressed[v] - kFoldFrom) / (kFoldFull - kFoldFrom), 0.f, 1.f);
+      shade = 1.f - kFoldDepth * x * x * (3 - 2 * x);
+    }
     for (int k = 0; k < 3; ++k) {
       r.pos[k] = static_cast<float>(shape(v, k));
       r.normal[k] = static_cast<float>(normals(v, k));
-      r.colour[k] = head.colours[v][k];
+      r.colour[k] = (photo ? 1.f : head.colours[v][k]) * shade;  // the photo's: a shade only
     }
-    const bool photo = textured && v < head.face_vertices;
     const Eigen::Vector2d& uv = photo ? head_uvs[v] : head.atlas_uvs[v];
     r.uv[0] = static_cast<float>(uv.x());
     r.uv[1] = static_cast<float>(uv.y());

@@ -26,7 +26,7 @@ void main() {
 }
 )";
 
-// Materials: 0 the photo (as it is, unlit), 1 the head's atlas × the vertex colour, lit,
+// Materials: 0 the photo (unlit, × the vertex colour: the folds' shade), 1 the head's atlas × the vertex colour, lit,
 // 2 the vertex colour, lit (no texture read: llvmpipe's are dear); the control mesh drawn
 // as it is (RenderOptions::head false): 3 skin, 4 eye, 5 mouth interior, 6 lips,
 // textured with the photo when there is one.
@@ -48,7 +48,7 @@ void main() {
   vec3 c;
   bool lit = true;
   if (v_material == 0) {
-    c = texture(u_texture, v_uv).rgb;
+    c = texture(u_texture, v_uv).rgb * v_colour;
     lit = false;
   } else if (v_material == 1) {
     c = texture(u_atlas, v_uv).rgb * v_colour;

@@ -65,6 +65,7 @@ struct Renderer::Impl {
   std::vector<Eigen::Vector2d> uvs;       // top-down, per control vertex (photo)
   std::vector<Eigen::Vector2d> head_uvs;  // the photo's, per head vertex
   std::vector<bool> atlas_vertex;         // the face's and eyeballs': coloured by the atlas
+  bool folds = true;                      // RenderOptions::folds
   std::vector<VertexRecord> records;
   std::vector<float> lines, points;
   std::vector<std::array<int, 2>> edges;

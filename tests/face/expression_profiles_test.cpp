@@ -34,8 +34,9 @@ TEST(ExpressionProfiles, AreTheFacsUnitsAtFourThroughTheAuTable) {
   // Fear: the inner brows up by AU 1 (+240) and down by AU 4 (−160): +80.
   const auto fear = as_map(find_expression_profile("fear").faps);
   EXPECT_DOUBLE_EQ(fear.at(31), 80);
-  EXPECT_DOUBLE_EQ(fear.at(3), 720);
-  EXPECT_DOUBLE_EQ(fear.at(6), 240);  // AU 20
+  EXPECT_EQ(fear.count(3), 0u);        // AU 25 parts the lips; the jaw stays
+  EXPECT_DOUBLE_EQ(fear.at(5), -200);  // AU 25's lower lip
+  EXPECT_DOUBLE_EQ(fear.at(6), 240);   // AU 20
   // Sadness pulls the corners down; surprise opens the jaw and lifts the lids.
   EXPECT_LT(as_map(find_expression_profile("sadness").faps).at(12), 0);
   EXPECT_LT(as_map(find_expression_profile("surprise").faps).at(19), 0);

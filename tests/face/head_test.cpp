@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <filesystem>
 
 #include "fapkit/face/animate.h"
+#include "fapkit/face/expression_profiles.h"
 #include "fapkit/face/model_io.h"
 #include "shared_data.h"
 
@@ -126,6 +128,43 @@ double redness(const FaceModel& m, const std::vector<std::uint8_t>& rgb, int siz
 }
 
 // Candide-3 has no lip regions: its lips are painted from its outer-lip FDP points.
+// Compression: none at rest nor where the skin stretches; a uniform shrink by 10 % reads
+// 0.10 everywhere; a smile bunches the skin where a face folds in one.
+TEST(Head, CompressionIsTheSkinsShortening) {
+  const FaceModel& m = builtin_face();
+  const HeadMesh h = build_head(m);
+  const FaceAnimator a(m);
+  auto max_of = [](const std::vector<float>& c) { return *std::max_element(c.begin(), c.end()); };
+  const std::vector<float> rest = h.compression(h.neutral);
+  ASSERT_EQ(static_cast<int>(rest.size()), h.face_vertices);
+  EXPECT_LT(max_of(rest), 1e-9);
+  EXPECT_LT(max_of(h.compression(1.1 * h.neutral)), 1e-9) << "stretched skin is not a fold";
+  const std::vector<float> shrunk = h.compression(0.9 * h.neutral);
+  int skin = 0;
+  for (float c : shrunk)
+    if (c > 0) {
+      EXPECT_NEAR(c, 0.1, 1e-6);
+      ++skin;
+    }
+  EXPECT_GT(skin, h.face_vertices / 2);
+
+  FapFrame joy;  // the joy profile's apex (AU 6 + 12)
+  for (const auto& [fap, v] : find_expression_profile("joy").faps) joy.set(fap, static_cast<float>(v));
+  const Vertices smile = h.shape(a.shape(joy));
+  const std::vector<float> c = h.compression(smile);
+  auto near = [&](const char* fdp) {  // the largest compression within 0.15 ES of the point
+    const Eigen::Vector3d p = *m.fdp_position(fdp);
+    float best = 0;
+    for (int v = 0; v < h.face_vertices; ++v)
+      if ((h.neutral.row(v).transpose() - p).norm() < 0.15 * m.fapu().es0) best = std::max(best, c[v]);
+    return best;
+  };
+  // The cheek bunches under the lower lids and beside the mouth corners; the forehead,
+  // the brows and the chin stay smooth.
+  for (const char* fdp : {"3.9", "3.10", "8.3", "8.4"}) EXPECT_GT(near(fdp), 0.1) << fdp;
+  for (const char* fdp : {"11.1", "4.1", "4.2", "2.1"}) EXPECT_LT(near(fdp), 0.01) << fdp;
+}
+
 TEST(Head, AtlasPaintsCandideLipsFromItsFdpPoints) {
   const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
   if (!std::filesystem::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";

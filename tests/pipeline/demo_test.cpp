@@ -13,6 +13,7 @@
 
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/validate.h"
+#include "fapkit/player/face_judge.h"
 #include "run_cli.h"
 #include "shared_data.h"
 #include "strict_fap_reader.h"
@@ -91,6 +92,8 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
     ++faps;
     EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".glb")) > 1000);
     EXPECT_TRUE(fs::file_size(out / "target" / (std::string(e) + ".mp4")) > 1000);
+    EXPECT_TRUE(fs::file_size(out / "head" / (std::string(e) + ".mp4")) > 1000);
+    EXPECT_TRUE(fs::exists(out / "head" / (std::string(e) + "_sheet.png")));
     // Frames differ over time.
     const cv::Mat first =
         cv::imread((out / "target" / (std::string(e) + "_frames") / "frame_00000.png").string());
@@ -126,6 +129,29 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   EXPECT_NE(text.find("Table 1"), std::string::npos);
   EXPECT_EQ(text.find("Guard: a population of another model") != std::string::npos, guard);
   EXPECT_EQ(text.find("A real video, end to end") != std::string::npos, real);
+
+  // The classifier's verdict (face-api, fapkit/player/face_judge.h) where it is installed:
+  // a face in every judged apex frame of the built-in head, and at least 5 of the quick
+  // run's 6 representatives read as their expression there (its 4 persons at 320×240 make
+  // a fear that reads surprised; the full demo's 20 read 6 of 6).
+  const std::string missing = face_judge_missing();
+  EXPECT_EQ(summary.judge_missing, missing);
+  if (missing.empty()) {
+    ASSERT_EQ(summary.verdicts.size(), 6u);
+    int recognized = 0;
+    for (const pipeline::DemoVerdict& v : summary.verdicts) {
+      EXPECT_GT(v.head.judged, 0) << v.expression;
+      EXPECT_EQ(v.head.found, v.head.judged) << v.expression;
+      EXPECT_EQ(v.target.found, v.target.judged) << v.expression;
+      recognized += v.head.recognized;
+    }
+    EXPECT_GE(recognized, 5);
+    EXPECT_NE(text.find("What an independent classifier reads"), std::string::npos);
+  } else {
+    std::printf("note: no expression classifier: %s\n", missing.c_str());
+    EXPECT_TRUE(summary.verdicts.empty());
+    EXPECT_NE(text.find("The expression classifier did not run"), std::string::npos);
+  }
   fs::remove_all(out);
 }
 

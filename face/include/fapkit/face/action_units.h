@@ -13,8 +13,9 @@
 // (AU 15), the upper lip rises 8 mm (AU 10), the lips widen 15 mm each (AU 20), the jaw
 // drops 18 mm without stretching the mouth (AU 26; AU 27 would go further), the brows rise
 // 12 mm (AU 1, 2) and fall 8 mm (AU 4), the upper lid lifts 5 mm (AU 5), the cheek rises
-// 10 mm and pushes the lower lid up 3 mm (AU 6). FAPs moved by several AUs add up. The
-// table:
+// 10 mm and pushes the lower lid up 3 mm (AU 6). AU 9 wrinkles the nose and lifts the upper
+// lip; it leaves the brows to AU 4 (with an inner-brow drop of 80 ENS, face-api's classifier
+// read our disgust as anger). FAPs moved by several AUs add up. The table:
 //
 //   AU  name                  FAP (value at intensity 5)
 //   1   inner brow raiser     31 +300, 32 +300
@@ -23,7 +24,7 @@
 //   5   upper lid raiser      19 −450, 20 −450
 //   6   cheek raiser          41 +250, 42 +250, 21 +300, 22 +300
 //   7   lid tightener         21 +250, 22 +250
-//   9   nose wrinkler         63 +150, 61 +100, 62 +100, 4 −100, 51 −100, 31 −80, 32 −80
+//   9   nose wrinkler         63 +150, 61 +100, 62 +100, 4 −100, 51 −100
 //   10  upper lip raiser      4 −400, 51 −400, 8 −300, 9 −300, 55 −300, 56 −300
 //   12  lip corner puller     12 +600, 13 +600, 59 +600, 60 +600, 53 +250, 54 +250, 6 +200,
 //                             7 +200

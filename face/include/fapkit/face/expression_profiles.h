@@ -13,13 +13,14 @@
 //   disgust     9 + 15 + 25                  EMFACS 9 + 16 + 15: AU 16 (lower lip depressor)
 //                                            is not in the AU table; AU 25's lower lip drop
 //                                            stands for it
-//   fear        1 + 2 + 4 + 5 + 7 + 20 + 26  EMFACS
+//   fear        1 + 2 + 4 + 5 + 7 + 20 + 25  EMFACS (its mouth: 25, 26 or 27; with 26's
+//                                            jaw drop face-api reads surprise)
 //   joy         6 + 12                       EMFACS
 //   sadness     1 + 4 + 15                   EMFACS
 //   surprise    1 + 2 + 5 + 26               EMFACS (5B: the lids at 4 as the rest)
 //
 // An independent classifier trained on photographs of real faces reads each of these,
-// played on the built-in head, as its expression (tests/pipeline/expression_judge_test.cpp).
+// played on the built-in head, as its expression (tests/player/expression_judge_test.cpp).
 #pragma once
 
 #include <string>

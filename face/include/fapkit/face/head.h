@@ -100,6 +100,13 @@ struct HeadMesh {
   Vertices shape(const Vertices& control) const;
   // The model's per-vertex UVs (v down) carried onto the head; zero on parts that have none.
   std::vector<Eigen::Vector2d> carry_uvs(const std::vector<Eigen::Vector2d>& control_uvs) const;
+  // Where the skin is compressed, per face vertex (the first face_vertices of `head_shape`,
+  // a shape() of this head): the mean shortening of its skin edges against the neutral,
+  // max(0, 1 − length / neutral length), averaged once more with its neighbours'. 0 at
+  // rest and where the skin stretches; about 0.1–0.3 where a smile bunches the cheek
+  // against the nasolabial line or a frown gathers the brows. The player darkens it: the
+  // folds and wrinkles compressed skin makes.
+  std::vector<float> compression(const Vertices& head_shape) const;
 };
 
 HeadMesh build_head(const FaceModel& model, const HeadOptions& options = {});

@@ -33,6 +33,9 @@ struct RenderOptions {
   // its ground truth with, the paper's look).
   bool head = true;
   bool antialias = true;  // 4 samples a pixel (about 2.5x the frame time on llvmpipe)
+  // With the head: skin darkened where the expression compresses it (HeadMesh::compression),
+  // the folds and wrinkles a face makes; the photo of a fitted face too.
+  bool folds = true;
   // Framing: the part of model space shown, centre and half-height (model units).
   // Zero half-height: framed from the model's neutral bounding box with a margin.
   std::array<double, 2> view_center{0, 0};
