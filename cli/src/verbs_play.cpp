@@ -45,6 +45,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--control-mesh", flags.control_mesh,
                 "draw the model's control mesh as it is (the paper's look) instead of the full "
                 "head (refined face, skull, eyes, teeth, tongue)");
+  cmd->add_flag("!--no-folds", flags.folds,
+                "no darkening where an expression compresses the skin (the full head's folds)");
   cmd->add_flag("!--no-antialias", flags.antialias,
                 "no multisampling: hard edges, about 2.5x the frames per second");
   cmd->add_flag("--units", flags.animation_units,

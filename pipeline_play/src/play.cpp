@@ -102,6 +102,7 @@ RenderOptions render_options(const PlayOptions& o, const Scene& sc) {
   ro.fdp_points = o.fdp_points;
   ro.head = !o.control_mesh;
   ro.antialias = o.antialias;
+  ro.folds = o.folds;
   ro.image_width = sc.image_width;
   ro.image_height = sc.image_height;
   if (!o.background.empty() && o.background[0] == '#') ro.background = parse_colour(o.background);

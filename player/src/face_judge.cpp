@@ -136,7 +136,7 @@ std::vector<int> apex_frames(const FapStream& stream, double share) {
   for (const FapFrame& f : stream.frames) {
     double top = 0;
     for (int fap = 3; fap <= kNumFaps; ++fap)
-      if (f.has(fap) && (fap <= 47 || fap >= 51)) top = std::max(top, std::abs(double(f.get(fap))));
+      if (f.has(fap) && (fap <= 22 || (fap >= 31 && fap <= 47) || fap >= 51)) top = std::max(top, std::abs(double(f.get(fap))));
     m.push_back(top);
   }
   const double top = m.empty() ? 0 : *std::max_element(m.begin(), m.end());

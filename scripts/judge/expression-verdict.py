@@ -5,7 +5,9 @@ Each stream is played with `fapkit play` (512x512, the full head; extra play opt
 `--`, e.g. `-- --face target/fitted.json` or `-- --model candide3.wfm`), and face-api's
 classifier (face-judge.cjs: trained on photographs of real faces, not used by fapkit) is
 run on the apex frames: those at >= 80 % of the stream's largest expression-FAP magnitude
-(FAPs 3-47 and 51-68; head rotation left out). Prints, per stream, the class with the
+(FAPs 3-22, 31-47 and 51-68, what deforms the face; head rotation 48-50 and the eyeballs'
+turns, thrusts and pupils 23-30 left out: angles and dilations in other units), as
+apex_frames() in player/include/fapkit/player/face_judge.h. Prints, per stream, the class with the
 highest mean probability over the apex frames, the expected class's mean probability when
 the stream's name says which it is (anger.fap -> angry), and how many apex frames had a
 face found.
@@ -37,7 +39,7 @@ def magnitudes(fap_path, csv_path):
     header = rows[0]
     first = header.index("open_jaw")  # FAP 3
     cols = [c for c in range(first, len(header))
-            if 3 <= c - first + 3 <= 47 or 51 <= c - first + 3 <= 68]
+            if 3 <= c - first + 3 <= 22 or 31 <= c - first + 3 <= 47 or 51 <= c - first + 3 <= 68]
     return [max([abs(float(r[c])) for c in cols if c < len(r) and r[c] not in ("", "nan")],
                 default=0.0) for r in rows[1:]]
 

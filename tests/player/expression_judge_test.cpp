@@ -77,6 +77,7 @@ TEST(ExpressionJudge, VerdictAndApexOnKnownAnswers) {
     FapFrame f;
     f.set(3, jaw);
     f.set(49, 2000);  // head rotation does not count
+    f.set(24, 3000);  // nor the eyeballs' turns
     s.frames.push_back(f);
   }
   EXPECT_EQ(apex_frames(s), (std::vector<int>{2, 3}));

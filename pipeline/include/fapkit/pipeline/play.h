@@ -21,6 +21,7 @@ struct PlayOptions {
   bool perspective = false, wireframe = false, fdp_points = false;
   bool control_mesh = false;  // the control mesh as it is instead of the full head
   bool antialias = true;       // 4x multisampling
+  bool folds = true;           // compressed skin darkened (RenderOptions::folds)
   bool animation_units = false;  // the model's own units (Candide-3) instead of the deformation
   bool values_x20 = false;
   std::string contact_sheet;  // also a contact sheet PNG of every `every`-th frame

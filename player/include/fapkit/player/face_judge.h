@@ -42,8 +42,10 @@ struct ExpressionVerdict {
 ExpressionVerdict expression_verdict(const std::string& expression,
                                      const std::vector<FaceJudgement>& judgements);
 
-// The apex of a stream: the frames whose largest |value| of an expression FAP (3–47 and
-// 51–68; head rotation left out) is at least `share` of the stream's largest.
+// The apex of a stream: the frames whose largest |value| of an expression FAP (3–22, 31–47
+// and 51–68: what deforms the face; head rotation 48–50 and the eyeballs' turns, thrusts
+// and pupils 23–30, angles and dilations in other units, left out) is at least `share` of
+// the stream's largest.
 std::vector<int> apex_frames(const FapStream& stream, double share = 0.8);
 
 }  // namespace fapkit
