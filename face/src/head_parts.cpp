@@ -188,11 +188,12 @@ std::vector<HeadMesh::Eye> add_eyes(Builder& b, const Frame& f,
     HeadMesh::Eye e;
     e.radius = std::max(gaze_radius, 1.1 * reach);
     e.centre = p - Eigen::Vector3d(0, 0, e.radius);
-    // Behind the lids: where the opening is set back (Candide-3's outer corners lie 0.11
-    // behind its inner ones), a sphere through the pupil would show through the skin
-    // beside the eye. Move it back until every opening vertex is on or before its surface.
-    for (int v : *opening) {
-      const Eigen::Vector3d q = b.neutral(v);
+    // Behind the lids: where the skin round the opening is set back (Candide-3's outer
+    // corners lie 0.11 behind its inner ones), a sphere through the pupil would show
+    // through it beside the eye. Move it back until every control vertex over it is on or
+    // before its surface.
+    for (int v = 0; v < b.model.vertex_count(); ++v) {
+      const Eigen::Vector3d q = b.model.vertices.row(v).transpose();
       const double d2 = (q - e.centre).head<2>().squaredNorm();
       if (d2 < e.radius * e.radius)
         e.centre.z() = std::min(e.centre.z(), q.z() - std::sqrt(e.radius * e.radius - d2));

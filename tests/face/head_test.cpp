@@ -165,6 +165,30 @@ TEST(Head, CompressionIsTheSkinsShortening) {
   for (const char* fdp : {"11.1", "4.1", "4.2", "2.1"}) EXPECT_LT(near(fdp), 0.01) << fdp;
 }
 
+// The eyeballs sit behind the lids on both models: every control vertex over an eyeball is
+// on or before its surface, so no sclera shows through the skin beside the eye (Candide-3's
+// outer corners lie 0.11 behind its inner ones).
+TEST(Head, EyeballsStayBehindTheLids) {
+  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  std::vector<FaceModel> models = {builtin_face()};
+  if (std::filesystem::exists(candide)) models.push_back(load_face_model(candide.string()));
+  else std::printf("note: Candide-3 not checked: needs %s\n", candide.c_str());
+  for (const FaceModel& m : models) {
+    const HeadMesh h = build_head(m);
+    ASSERT_EQ(h.eyes.size(), 2u);
+    for (const HeadMesh::Eye& e : h.eyes) {
+      int near = 0;  // control vertices over the eyeball
+      for (int v = 0; v < m.vertex_count(); ++v) {
+        const Eigen::Vector3d p = m.vertices.row(v).transpose();
+        if ((p - e.centre).head<2>().norm() >= e.radius) continue;
+        EXPECT_GE((p - e.centre).norm(), e.radius * (1 - 1e-9)) << m.name << " vertex " << v;
+        ++near;
+      }
+      EXPECT_GE(near, 4) << m.name;
+    }
+  }
+}
+
 TEST(Head, AtlasPaintsCandideLipsFromItsFdpPoints) {
   const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
   if (!std::filesystem::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
