@@ -1,5 +1,8 @@
 #include "fapkit/player/sinks.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -68,6 +71,10 @@ class PngSink final : public FrameSink {
     cv::Mat image;
   };
   void work() {
+    // Encoding takes the cores the renderer leaves idle (llvmpipe's rasteriser threads wait
+    // on each other every frame): preempting them would cost more frames than it encodes.
+    sched_param idle{};
+    pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle);
     while (true) {
       Job job;
       {

@@ -1,8 +1,10 @@
 // Where rendered frames go: a folder of PNG frames or a video file.
 //
 // Both write to a temporary name and rename on close(), so an interrupted or failed
-// run leaves no half-written output. PNG encoding runs on worker threads (zlib level 1),
-// off the render thread.
+// run leaves no half-written output. PNG encoding runs on worker threads (igzip level 1,
+// image_io.h) off the render thread, scheduled SCHED_IDLE: they take the cores the renderer
+// leaves idle and never preempt llvmpipe's rasteriser (500 frames at 512² to PNG: 6.1–7.6 s
+// against 8.2–9.1 s at normal priority, measured alternately in one session).
 #pragma once
 
 #include <filesystem>
