@@ -164,9 +164,12 @@ void Renderer::set_background(const cv::Mat& bgr) {
 
 // The head is drawn indexed: one record per head vertex (5 617 for the built-in head)
 // instead of one per triangle corner; llvmpipe shades each vertex once.
-// Compressed skin darkens by up to kFoldDepth: the folds and wrinkles it makes.
+// Compressed skin darkens by up to kFoldDepth: the folds and wrinkles it makes. A photo
+// carries its own light and the person's own lines, so on it by less: at 0.45 the played
+// face's dlib landmarks drift (resynth on cap13_edit2 0.74 against 0.69 without folds), at
+// 0.2 they hold (0.70), and face-api reads the fitted target's expressions as well or better.
 void Renderer::Impl::head_records(const Vertices& control) {
-  constexpr float kFoldDepth = 0.45f, kFoldFrom = 0.02f, kFoldFull = 0.15f;
+  constexpr float kFoldDepth = 0.45f, kPhotoFoldDepth = 0.2f, kFoldFrom = 0.02f, kFoldFull = 0.15f;
   const Vertices shape = head.shape(control);
   const Vertices normals = vertex_normals(shape, head.triangles);
   const std::vector<float> compressed = folds ? head.compression(shape) : std::vector<float>{};
@@ -176,7 +179,7 @@ void Renderer::Impl::head_records(const Vertices& control) {
     float shade = 1.f;
     if (v < static_cast<int>(compressed.size())) {
       const float x = std::clamp((compressed[v] - kFoldFrom) / (kFoldFull - kFoldFrom), 0.f, 1.f);
-      shade = 1.f - kFoldDepth * x * x * (3 - 2 * x);
+      shade = 1.f - (photo ? kPhotoFoldDepth : kFoldDepth) * x * x * (3 - 2 * x);
     }
     for (int k = 0; k < 3; ++k) {
       r.pos[k] = static_cast<float>(shape(v, k));
