@@ -92,11 +92,12 @@ std::string media_cards(const DemoSummary& s, const AnalyzeSummary& analysis,
     std::string verdict;
     for (const DemoVerdict& v : s.verdicts)
       if (v.expression == e)
-        verdict = "<p class=\"verdict\">face-api reads: " + judged_text(v.head) + " | " +
-                  judged_text(v.target) + "</p>";
+        verdict = "<p class=\"verdict\">face-api reads: head " + judged_text(v.head) +
+                  " · target " + judged_text(v.target) + "</p>";
     cards += "<div class=\"card\"><h3>" + e + "</h3><div class=\"pair\">";
     for (const char* d : {"head", "target"})
-      cards += std::string("<div><video src=\"") + d + "/" + e +
+      cards += std::string("<div><p>") + (d[0] == 'h' ? "the built-in head" : "the target") +
+               "</p><video src=\"" + d + "/" + e +
                ".mp4\" controls loop muted playsinline></video><img src=\"" + d + "/" + e +
                "_sheet.png\" alt=\"" + e + " on the " + d + "\"></div>";
     cards += "</div>" + verdict + "<p><a href=\"analysis/" + e + ".fap\">" + e +
