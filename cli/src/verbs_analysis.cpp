@@ -24,7 +24,8 @@ std::vector<std::string> split_commas(const std::string& s) {
 }
 
 void print_fit(const pipeline::FitOptions& o, const pipeline::FitSummary& s) {
-  for (const std::string& w : s.warnings) std::fprintf(stderr, "fit: warning: %s\n", printable(w).c_str());
+  for (const std::string& w : s.warnings)
+    std::fprintf(stderr, "fit: warning: %s\n", printable(w).c_str());
   std::string how, confidence;
   if (o.automatic) {
     how = " (auto: " + s.found_by + ")";
@@ -71,7 +72,8 @@ struct TrackArgs {
 void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
                  const pipeline::TrackSummary& s) {
   const fapkit::TrackSummary& t = s.tracker;
-  for (const std::string& w : t.warnings) std::fprintf(stderr, "track: warning: %s\n", printable(w).c_str());
+  for (const std::string& w : t.warnings)
+    std::fprintf(stderr, "track: warning: %s\n", printable(w).c_str());
   const double fps = t.track_seconds > 0 ? (t.frames - 1) / t.track_seconds : 0;
   if (o.tracker.method == TrackMethod::Model)
     std::printf(
@@ -87,6 +89,11 @@ void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
   if (!o.landmarks.empty())
     std::printf("anchored on %d of the %d frames looked at, with the landmarks of %s\n", s.anchored,
                 t.anchor_attempts, o.landmarks.c_str());
+  if (t.overruled > 0)
+    std::printf(
+        "the landmarks disagreed with the image on %d frames: solved on the appearance alone "
+        "there (their measured noise %.3f of the inter-ocular distance)\n",
+        t.overruled, t.landmark_noise);
   if (a.anchor) {
     std::printf("anchored on %d of %d frames the detector looked at (%.1f ms per look)", s.anchored,
                 t.anchor_attempts,
@@ -257,8 +264,8 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
                          "points, pose aligned)\n"
                          "a still face:       median %.4f\n"
                          "ratio %.2f (%.1f s)\n",
-                         s.frames, s.real_found, s.played_found, s.median, s.still_median,
-                         s.ratio, s.seconds);
+                         s.frames, s.real_found, s.played_found, s.median, s.still_median, s.ratio,
+                         s.seconds);
                      return 0;
                    }});
 }

@@ -31,8 +31,11 @@ bool only_frames(const fs::path& folder) {
 
 class PngSink final : public FrameSink {
  public:
-  PngSink(fs::path folder, int threads)
-      : folder_(std::move(folder)), tmp_(temp_path_beside(folder_)) {
+  PngSink(const fs::path& folder, int threads)
+      // "frames/" names the folder "frames": without the separator, the temporary is its
+      // sibling, not a file inside it.
+      : folder_(folder.has_filename() ? folder : folder.parent_path()),
+        tmp_(temp_path_beside(folder_)) {
     std::error_code ec;
     if (fs::exists(folder_, ec) && (!fs::is_directory(folder_) || !only_frames(folder_)))
       throw Error(

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
-
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -13,12 +12,12 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/converters/arkit_capture.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
 #include "fapkit/player/play.h"
 #include "fapkit/player/sinks.h"
 #include "shared_data.h"
@@ -224,20 +223,29 @@ TEST(HeadRendering, ArkitTakeShowsWhatItsCurvesSay) {
     std::size_t at = 0;
     for (const ArkitSample& x : c.samples) {
       const double v = score(x.weights);
-      if (v > best) best = v, at = static_cast<std::size_t>(std::llround((x.time_s - c.samples[0].time_s) * s.fps));
+      if (v > best)
+        best = v,
+        at = static_cast<std::size_t>(std::llround((x.time_s - c.samples[0].time_s) * s.fps));
     }
     return std::pair(at, best);
   };
   auto w = [](const ArkitWeights& x, std::string_view name) {
     return static_cast<double>(x[static_cast<std::size_t>(arkit_shape_index(name))]);
   };
-  const auto jaw = peak([&](const ArkitWeights& x) { return w(x, "jawOpen") - w(x, "mouthClose"); });
-  const auto smile = peak([&](const ArkitWeights& x) { return w(x, "mouthSmileLeft") + w(x, "mouthSmileRight"); });
-  const auto blink = peak([&](const ArkitWeights& x) { return w(x, "eyeBlinkLeft") + w(x, "eyeBlinkRight"); });
-  const auto brow = peak([&](const ArkitWeights& x) { return w(x, "browInnerUp") + w(x, "browOuterUpLeft") + w(x, "browOuterUpRight"); });
-  std::printf("peaks: jaw open %.2f at frame %zu, smile %.2f at %zu, blink %.2f at %zu, brows %.2f at %zu\n",
-              jaw.second, jaw.first, smile.second / 2, smile.first, blink.second / 2, blink.first,
-              brow.second / 3, brow.first);
+  const auto jaw =
+      peak([&](const ArkitWeights& x) { return w(x, "jawOpen") - w(x, "mouthClose"); });
+  const auto smile =
+      peak([&](const ArkitWeights& x) { return w(x, "mouthSmileLeft") + w(x, "mouthSmileRight"); });
+  const auto blink =
+      peak([&](const ArkitWeights& x) { return w(x, "eyeBlinkLeft") + w(x, "eyeBlinkRight"); });
+  const auto brow = peak([&](const ArkitWeights& x) {
+    return w(x, "browInnerUp") + w(x, "browOuterUpLeft") + w(x, "browOuterUpRight");
+  });
+  std::printf(
+      "peaks: jaw open %.2f at frame %zu, smile %.2f at %zu, blink %.2f at %zu, brows %.2f at "
+      "%zu\n",
+      jaw.second, jaw.first, smile.second / 2, smile.first, blink.second / 2, blink.first,
+      brow.second / 3, brow.first);
   ASSERT_GT(jaw.second, 0.5);
   ASSERT_GT(smile.second / 2, 0.6);
   ASSERT_GT(blink.second / 2, 0.9);
@@ -265,7 +273,9 @@ TEST(HeadRendering, ArkitTakeShowsWhatItsCurvesSay) {
     cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
     for (const char* corner : {"8.3", "8.4"}) {
       const Eigen::Vector2d p = v.r.project(*v.m.fdp_position(corner));
-      EXPECT_GT(cv::countNonZero(diff(cv::Rect(static_cast<int>(p.x()) - 15, static_cast<int>(p.y()) - 15, 30, 30)) > 25), 60)
+      EXPECT_GT(cv::countNonZero(diff(cv::Rect(static_cast<int>(p.x()) - 15,
+                                               static_cast<int>(p.y()) - 15, 30, 30)) > 25),
+                60)
           << corner;
     }
   }
@@ -285,7 +295,8 @@ TEST(HeadRendering, ArkitTakeShowsWhatItsCurvesSay) {
     cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
     for (const char* b : {"4.3", "4.4"}) {
       const Eigen::Vector2d p = v.r.project(*v.m.fdp_position(b));
-      const int changed = cv::countNonZero(diff(cv::Rect(static_cast<int>(p.x()) - 30, static_cast<int>(p.y()) - 20, 60, 40)) > 25);
+      const int changed = cv::countNonZero(
+          diff(cv::Rect(static_cast<int>(p.x()) - 30, static_cast<int>(p.y()) - 20, 60, 40)) > 25);
       std::printf("brow-raise frame: brow %s, %d pixels changed\n", b, changed);
       EXPECT_GT(changed, 150) << b;
     }
@@ -405,6 +416,19 @@ TEST_F(SinkTest, PngFolderHoldsEveryFrameAndFramesDiffer) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 1);
   const cv::Mat sheet = contact_sheet(s.kept, s.kept_numbers, 2, 64);
   EXPECT_EQ(sheet.cols, 2 * (64 + 4) + 4);
+}
+
+TEST_F(SinkTest, AFolderNamedWithATrailingSlashIsThatFolder) {
+  const FaceAnimator a(builtin_face());
+  RenderOptions o;
+  o.width = o.height = 64;
+  Renderer r(builtin_face(), o);
+  for (int run = 0; run < 2; ++run) {  // made, then replaced
+    auto sink = make_png_sink((dir_ / "frames").string() + "/");
+    EXPECT_EQ(play(jaw_stream(3 + run), a, r, *sink, {}).frames, 3 + run);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "frames"), {}), 3 + run);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir_), {}), 1);
+  }
 }
 
 TEST_F(SinkTest, PngFolderRefusesToReplaceOtherFiles) {

@@ -13,14 +13,14 @@
 #include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/base/error.h"
+#include "fapkit/face/model_io.h"
+#include "fapkit/fap/human_range.h"
+#include "fapkit/pipeline/synth.h"
+#include "fapkit/player/renderer.h"
 #include "fapkit/vision/fit.h"
 #include "fapkit/vision/landmarks.h"
-#include "fapkit/analysis/synthesis.h"
-#include "fapkit/fap/human_range.h"
-#include "fapkit/player/renderer.h"
-#include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
-#include "fapkit/pipeline/synth.h"
 
 namespace fapkit {
 namespace {
@@ -154,7 +154,8 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (int f = 0; f < kFrames; ++f) {
         FapFrame frame;
         frame.number = f;
-        for (int fap : turned) frame.set(fap, static_cast<float>(sign * kAngle * f / (kFrames - 1)));
+        for (int fap : turned)
+          frame.set(fap, static_cast<float>(sign * kAngle * f / (kFrames - 1)));
         played.frames.push_back(frame);
       }
       const Animation a = apply_stream(played, builtin_face(), face);
@@ -279,6 +280,50 @@ TEST_F(TrackTest, RecoversFromAnOcclusion) {
   for (std::size_t f = 13; f < e.size(); ++f) EXPECT_LE(e[f], 1.0) << "frame " << f;
 }
 
+// A landmark source that keeps disagreeing with the image — every point a quarter of the
+// inter-ocular distance off, as dlib reads a drawn face — on a sequence the appearance
+// tracks to a pixel: the detector's measured noise takes its weight, and a frame it would
+// drag is solved on the appearance alone. Measured: 0.10 px on the last frame, none lost;
+// pulled as a trusted detector, the same points (35 px off) lost the face on 23 of the 24
+// frames and left it 4.2 px off.
+TEST_F(TrackTest, ALandmarkSourceThatKeepsDisagreeingCannotDragTheFace) {
+  const fs::path seq = dir_ / "p00_surprise";
+  const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
+  const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+  const FaceModel& m = builtin_face();
+  auto landmarks_of = [&](const Points2& shape) {
+    Vertices v = Vertices::Zero(shape.rows(), 3);
+    v.leftCols(2) = shape;
+    Landmarks68 lm;
+    lm.fill(shape.colwise().mean().transpose());
+    for (const LandmarkFdp& e : landmark_fdp_map())
+      if (const auto p = m.fdp_position(e.fdp, v); p && !e.estimate)
+        for (int i : e.landmarks) lm[i] = p->head<2>();
+    return lm;
+  };
+  const double iod = interocular(landmarks_of(truth.frames[0]));
+  const Eigen::Vector2d off(0.15 * iod, 0.20 * iod);  // 0.25 of the inter-ocular distance
+  LandmarkTrack given;
+  for (std::size_t f = 0; f < truth.frames.size(); ++f) {
+    Landmarks68 lm = landmarks_of(truth.frames[f]);
+    for (auto& p : lm) p += off;
+    LandmarkFrame lf;
+    lf.number = static_cast<int>(f);
+    lf.points = lm;
+    given.frames.push_back(lf);
+  }
+  TrackOptions o;
+  o.landmarks = std::make_shared<const LandmarkTrack>(given);
+  FrameSource frames((seq / "frames").string());
+  TrackSummary summary;
+  const DynamicModel t = track(frames, m, init, o, &summary);
+  EXPECT_EQ(std::count_if(t.lost.begin(), t.lost.end(), [](const auto& l) { return l[0]; }), 0);
+  const auto e = tracking_error(t, truth);
+  std::printf("last frame: mean error %.2f px, the landmarks %.1f px off\n", e.back(), off.norm());
+  EXPECT_LT(e.back(), 1.0) << "mean error on the last frame (px), the landmarks " << off.norm()
+                           << " px off";
+}
+
 // The mean residual is over the frames the face was seen in: black frames after seven
 // good ones leave it where it was (counted as 0 they halved it: 0.58 -> 0.27).
 TEST_F(TrackTest, MeanResidualIgnoresLostFrames) {
@@ -291,8 +336,10 @@ TEST_F(TrackTest, MeanResidualIgnoresLostFrames) {
     for (int k = 0; k < 7 + black; ++k) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", k);
-      if (k < 7) img = cv::imread((seq / "frames" / name).string());
-      else img.setTo(cv::Scalar::all(0));
+      if (k < 7)
+        img = cv::imread((seq / "frames" / name).string());
+      else
+        img.setTo(cv::Scalar::all(0));
       cv::imwrite((frames / name).string(), img);
     }
     FrameSource source(frames.string());

@@ -6,17 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 
-#include "fapkit/vision/landmarks.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/face/deform.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/deform.h"
 #include "fapkit/player/image_io.h"
+#include "fapkit/vision/landmarks.h"
 #include "track_internal.h"
 
 namespace fs = std::filesystem;
@@ -52,8 +52,9 @@ namespace {
 
 // The robust test: a node whose displacement `d` departs from its well-tracked
 // neighbours' median by more than k·MAD (over all such departures) is lost.
-void reject_outliers(const std::vector<Eigen::Vector2d>& d, const std::vector<std::vector<int>>& neighbours,
-                     const TrackOptions& o, std::vector<unsigned char>& lost) {
+void reject_outliers(const std::vector<Eigen::Vector2d>& d,
+                     const std::vector<std::vector<int>>& neighbours, const TrackOptions& o,
+                     std::vector<unsigned char>& lost) {
   const int n = static_cast<int>(d.size());
   std::vector<double> dev(n, 0);
   std::vector<double> all;
@@ -181,7 +182,8 @@ class LandmarkFeed {
       detector_.emplace(o.landmark_model);
     }
   }
-  // The first box: the face on the neutral frame.
+  // The first box: the face on the neutral frame. (Not a measure of the detector's noise:
+  // there, the fit may be what is wrong.)
   void start(const cv::Mat& frame) {
     if (o_.landmark_weight > 0 && detector_) detect(frame);
     targets_.clear();
@@ -194,7 +196,7 @@ class LandmarkFeed {
       if (const Landmarks68* lm = given(index)) pull_to(*lm);
       return;
     }
-    if (!box_) return;
+    if (!box_ || !(trust() > 0)) return;
     const auto t0 = Clock::now();
     pull_to(detector_->fit_in(frame, *box_));
     ++sum.refits;
@@ -219,10 +221,34 @@ class LandmarkFeed {
   const std::vector<std::pair<int, Eigen::Vector2d>>* targets() const {
     return targets_.empty() ? nullptr : &targets_;
   }
-  double noise_px() const { return noise_px_; }
+  // The detector's noise as this track measures it: how far its points lie from where the
+  // tracked face put them (the median over the points, / inter-ocular distance), averaged
+  // over the frames (its RMS, over about the last ten). It earns the landmarks their
+  // weight: below TrackOptions::landmark_noise they pull with landmark_weight; a detector
+  // that keeps disagreeing — a face it misreads, a drawn one — pulls by (noise / measured)²
+  // and over a wider basin, so it cannot drag a face the appearance holds. It is measured
+  // where the tracker kept its solution (a frame solved on the appearance alone counts,
+  // so a detector that would drag the face is seen for what it is).
+  void observed(const Points2& pos) {
+    if (targets_.empty() || !(iod_ > 0)) return;
+    spread2_ = 0.9 * spread2_ + 0.1 * std::pow(disagreement(pos), 2);
+  }
+  double noise() const { return std::max(o_.landmark_noise, std::sqrt(spread2_)); }
+  double noise_px() const { return noise() * iod_; }
+  // Past 3 × landmark_noise the detector is not pulled to at all, and not refitted between
+  // its detections, which go on measuring it (and find the face again if it is lost).
+  double trust() const {
+    const double r = o_.landmark_noise / noise();
+    return r < 1.0 / 3 ? 0.0 : r * r;
+  }
   const char* source() const { return detector_ ? "dlib finds" : "the landmark file has"; }
 
  private:
+  double disagreement(const Points2& pos) const {
+    std::vector<double> d;
+    for (const auto& [v, target] : targets_) d.push_back((pos.row(v).transpose() - target).norm());
+    return median_of(d) / iod_;
+  }
   static cv::Rect2d points_box(const Landmarks68& lm) {
     cv::Point2d lo(1e18, 1e18), hi(-1e18, -1e18);
     for (const auto& p : lm)
@@ -246,7 +272,7 @@ class LandmarkFeed {
     for (const Correspondence& c : landmarks_to_correspondences(lm, model_))
       if (const auto it = vertex_.find(c.fdp); it != vertex_.end())
         targets_.emplace_back(it->second, c.pixel);
-    noise_px_ = o_.landmark_noise * interocular(lm);
+    iod_ = interocular(lm);
     const cv::Rect2d pb = points_box(lm);
     box_ = cv::Rect(cv::Point(static_cast<int>(pb.x + box_in_points_[0] * pb.width),
                               static_cast<int>(pb.y + box_in_points_[1] * pb.height)),
@@ -261,13 +287,14 @@ class LandmarkFeed {
 
   const FaceModel& model_;
   const TrackOptions& o_;
-  std::optional<LandmarkDetector> detector_;   // dlib's, or
+  std::optional<LandmarkDetector> detector_;          // dlib's, or
   std::map<std::int64_t, const Landmarks68*> given_;  // another tool's, by video frame
-  std::map<std::string, int> vertex_;  // FDP point → its vertex
+  std::map<std::string, int> vertex_;                 // FDP point → its vertex
   std::optional<cv::Rect> box_;
   cv::Vec4d box_in_points_;  // (x0, y0, w, h) of the box in units of the points' box
   std::vector<std::pair<int, Eigen::Vector2d>> targets_;
-  double noise_px_ = 0;
+  double iod_ = 0;
+  double spread2_ = 0;  // the measured noise, squared (fractions of the inter-ocular distance)
 };
 
 // Anchoring on a detection: the eye corners, nose and mouth corners pulled to it, when it
@@ -340,9 +367,12 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
       feed->refit(frame, index, sum);
     }
     double residual = 0;
-    bool lost = false;
+    bool lost = false, unpulled = false;
     pos = tracker.update(grey, &residual, &lost, anchors.empty() ? nullptr : &anchors,
-                         feed ? feed->targets() : nullptr, feed ? feed->noise_px() : 0);
+                         feed ? feed->targets() : nullptr, feed ? feed->noise_px() : 0,
+                         feed ? feed->trust() : 1, &unpulled);
+    if (feed && !lost) feed->observed(pos);
+    sum.overruled += unpulled;
     sum.track_seconds += since(t0);
     if (lost)
       sum.warnings.push_back(frames.current_name() + ": the face is not seen; held where it was");
@@ -357,6 +387,7 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
     std::swap(prev_grey, grey);
     if (progress) progress(index + 1, frames.count());
   }
+  if (feed) sum.landmark_noise = feed->noise();
   // Over the frames the face was seen in: a lost frame has no residual (counting it as 0
   // made a track look better the more frames it lost).
   const auto seen = std::count_if(out.lost.begin() + 1, out.lost.end(),

@@ -21,11 +21,14 @@ class ModelTracker {
   // in `lost` whether the face was not found (then it is held where it was).
   // `anchors`: vertex → pixel targets (detected landmarks) to pull the face to in this frame.
   // `landmarks`: vertex → pixel positions a landmark detector found in this frame, pulled
-  // robustly (TrackOptions::landmark_weight); `noise_px` their noise.
+  // robustly (TrackOptions::landmark_weight × `trust`); `noise_px` their noise. When the
+  // face is not seen under those pulls, or its residual rises well above the usual, the
+  // frame is solved again on its appearance alone, kept (`unpulled`) where it matches the
+  // image twice as well: a detection elsewhere cannot take the face with it.
   Points2 update(const cv::Mat& grey, double* residual = nullptr, bool* lost = nullptr,
                  const std::vector<std::pair<int, Eigen::Vector2d>>* anchors = nullptr,
                  const std::vector<std::pair<int, Eigen::Vector2d>>* landmarks = nullptr,
-                 double noise_px = 0);
+                 double noise_px = 0, double trust = 1, bool* unpulled = nullptr);
   // Starts again from a similarity placing the neutral's `anchors` vertices on their
   // targets, FAPs at rest (after the face was lost).
   void reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anchors);

@@ -3,8 +3,7 @@
 namespace fapkit {
 
 Points2 ModelTracker::Impl::shape(const Eigen::VectorXd& th) const {
-  const Eigen::VectorXd xy = fields * th.segment(kPose, K),
-                        z = depth_fields * th.segment(kPose, K);
+  const Eigen::VectorXd xy = fields * th.segment(kPose, K), z = depth_fields * th.segment(kPose, K);
   const Eigen::Matrix3d R = rotation(th(3), th(4), th(5))[0];
   const double scale = 1 + th(2);
   Points2 out(n, 2);
@@ -19,8 +18,7 @@ Points2 ModelTracker::Impl::shape(const Eigen::VectorXd& th) const {
 Eigen::MatrixXd ModelTracker::Impl::jacobian(const Eigen::VectorXd& th) const {
   const int D = dims();
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * n + 2, D);
-  const Eigen::VectorXd xy = fields * th.segment(kPose, K),
-                        z = depth_fields * th.segment(kPose, K);
+  const Eigen::VectorXd xy = fields * th.segment(kPose, K), z = depth_fields * th.segment(kPose, K);
   const auto R = rotation(th(3), th(4), th(5));
   const double scale = 1 + th(2);
   // Each FAP's field seen through the pose: rows 2v, 2v + 1 of s Π R D_k.
@@ -123,7 +121,7 @@ Eigen::MatrixXd ModelTracker::Impl::vertex_hessian_times(const Eigen::MatrixXd& 
 
 void ModelTracker::Impl::add_landmark_term(const Points2& P) {
   if (landmarks.empty()) return;
-  const double stiff = o.landmark_weight * HP.diagonal().head(2 * n).mean();
+  const double stiff = o.landmark_weight * landmark_trust * HP.diagonal().head(2 * n).mean();
   const double c2 = landmark_noise_px * landmark_noise_px;
   for (const auto& [v, target] : landmarks) {
     const double rx = P(v, 0) - target.x(), ry = P(v, 1) - target.y();
@@ -212,7 +210,7 @@ double ModelTracker::Impl::accumulate(const std::vector<Sample>& S, const Residu
 // landmark term, and at full resolution the inner lips to the mouth's opening.
 void ModelTracker::Impl::add_pulls(int l, const Points2& P) {
   if (!anchors.empty()) {
-    const double stiff = o.anchor_weight * HP.diagonal().head(2 * n).mean();
+    const double stiff = o.anchor_weight * landmark_trust * HP.diagonal().head(2 * n).mean();
     for (const auto& [v, target] : anchors) {
       HP(2 * v, 2 * v) += stiff;
       HP(2 * v + 1, 2 * v + 1) += stiff;
@@ -420,42 +418,70 @@ ModelTracker::~ModelTracker() = default;
 Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* anchors,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* landmarks,
-                             double noise_px) {
+                             double noise_px, double trust, bool* unpulled) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
   const Points2 local_before = m.local;
-  m.anchors = anchors ? *anchors : std::vector<std::pair<int, Eigen::Vector2d>>{};
-  m.landmarks = landmarks ? *landmarks : std::vector<std::pair<int, Eigen::Vector2d>>{};
-  m.landmark_noise_px = std::max(noise_px, 0.25);
-  // Start where the face would be at the last frame's speed (the photometric terms stay).
-  if (m.previous.size() == m.theta.size()) {
-    const Eigen::VectorXd velocity = m.theta - m.previous;
-    m.theta.head(m.dims() - 2) += m.o.velocity * velocity.head(m.dims() - 2);
-  }
-  Level levels[kLevels];
   // Only the face and a margin for its motion since the last frame.
-  const cv::Rect roi = region_of(m.shape(m.theta), grey.size(), m.o.search_margin);
+  const Eigen::VectorXd start =
+      m.previous.size() == m.theta.size()
+          ? Eigen::VectorXd(m.theta + m.o.velocity * (m.theta - m.previous))
+          : m.theta;
+  const cv::Rect roi = region_of(m.shape(start), grey.size(), m.o.search_margin);
   if (roi.width < 16 || roi.height < 16) {  // the face has left the image: held where it was
-    m.theta = before;
     if (lost) *lost = true;
     if (residual) *residual = 0;
     return m.tracked();
   }
+  Level levels[kLevels];
   make_levels(grey, roi, levels);
-  double rms = 0;
-  for (int l = kLevels - 1; l >= 0; --l) {
-    if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
-    rms = m.align(levels[l], l, m.o.iterations);
+  const auto solve = [&](bool pulled) {
+    m.theta = before, m.local = local_before;
+    m.anchors = pulled && anchors ? *anchors : std::vector<std::pair<int, Eigen::Vector2d>>{};
+    m.landmarks = pulled && landmarks ? *landmarks : std::vector<std::pair<int, Eigen::Vector2d>>{};
+    m.landmark_noise_px = std::max(noise_px, 0.25);
+    m.landmark_trust = trust;
+    // Start where the face would be at the last frame's speed (the photometric terms stay).
+    m.theta.head(m.dims() - 2) = start.head(m.dims() - 2);
+    double rms = 0;
+    for (int l = kLevels - 1; l >= 0; --l) {
+      if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
+      rms = m.align(levels[l], l, m.o.iterations);
+    }
+    if (m.o.local_iterations > 0 && std::isfinite(rms)) {
+      const double refined = m.refine_local(levels[0], m.o.local_iterations, local_before);
+      if (std::isfinite(refined)) rms = refined;
+    }
+    // Not the face any more (a black frame, a cut, a hand over all of it): the light it
+    // would take is implausible or nothing matches.
+    const double gain = 1 + m.theta(m.dims() - 2);
+    const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
+    return std::pair{rms, gone};
+  };
+  auto [rms, gone] = solve(true);
+  // Pulled to where the appearance disagrees — the face not seen, or its residual well
+  // above the usual (1.5 ×, and 2 grey levels; and on the first frame, to learn the
+  // usual) — the frame is solved on
+  // its appearance alone, and that is kept when it matches the image twice as well.
+  const bool pulled = (anchors && !anchors->empty()) || (landmarks && !landmarks->empty());
+  if (unpulled) *unpulled = false;
+  constexpr double kRise = 2;  // grey levels: a rise above the usual worth a second look
+  if (pulled && (gone || !(m.usual_rms > 0) ||
+                 rms > std::max(m.o.anchor_residual * m.usual_rms, m.usual_rms + kRise))) {
+    const Eigen::VectorXd theta_pulled = m.theta;
+    const Points2 local_pulled = m.local;
+    const auto [alone, alone_gone] = solve(false);
+    if (!alone_gone && (gone || alone < 0.5 * rms)) {
+      rms = alone, gone = false;
+      if (unpulled) *unpulled = true;
+    } else {
+      m.theta = theta_pulled, m.local = local_pulled;
+    }
   }
-  if (m.o.local_iterations > 0 && std::isfinite(rms)) {
-    const double refined = m.refine_local(levels[0], m.o.local_iterations, local_before);
-    if (std::isfinite(refined)) rms = refined;
-  }
-  // Not the face any more (a black frame, a cut, a hand over all of it): the light it
-  // would take is implausible or nothing matches. Held where it was.
-  const double gain = 1 + m.theta(m.dims() - 2);
-  const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
-  if (gone) m.theta = before, m.local = local_before;
+  if (gone)
+    m.theta = before, m.local = local_before;  // held where it was
+  else
+    m.usual_rms = m.usual_rms > 0 ? 0.95 * m.usual_rms + 0.05 * rms : rms;
   m.previous = before;
   if (lost) *lost = gone;
   if (residual) *residual = rms;

@@ -1,4 +1,5 @@
-// The model-based tracker (track_model.cpp; its lips in track_model_lips.cpp): analysis by synthesis over head pose + FAP values.
+// The model-based tracker (track_model.cpp; its lips in track_model_lips.cpp): analysis by
+// synthesis over head pose + FAP values.
 //
 // The fitted face's shape in a frame is its 3-D neutral deformed by the FAPs and posed,
 //   P_v = c + t + (1 + ρ) Π R(roll, yaw, pitch) (X_v − c + Σ_k a_k D_kv),
@@ -34,10 +35,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/encode.h"
-#include "fapkit/vision/track.h"
-#include "fapkit/face/animate.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/animate.h"
 #include "fapkit/fap/human_range.h"
+#include "fapkit/vision/track.h"
 #include "track_internal.h"
 
 namespace fapkit {
@@ -143,8 +144,8 @@ struct ModelTracker::Impl {
   int n = 0;        // vertices
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
-  std::vector<int> faps;         // FAP of each deformation column
-  std::vector<double> peak;      // its largest vertex displacement per FAP unit (pixels)
+  std::vector<int> faps;     // FAP of each deformation column
+  std::vector<double> peak;  // its largest vertex displacement per FAP unit (pixels)
   // Pairs of columns pulled together on their difference in FAP units, and the pull: an
   // inner lip corner's FAP and its outer one's (lip_coupling), a lid's and the other eye's
   // (lid_coupling).
@@ -214,9 +215,11 @@ struct ModelTracker::Impl {
   std::vector<double> lip_reference;          // the lips' neutral intensity at each pair
   int outer_top = -1, outer_bottom = -1;      // 8.1, 8.2
   std::vector<LipTarget> lip_targets;
-  std::vector<std::pair<int, Eigen::Vector2d>> anchors;  // this frame's landmark targets
+  std::vector<std::pair<int, Eigen::Vector2d>> anchors;    // this frame's landmark targets
   std::vector<std::pair<int, Eigen::Vector2d>> landmarks;  // … pulled robustly, every frame
   double landmark_noise_px = 1;
+  double landmark_trust = 1;  // × landmark_weight: the detector's measured noise
+  double usual_rms = 0;       // the residual's running mean over the frames seen
 
   // The mouth is a slit: its two lips meet along the inner-lip line, so pressing them
   // (FAPs 4, 5 past contact) slides one over the other, and where they overlap the camera

@@ -53,8 +53,8 @@ struct TrackOptions {
   // are anchored on and pulled to as dlib's detections would be; frames that are not
   // is_confident (landmark_track.h) have none.
   std::shared_ptr<const LandmarkTrack> landmarks;
-  double lost_residual = 25;     // RMS residual (grey levels) above which the face is not seen
-  double prior = 3e-4;           // weak pull of the FAP values towards 0 (× their own curvature)
+  double lost_residual = 25;  // RMS residual (grey levels) above which the face is not seen
+  double prior = 3e-4;        // weak pull of the FAP values towards 0 (× their own curvature)
   // Pull of the inner lip corners' FAPs (6, 7, 12, 13) to the outer corners' (53, 54, 59,
   // 60), on their difference in FAP units (× their curvature): where the lips meet, the
   // two corners move together unless the image says otherwise. 0: independent.
@@ -80,15 +80,19 @@ struct TrackOptions {
 
 struct TrackSummary {
   int frames = 0;
-  double lost_fraction = 0;           // KLT: mean share of nodes lost per frame
-  double mean_residual = 0;           // model: mean robust RMS intensity residual (grey levels)
-                                      // over the frames the face was seen in
-  double track_seconds = 0;           // time spent tracking, decoding excluded (anchoring included)
-  double anchor_seconds = 0;          // of which landmarks: dlib's detector and refits
-  int anchor_attempts = 0;            // frames where the detector looked for the face
-  double detect_seconds = 0;          // of anchor_seconds, the detector's
-  int refits = 0;                     // frames where the shape predictor refitted in the box
-  int reinitialised = 0;              // anchorings that found the face lost and started again
+  double lost_fraction = 0;   // KLT: mean share of nodes lost per frame
+  double mean_residual = 0;   // model: mean robust RMS intensity residual (grey levels)
+                              // over the frames the face was seen in
+  double track_seconds = 0;   // time spent tracking, decoding excluded (anchoring included)
+  double anchor_seconds = 0;  // of which landmarks: dlib's detector and refits
+  int anchor_attempts = 0;    // frames where the detector looked for the face
+  double detect_seconds = 0;  // of anchor_seconds, the detector's
+  int refits = 0;             // frames where the shape predictor refitted in the box
+  int reinitialised = 0;      // anchorings that found the face lost and started again
+  int overruled = 0;          // frames the landmarks would have dragged: solved on the
+                              // appearance alone
+  double landmark_noise = 0;  // the landmarks' noise as measured at the end
+                              // (/ inter-ocular distance; TrackOptions::landmark_noise at least)
   std::vector<std::string> warnings;  // black, duplicated, … frames
 };
 
