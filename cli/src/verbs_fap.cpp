@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -162,6 +163,14 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
   verbs.push_back({cmd, [a] {
                      pipeline::ConvertOptions o = a->o;
                      o.inputs = a->files;
+                     // `-o out.csv` reads as a file but names a folder: refused, not made.
+                     if (const std::string ext = std::filesystem::path(o.output_dir).extension().string();
+                         !std::filesystem::is_directory(o.output_dir) &&
+                         (ext == ".fap" || ext == ".csv" || ext == ".json"))
+                       throw Error("-o names the folder that takes one output per input; to "
+                                   "convert one file, give both: fapkit convert INPUT " +
+                                       o.output_dir,
+                                   o.output_dir);
                      if (o.output_dir.empty()) {
                        if (a->files.size() != 2)
                          throw Error("give an input and an output, or inputs and -o DIR (" +

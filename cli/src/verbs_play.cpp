@@ -23,7 +23,7 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
       app.add_subcommand("play", "Play a FAP stream headlessly to PNG frames or a video (OSMesa)");
   struct Args {
     pipeline::PlayOptions o;
-    std::string size = "512x512", camera = "ortho";
+    std::string size, camera = "ortho";
   };
   auto a = std::make_shared<Args>();
   pipeline::PlayOptions& flags = a->o;
@@ -36,7 +36,9 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--texture", flags.texture,
                   "photo that textures the face (through the model's UVs)");
   cmd->add_option("--background", flags.background, "background colour #RRGGBB or image");
-  cmd->add_option("--size", a->size, "output size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--size", a->size,
+                  "output size WIDTHxHEIGHT (default: a --face's photo size, its longer side at "
+                  "most 1920; else 512x512)");
   cmd->add_option("--fps", flags.fps, "output frame rate (default: the stream's)")
       ->check(within(0.01, 1000));
   cmd->add_option("--camera", a->camera, "ortho or persp")->capture_default_str();
@@ -75,7 +77,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
            throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
          if (!o.inputs.empty() && o.output_dir.empty())
            throw Error("several inputs go with --output-dir DIR");
-         parse_size(a->size, o.width_px, o.height_px);
+         if (a->size.empty()) o.width_px = o.height_px = 0;  // the photo's, or 512 x 512
+         else parse_size(a->size, o.width_px, o.height_px);
          if (a->camera != "ortho" && a->camera != "persp")
            throw Error("--camera must be ortho or persp");
          o.perspective = a->camera == "persp";

@@ -125,6 +125,22 @@ void dress(Renderer& renderer, const PlayOptions& o, const Scene& sc) {
   }
 }
 
+// Unsized (0 × 0): a fitted face plays at its photo's size, its longer side at most 1920
+// pixels and both sides even (as video encoders want); a model at 512 × 512.
+PlayOptions sized_for(PlayOptions o, const Scene& sc) {
+  if (o.width_px != 0 || o.height_px != 0) return o;
+  o.width_px = o.height_px = 512;
+  if (sc.image_width > 0 && sc.image_height > 0) {
+    constexpr double kLongest = 1920;
+    const double k = std::min(1.0, kLongest / std::max(sc.image_width, sc.image_height));
+    const auto even = [&](int side) {
+      return std::max(16, 2 * static_cast<int>(std::lround(side * k / 2)));
+    };
+    o.width_px = even(sc.image_width), o.height_px = even(sc.image_height);
+  }
+  return o;
+}
+
 // Many streams, one renderer: each into its own folder of frames or video in output_dir.
 PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
   if (!o.fap.empty() || !o.anim.empty() || !o.contact_sheet.empty())
@@ -137,17 +153,19 @@ PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
   PlaySummary summary;
   summary.sink = o.output_dir;
   std::unique_ptr<Renderer> renderer;
+  PlayOptions sized = o;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     PlayOptions one = o;
     one.fap = inputs[i];
     // A bad input is reported and skipped, and leaves nothing; the others play.
     try {
       const Scene sc = one.face.empty() ? model_scene(one) : face_scene(one);
-      if (!renderer) {  // the same model, texture and background for every stream
-        renderer = std::make_unique<Renderer>(sc.model, render_options(o, sc));
-        dress(*renderer, o, sc);
+      if (!renderer) {  // the same model, texture, background and size for every stream
+        sized = sized_for(o, sc);
+        renderer = std::make_unique<Renderer>(sc.model, render_options(sized, sc));
+        dress(*renderer, sized, sc);
       }
-      auto sink = make_sink(outputs[i], sc.fps, {o.width_px, o.height_px});
+      auto sink = make_sink(outputs[i], sc.fps, {sized.width_px, sized.height_px});
       const fapkit::PlaySummary s = play_shapes(sc.shapes, *renderer, *sink, {});
       summary.files.push_back({inputs[i], outputs[i], s.frames, {}});
       summary.frames += s.frames;
@@ -167,16 +185,20 @@ PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
 
 }  // namespace
 
-PlaySummary run_play(const PlayOptions& o, const Progress& progress) {
+PlaySummary run_play(const PlayOptions& options, const Progress& progress) {
   constexpr int kMinSidePx = 16, kMaxSidePx = 8192;
-  if (o.width_px < kMinSidePx || o.height_px < kMinSidePx || o.width_px > kMaxSidePx ||
-      o.height_px > kMaxSidePx)
-    throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" + std::to_string(o.width_px) +
-                "x" + std::to_string(o.height_px) + "')");
-  if (!o.contact_sheet.empty()) check_image_path(o.contact_sheet, "--contact-sheet");
-  if (!o.output_dir.empty()) return play_many(o, progress);
-  if (o.fap.empty() == o.anim.empty()) throw Error("give either --fap X.fap or --anim anim.json");
-  const Scene sc = o.anim.empty() && o.face.empty() ? model_scene(o) : face_scene(o);
+  const bool sized = options.width_px != 0 || options.height_px != 0;
+  if (sized && (options.width_px < kMinSidePx || options.height_px < kMinSidePx ||
+                options.width_px > kMaxSidePx || options.height_px > kMaxSidePx))
+    throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" +
+                std::to_string(options.width_px) + "x" + std::to_string(options.height_px) + "')");
+  if (!options.contact_sheet.empty()) check_image_path(options.contact_sheet, "--contact-sheet");
+  if (!options.output_dir.empty()) return play_many(options, progress);
+  if (options.fap.empty() == options.anim.empty())
+    throw Error("give either --fap X.fap or --anim anim.json");
+  const Scene sc =
+      options.anim.empty() && options.face.empty() ? model_scene(options) : face_scene(options);
+  const PlayOptions o = sized_for(options, sc);
   Renderer renderer(sc.model, render_options(o, sc));
   dress(renderer, o, sc);
   const int n = static_cast<int>(sc.shapes.size());

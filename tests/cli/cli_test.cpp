@@ -122,6 +122,13 @@ TEST_F(CliTest, ConvertManyInputsIntoAFolder) {
   EXPECT_NE(three.output.find("give an input and an output, or inputs and -o DIR"),
             std::string::npos)
       << three.output;
+  // `-o out.csv` names a file where a folder is meant: refused, nothing made.
+  const auto file_like = run_fapkit("convert " + (dir_ / "in" / "a.fap").string() + " -o " +
+                                    (dir_ / "a.csv").string());
+  EXPECT_EQ(file_like.exit_code, 2);
+  EXPECT_NE(file_like.output.find("to convert one file, give both"), std::string::npos)
+      << file_like.output;
+  EXPECT_FALSE(fs::exists(dir_ / "a.csv"));
   // info and validate take folders too.
   const auto info = run_fapkit("validate " + (dir_ / "in").string());
   EXPECT_EQ(info.exit_code, 0) << info.output;

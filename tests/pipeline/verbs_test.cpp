@@ -6,10 +6,12 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/fitted_face.h"
 #include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
@@ -122,6 +124,15 @@ TEST_F(PipelineVerbs, FitTrackEncodeApplyClonePlayExport) {
   EXPECT_EQ(p50.fps, 50);
   EXPECT_GE(p50.frames, 23);
   EXPECT_TRUE(p50.notes.empty());
+  // Unsized, a stream on a fitted face plays at its photo's size (the model alone, 512²).
+  pipeline::PlayOptions unsized = on_face;
+  unsized.width_px = unsized.height_px = 0;
+  unsized.output = (dir_ / "frames_photo_size").string();
+  pipeline::run_play(unsized);
+  const cv::Mat played = cv::imread((dir_ / "frames_photo_size" / "frame_00000.png").string());
+  const FittedFace fitted = read_fitted_face_file(fit.output);
+  EXPECT_EQ(played.cols, fitted.image_width);
+  EXPECT_EQ(played.rows, fitted.image_height);
   on_face.background = "#0000zz";  // not a colour: refused, not black
   on_face.output = (dir_ / "frames_bad").string();
   EXPECT_THROW(pipeline::run_play(on_face), Error);

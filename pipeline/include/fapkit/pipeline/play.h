@@ -16,6 +16,7 @@ struct PlayOptions {
   ModelSpec model;         // with `fap` alone
   std::string texture;     // photo that textures the face (through the model's UVs)
   std::string background;  // #RRGGBB or an image; default: the face's photo, or grey
+  // 0 × 0: a fitted face's photo size (its longer side at most 1920), else 512 × 512
   int width_px = 512, height_px = 512;
   double fps = 0;  // output frame rate; 0: the stream's (animations play at their own)
   bool perspective = false, wireframe = false, fdp_points = false;
