@@ -1,6 +1,6 @@
 #include "fapkit/player/face_judge.h"
 
-#include <fcntl.h>
+#include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -48,10 +48,24 @@ int run(const std::vector<std::string>& argv, std::string& out, std::string& err
   posix_spawn_file_actions_destroy(&actions);
   ::close(out_pipe[1]), ::close(err_pipe[1]);
   if (spawned == 0) {
-    // stderr is small (a message); read stdout to the end, then stderr.
+    // Both pipes read as they fill: a child that writes much to stderr (tfjs's warnings)
+    // would block on it while we waited for stdout's end.
+    pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+    std::string* sink[2] = {&out, &err};
     char buf[8192];
-    for (ssize_t n; (n = ::read(out_pipe[0], buf, sizeof buf)) > 0;) out.append(buf, n);
-    for (ssize_t n; (n = ::read(err_pipe[0], buf, sizeof buf)) > 0;) err.append(buf, n);
+    for (int open = 2; open > 0;) {
+      if (::poll(fds, 2, -1) < 0) break;
+      for (int i = 0; i < 2; ++i) {
+        if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
+        if (n > 0) {
+          sink[i]->append(buf, static_cast<std::size_t>(n));
+        } else {
+          fds[i].fd = -1;  // its end: poll ignores it from now on
+          --open;
+        }
+      }
+    }
   }
   ::close(out_pipe[0]), ::close(err_pipe[0]);
   if (spawned != 0) return -1;
@@ -87,8 +101,8 @@ std::vector<FaceJudgement> judge_faces(const std::vector<fs::path>& images) {
   std::string out, err;
   const int rc = run(argv, out, err);
   if (rc != 0)
-    throw Failure("the face judge (" + judge_script().string() + ") exited " +
-                  std::to_string(rc) + ": " + printable(err, 400));
+    throw Failure("the face judge (" + judge_script().string() + ") exited " + std::to_string(rc) +
+                  ": " + printable(err, 400));
   std::vector<FaceJudgement> judged;
   std::istringstream lines(out);
   for (std::string line; std::getline(lines, line);) {
@@ -136,7 +150,8 @@ std::vector<int> apex_frames(const FapStream& stream, double share) {
   for (const FapFrame& f : stream.frames) {
     double top = 0;
     for (int fap = 3; fap <= kNumFaps; ++fap)
-      if (f.has(fap) && (fap <= 22 || (fap >= 31 && fap <= 47) || fap >= 51)) top = std::max(top, std::abs(double(f.get(fap))));
+      if (f.has(fap) && (fap <= 22 || (fap >= 31 && fap <= 47) || fap >= 51))
+        top = std::max(top, std::abs(double(f.get(fap))));
     m.push_back(top);
   }
   const double top = m.empty() ? 0 : *std::max_element(m.begin(), m.end());

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
+#include "fapkit/base/error.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/expression_profiles.h"
 #include "fapkit/face/model_io.h"
@@ -57,10 +60,9 @@ TEST(ExpressionJudge, AnIndependentClassifierReadsEachProfileOnTheHead) {
 
 // The verdict's arithmetic on known judgements, and the apex of a known stream.
 TEST(ExpressionJudge, VerdictAndApexOnKnownAnswers) {
-  const std::vector<FaceJudgement> j = {
-      {true, {{"happy", 0.7}, {"neutral", 0.3}}},
-      {true, {{"happy", 0.5}, {"neutral", 0.5}}},
-      {false, {}}};
+  const std::vector<FaceJudgement> j = {{true, {{"happy", 0.7}, {"neutral", 0.3}}},
+                                        {true, {{"happy", 0.5}, {"neutral", 0.5}}},
+                                        {false, {}}};
   const ExpressionVerdict v = expression_verdict("joy", j);
   EXPECT_EQ(v.expected, "happy");
   EXPECT_EQ(v.read, "happy");
@@ -82,6 +84,35 @@ TEST(ExpressionJudge, VerdictAndApexOnKnownAnswers) {
   }
   EXPECT_EQ(apex_frames(s), (std::vector<int>{2, 3}));
   EXPECT_EQ(apex_frames(s, 0.7), (std::vector<int>{2, 3, 4}));
+}
+
+// The judge's pipes: a child that writes 256 KiB to stderr before its answers (more than a
+// pipe holds) is read to its end, not waited on for ever; a failing one is reported with
+// its message. A stand-in script, through FAPKIT_FACE_JUDGE; needs node.
+TEST(ExpressionJudge, AChattyOrFailingJudgeIsReadToTheEnd) {
+  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "node is not installed";
+  const fs::path dir = fs::temp_directory_path() / ("fapkit_judge_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path chatty = dir / "chatty.cjs", failing = dir / "failing.cjs";
+  std::ofstream(chatty) << "process.stderr.write('w'.repeat(262144));\n"
+                           "for (const f of process.argv.slice(2))\n"
+                           "  console.log(JSON.stringify({found: true, expressions: {happy: 0.9, "
+                           "neutral: 0.1}}));\n";
+  std::ofstream(failing) << "process.stderr.write('no model here\\n'); process.exit(3);\n";
+  setenv("FAPKIT_FACE_JUDGE", chatty.c_str(), 1);
+  const std::vector<FaceJudgement> j = judge_faces({dir / "a.png", dir / "b.png"});
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_TRUE(j[1].found);
+  EXPECT_DOUBLE_EQ(j[1].expressions.at("happy"), 0.9);
+  setenv("FAPKIT_FACE_JUDGE", failing.c_str(), 1);
+  try {
+    judge_faces({dir / "a.png"});
+    ADD_FAILURE() << "a judge that exits 3 was taken at its word";
+  } catch (const Failure& e) {
+    EXPECT_NE(std::string(e.what()).find("exited 3: no model here"), std::string::npos) << e.what();
+  }
+  unsetenv("FAPKIT_FACE_JUDGE");
+  fs::remove_all(dir);
 }
 
 }  // namespace
