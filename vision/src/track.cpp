@@ -229,14 +229,9 @@ class LandmarkFeed {
   // and over a wider basin, so it cannot drag a face the appearance holds. It is measured
   // where the tracker kept its solution (a frame solved on the appearance alone counts,
   // so a detector that would drag the face is seen for what it is).
-  // Overruled on kStreak frames in a row, the detector is set aside at once, until its
-  // next detections measure it again.
-  void observed(const Points2& pos, bool overruled) {
+  void observed(const Points2& pos) {
     if (targets_.empty() || !(iod_ > 0)) return;
     spread2_ = 0.9 * spread2_ + 0.1 * std::pow(disagreement(pos), 2);
-    streak_ = overruled ? streak_ + 1 : 0;
-    constexpr int kStreak = 5;
-    if (streak_ >= kStreak) spread2_ = std::max(spread2_, std::pow(3.01 * o_.landmark_noise, 2));
   }
   double noise() const { return std::max(o_.landmark_noise, std::sqrt(spread2_)); }
   double noise_px() const { return noise() * iod_; }
@@ -299,7 +294,6 @@ class LandmarkFeed {
   cv::Vec4d box_in_points_;  // (x0, y0, w, h) of the box in units of the points' box
   std::vector<std::pair<int, Eigen::Vector2d>> targets_;
   double iod_ = 0;
-  int streak_ = 0;      // frames overruled in a row
   double spread2_ = 0;  // the measured noise, squared (fractions of the inter-ocular distance)
 };
 
@@ -377,7 +371,7 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
     pos = tracker.update(grey, &residual, &lost, anchors.empty() ? nullptr : &anchors,
                          feed ? feed->targets() : nullptr, feed ? feed->noise_px() : 0,
                          feed ? feed->trust() : 1, &unpulled);
-    if (feed && !lost) feed->observed(pos, unpulled);
+    if (feed && !lost) feed->observed(pos);
     sum.overruled += unpulled;
     sum.track_seconds += since(t0);
     if (lost)
