@@ -196,7 +196,7 @@ class LandmarkFeed {
       if (const Landmarks68* lm = given(index)) pull_to(*lm);
       return;
     }
-    if (!box_ || !(trust() > 0)) return;
+    if (!box_) return;
     const auto t0 = Clock::now();
     pull_to(detector_->fit_in(frame, *box_));
     ++sum.refits;
@@ -231,16 +231,18 @@ class LandmarkFeed {
   // so a detector that would drag the face is seen for what it is).
   void observed(const Points2& pos) {
     if (targets_.empty() || !(iod_ > 0)) return;
-    spread2_ = 0.9 * spread2_ + 0.1 * std::pow(disagreement(pos), 2);
+    // One frame counts for at most twice the noise so far: a moment's disagreement (a hand
+    // over the mouth) does not set the detector aside; one that persists does, in about
+    // ten frames.
+    const double m = std::min(disagreement(pos), 2 * noise());
+    spread2_ = 0.9 * spread2_ + 0.1 * m * m;
   }
   double noise() const { return std::max(o_.landmark_noise, std::sqrt(spread2_)); }
   double noise_px() const { return noise() * iod_; }
-  // Past 3 × landmark_noise the detector is not pulled to at all, and not refitted between
-  // its detections, which go on measuring it (and find the face again if it is lost).
-  double trust() const {
-    const double r = o_.landmark_noise / noise();
-    return r < 1.0 / 3 ? 0.0 : r * r;
-  }
+  // (Setting the detector aside past 3 × landmark_noise, refits skipped, made the drawn face
+  // track faster, but on cap13_edit2 it left 60–160 frames without landmarks and the
+  // played-back stream worse: 0.0133–0.0136 of the inter-ocular distance against 0.0129.)
+  double trust() const { return std::pow(o_.landmark_noise / noise(), 2); }
   const char* source() const { return detector_ ? "dlib finds" : "the landmark file has"; }
 
  private:
