@@ -221,27 +221,21 @@ class LandmarkFeed {
   const std::vector<std::pair<int, Eigen::Vector2d>>* targets() const {
     return targets_.empty() ? nullptr : &targets_;
   }
-  // The detector's noise as this track measures it: how far its points lie from where the
-  // tracked face put them (the median over the points, / inter-ocular distance), averaged
-  // over the frames (its RMS, over about the last ten). It earns the landmarks their
-  // weight: below TrackOptions::landmark_noise they pull with landmark_weight; a detector
-  // that keeps disagreeing — a face it misreads, a drawn one — pulls by (noise / measured)²
-  // and over a wider basin, so it cannot drag a face the appearance holds. It is measured
-  // where the tracker kept its solution (a frame solved on the appearance alone counts,
-  // so a detector that would drag the face is seen for what it is).
-  void observed(const Points2& pos) {
+  // The detector's noise as this track measures it: on the frames it detects on, how far
+  // its points lie from where the appearance alone puts the face (the median over the
+  // points, / inter-ocular distance), averaged over those frames (an RMS; each counts for
+  // at most twice the noise so far, so one bad frame does not condemn it). It earns the
+  // landmarks their weight: up to TrackOptions::landmark_noise they pull with
+  // landmark_weight; a detector that keeps disagreeing — a face it misreads, a drawn one —
+  // pulls by (noise / measured)², over a wider basin, and is overruled where it would drag
+  // a face the appearance holds (ModelTracker::update).
+  void measure(const Points2& alone) {
     if (targets_.empty() || !(iod_ > 0)) return;
-    // One frame counts for at most twice the noise so far: a moment's disagreement (a hand
-    // over the mouth) does not set the detector aside; one that persists does, in about
-    // ten frames.
-    const double m = std::min(disagreement(pos), 2 * noise());
-    spread2_ = 0.9 * spread2_ + 0.1 * m * m;
+    const double m = std::min(disagreement(alone), 2 * noise());
+    spread2_ = 0.5 * spread2_ + 0.5 * m * m;
   }
   double noise() const { return std::max(o_.landmark_noise, std::sqrt(spread2_)); }
   double noise_px() const { return noise() * iod_; }
-  // (Setting the detector aside past 3 × landmark_noise, refits skipped, made the drawn face
-  // track faster, but on cap13_edit2 it left 60–160 frames without landmarks and the
-  // played-back stream worse: 0.0133–0.0136 of the inter-ocular distance against 0.0129.)
   double trust() const { return std::pow(o_.landmark_noise / noise(), 2); }
   const char* source() const { return detector_ ? "dlib finds" : "the landmark file has"; }
 
@@ -355,7 +349,8 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
     t0 = Clock::now();
     std::vector<std::pair<int, Eigen::Vector2d>> anchors;
     const bool degraded = !recent.empty() && recent.back() > o.anchor_residual * median_of(recent);
-    if (feed && (index % std::max(1, o.anchor_every) == 0 || degraded)) {
+    const bool looked = feed && (index % std::max(1, o.anchor_every) == 0 || degraded);
+    if (looked) {
       if (const auto lm = feed->look(frame, index, sum)) {
         anchors = anchor_on(*lm, pos, frame, model, o, tracker, sum);
         if (!anchors.empty()) out.anchored.push_back(index);
@@ -370,10 +365,11 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
     }
     double residual = 0;
     bool lost = false, unpulled = false;
+    std::optional<Points2> alone;
     pos = tracker.update(grey, &residual, &lost, anchors.empty() ? nullptr : &anchors,
                          feed ? feed->targets() : nullptr, feed ? feed->noise_px() : 0,
-                         feed ? feed->trust() : 1, &unpulled);
-    if (feed && !lost) feed->observed(pos);
+                         feed ? feed->trust() : 1, &unpulled, looked, &alone);
+    if (feed && alone) feed->measure(*alone);
     sum.overruled += unpulled;
     sum.track_seconds += since(t0);
     if (lost)

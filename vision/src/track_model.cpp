@@ -418,7 +418,8 @@ ModelTracker::~ModelTracker() = default;
 Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* anchors,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* landmarks,
-                             double noise_px, double trust, bool* unpulled) {
+                             double noise_px, double trust, bool* unpulled, bool probe,
+                             std::optional<Points2>* alone) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
   const Points2 local_before = m.local;
@@ -459,20 +460,24 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     return std::pair{rms, gone};
   };
   auto [rms, gone] = solve(true);
-  // Pulled to where the appearance disagrees — the face not seen, or its residual well
-  // above the usual (1.5 ×, and 2 grey levels; and on the first frame, to learn the
-  // usual) — the frame is solved on
-  // its appearance alone, and that is kept when it matches the image twice as well.
+  // A second solve on the appearance alone: where the pulled face is not seen; on a probe
+  // frame, to measure the landmarks against (`alone`); and, once their measured noise has
+  // risen (trust below ½), where the pull lifts the residual well above the usual (1.5 ×
+  // and 2 grey levels). Kept where the pulled face is lost, or, for a distrusted source,
+  // where it matches the image twice as well.
   const bool pulled = (anchors && !anchors->empty()) || (landmarks && !landmarks->empty());
-  if (unpulled) *unpulled = false;
+  const bool distrusted = trust < 0.5;
   constexpr double kRise = 2;  // grey levels: a rise above the usual worth a second look
-  if (pulled && (gone || !(m.usual_rms > 0) ||
-                 rms > std::max(m.o.anchor_residual * m.usual_rms, m.usual_rms + kRise))) {
+  const bool risen =
+      m.usual_rms > 0 && rms > std::max(m.o.anchor_residual * m.usual_rms, m.usual_rms + kRise);
+  if (unpulled) *unpulled = false;
+  if (pulled && (gone || (probe && alone) || (distrusted && risen))) {
     const Eigen::VectorXd theta_pulled = m.theta;
     const Points2 local_pulled = m.local;
-    const auto [alone, alone_gone] = solve(false);
-    if (!alone_gone && (gone || alone < 0.5 * rms)) {
-      rms = alone, gone = false;
+    const auto [alone_rms, alone_gone] = solve(false);
+    if (alone && !alone_gone) *alone = m.tracked();
+    if (!alone_gone && (gone || (distrusted && alone_rms < 0.5 * rms))) {
+      rms = alone_rms, gone = false;
       if (unpulled) *unpulled = true;
     } else {
       m.theta = theta_pulled, m.local = local_pulled;
