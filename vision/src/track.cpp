@@ -364,13 +364,13 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
       feed->refit(frame, index, sum);
     }
     double residual = 0;
-    bool lost = false, unpulled = false;
+    bool lost = false, overruled = false;
     std::optional<Points2> alone;
     pos = tracker.update(grey, &residual, &lost, anchors.empty() ? nullptr : &anchors,
                          feed ? feed->targets() : nullptr, feed ? feed->noise_px() : 0,
-                         feed ? feed->trust() : 1, &unpulled, looked, &alone);
+                         feed ? feed->trust() : 1, &overruled, looked ? &alone : nullptr);
     if (feed && alone) feed->measure(*alone);
-    sum.overruled += unpulled;
+    sum.overruled += overruled;
     sum.track_seconds += since(t0);
     if (lost)
       sum.warnings.push_back(frames.current_name() + ": the face is not seen; held where it was");

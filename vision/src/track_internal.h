@@ -24,16 +24,16 @@ class ModelTracker {
   // `landmarks`: vertex → pixel positions a landmark detector found in this frame, pulled
   // robustly (TrackOptions::landmark_weight × `trust`); `noise_px` their noise. When the
   // face is not seen under those pulls, the frame is solved again on its appearance alone
-  // and kept (`unpulled`) if that sees it: a detection elsewhere cannot take the face with
-  // it. On a `probe` frame the appearance-alone solution is also made and returned in
-  // `alone`, for the caller to measure its landmarks against; a source it distrusts
+  // and kept (`overruled`) if that sees it: a detection elsewhere cannot take the face with
+  // it. Given `alone`, the appearance-alone solution is also made and returned there, for the
+  // caller to measure its landmarks against; a source it distrusts
   // (`trust` < ½) is also overruled where its pull lifts the residual well above the usual
   // and the appearance alone matches the image twice as well.
   Points2 update(const cv::Mat& grey, double* residual = nullptr, bool* lost = nullptr,
                  const std::vector<std::pair<int, Eigen::Vector2d>>* anchors = nullptr,
                  const std::vector<std::pair<int, Eigen::Vector2d>>* landmarks = nullptr,
-                 double noise_px = 0, double trust = 1, bool* unpulled = nullptr,
-                 bool probe = false, std::optional<Points2>* alone = nullptr);
+                 double noise_px = 0, double trust = 1, bool* overruled = nullptr,
+                 std::optional<Points2>* alone = nullptr);
   // Starts again from a similarity placing the neutral's `anchors` vertices on their
   // targets, FAPs at rest (after the face was lost).
   void reset(const std::vector<std::pair<int, Eigen::Vector2d>>& anchors);

@@ -418,7 +418,7 @@ ModelTracker::~ModelTracker() = default;
 Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* anchors,
                              const std::vector<std::pair<int, Eigen::Vector2d>>* landmarks,
-                             double noise_px, double trust, bool* unpulled, bool probe,
+                             double noise_px, double trust, bool* overruled,
                              std::optional<Points2>* alone) {
   Impl& m = *impl_;
   const Eigen::VectorXd before = m.theta;
@@ -460,8 +460,8 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     return std::pair{rms, gone};
   };
   auto [rms, gone] = solve(true);
-  // A second solve on the appearance alone: where the pulled face is not seen; on a probe
-  // frame, to measure the landmarks against (`alone`); and, once their measured noise has
+  // A second solve on the appearance alone: where the pulled face is not seen; where asked
+  // (`alone`), to measure the landmarks against; and, once their measured noise has
   // risen (trust below ½), where the pull lifts the residual well above the usual (1.5 ×
   // and 2 grey levels). Kept where the pulled face is lost, or, for a distrusted source,
   // where it matches the image twice as well.
@@ -470,15 +470,15 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
   constexpr double kRise = 2;  // grey levels: a rise above the usual worth a second look
   const bool risen =
       m.usual_rms > 0 && rms > std::max(m.o.anchor_residual * m.usual_rms, m.usual_rms + kRise);
-  if (unpulled) *unpulled = false;
-  if (pulled && (gone || (probe && alone) || (distrusted && risen))) {
+  if (overruled) *overruled = false;
+  if (pulled && (gone || alone || (distrusted && risen))) {
     const Eigen::VectorXd theta_pulled = m.theta;
     const Points2 local_pulled = m.local;
     const auto [alone_rms, alone_gone] = solve(false);
     if (alone && !alone_gone) *alone = m.tracked();
     if (!alone_gone && (gone || (distrusted && alone_rms < 0.5 * rms))) {
       rms = alone_rms, gone = false;
-      if (unpulled) *unpulled = true;
+      if (overruled) *overruled = true;
     } else {
       m.theta = theta_pulled, m.local = local_pulled;
     }
