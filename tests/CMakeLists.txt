@@ -42,7 +42,7 @@ add_test(NAME install_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 endif()
 fapkit_test(face_tests face/head_test.cpp face/model_io_test.cpp face/deform_test.cpp face/animate_test.cpp
-  face/action_units_test.cpp face/expression_profiles_test.cpp
+  face/action_units_test.cpp face/expression_profiles_test.cpp face/landmark_track_test.cpp
   LIBS fapkit::face)
 fapkit_test(player_tests player/renderer_test.cpp player/image_io_test.cpp player/video_sink_test.cpp
   player/expression_judge_test.cpp

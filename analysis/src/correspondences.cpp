@@ -5,8 +5,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "fapkit/face/deform.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/deform.h"
 
 namespace fapkit {
 Similarity fit_similarity(const std::vector<Eigen::Vector2d>& src,
@@ -43,7 +43,8 @@ struct Click {
   Eigen::Vector2d model_xy, pixel;
 };
 
-std::vector<Click> resolve_clicks(const FaceModel& model, const std::vector<Correspondence>& clicks) {
+std::vector<Click> resolve_clicks(const FaceModel& model,
+                                  const std::vector<Correspondence>& clicks) {
   std::vector<Click> cs;
   for (const Correspondence& c : clicks) {
     Click k;
@@ -171,10 +172,12 @@ std::vector<Correspondence> read_correspondences(std::string_view text, std::str
 }
 
 std::vector<Correspondence> landmarks_to_correspondences(const Landmarks68& points,
-                                                         const FaceModel& model) {
+                                                         const FaceModel& model,
+                                                         const LipRest& rest) {
+  const Landmarks68 read = lips_at_rest(points, rest);
   std::vector<Correspondence> out;
   for (const LandmarkFdp& e : landmark_fdp_map())
-    if (model.fdp.count(e.fdp)) out.push_back({e.fdp, -1, landmark_fdp_position(points, e)});
+    if (model.fdp.count(e.fdp)) out.push_back({e.fdp, -1, landmark_fdp_position(read, e)});
   return out;
 }
 

@@ -8,10 +8,10 @@
 #include "fapkit/analysis/correspondences.h"
 #include "fapkit/analysis/encode.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/face/action_units.h"
-#include "fapkit/face/deform.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/action_units.h"
+#include "fapkit/face/deform.h"
 
 namespace fapkit {
 namespace {
@@ -58,8 +58,7 @@ Timeline timeline(const LandmarkTrack& track, double min_confidence) {
   for (const LandmarkFrame& f : track.frames) {
     const auto i = static_cast<std::size_t>(f.number - t.first);
     t.frames[i] = &f;
-    if (is_confident(f, min_confidence))
-      t.measured.push_back(static_cast<int>(i));
+    if (is_confident(f, min_confidence)) t.measured.push_back(static_cast<int>(i));
   }
   if (t.measured.empty())
     throw Error("no frame has the face at confidence ≥ " + std::to_string(min_confidence) +
@@ -161,7 +160,8 @@ class FapFollower {
     for (std::size_t c = 0; c < seen_.size(); ++c)
       a.col(static_cast<Eigen::Index>(c)) = seen_rows.col(seen_[c]);
     Eigen::MatrixXd normal = a.transpose() * a;
-    normal.diagonal().array() += 1e-9 * normal.trace() / std::max(1.0, static_cast<double>(normal.rows()));
+    normal.diagonal().array() +=
+        1e-9 * normal.trace() / std::max(1.0, static_cast<double>(normal.rows()));
     solve_ = normal.ldlt().solve(a.transpose());
   }
 
@@ -220,8 +220,10 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
   else
     check_image_size(m.image_width, m.image_height, "--image-size");
   FitSummary fit;
-  FittedFace face = fit_face(model, landmarks_to_correspondences(neutral, model), m.image_width,
-                             m.image_height, {}, &fit);
+  const LipRest rest = lip_rest(neutral);
+  const Landmarks68 neutral_read = lips_at_rest(neutral, rest);
+  FittedFace face = fit_face(model, landmarks_to_correspondences(neutral, model, rest),
+                             m.image_width, m.image_height, {}, &fit);
   face.model = model_spec;
 
   // The mapped FDP points pull (each vertex once); the pupils are estimates and follow.
@@ -248,10 +250,12 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
   Points2 pulled(static_cast<Eigen::Index>(pulls.size()), 2);
   const std::vector<unsigned char> all_lost(follows.size(), 1);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const Landmarks68 p = o.keep_head_motion ? points[i] : stabilised(points[i], neutral);
+    const Landmarks68 p =
+        lips_at_rest(o.keep_head_motion ? points[i] : stabilised(points[i], neutral), rest);
     for (std::size_t k = 0; k < pulls.size(); ++k)
       pulled.row(static_cast<Eigen::Index>(k)) =
-          (landmark_fdp_position(p, *pulled_by[k]) - landmark_fdp_position(neutral, *pulled_by[k]))
+          (landmark_fdp_position(p, *pulled_by[k]) -
+           landmark_fdp_position(neutral_read, *pulled_by[k]))
               .transpose();
     m.frames.push_back(Points2(neutral_px + follower.follow(pulled, action_units[i])));
     const bool measured =

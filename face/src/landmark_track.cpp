@@ -1,5 +1,7 @@
 #include "fapkit/face/landmark_track.h"
 
+#include <algorithm>
+
 namespace fapkit {
 
 const std::vector<LandmarkFdp>& landmark_fdp_map() {
@@ -54,5 +56,47 @@ Eigen::Vector2d landmark_fdp_position(const Landmarks68& points, const LandmarkF
 }
 
 double interocular(const Landmarks68& points) { return (points[36] - points[45]).norm(); }
+
+namespace {
+
+constexpr std::array<std::array<int, 2>, 3> kFacingLips = {{{61, 67}, {62, 66}, {63, 65}}};
+
+// The face's down direction in the image: the eye line turned a quarter (y down).
+Eigen::Vector2d face_down(const Landmarks68& p) {
+  const Eigen::Vector2d e = (p[45] - p[36]).normalized();
+  return {-e.y(), e.x()};
+}
+
+}  // namespace
+
+LipRest lip_rest(const Landmarks68& neutral) {
+  LipRest rest;
+  const double iod = interocular(neutral);
+  if (!(iod > 0)) return rest;
+  const Eigen::Vector2d down = face_down(neutral);
+  for (std::size_t k = 0; k < kFacingLips.size(); ++k) {
+    const auto [upper, lower] = kFacingLips[k];
+    rest.gap[k] = (neutral[lower] - neutral[upper]).dot(down) / iod;
+    if (rest.gap[k] > kShutLipsGap) return LipRest{};  // an open mouth
+  }
+  return rest;
+}
+
+Landmarks68 lips_at_rest(const Landmarks68& points, const LipRest& rest) {
+  Landmarks68 out = points;
+  const double iod = interocular(points);
+  if (!(iod > 0)) return out;
+  const Eigen::Vector2d down = face_down(points);
+  for (std::size_t k = 0; k < kFacingLips.size(); ++k) {
+    const auto [upper, lower] = kFacingLips[k];
+    const double r = std::max(0.0, rest.gap[k]);
+    const double gap = (points[lower] - points[upper]).dot(down) / iod;
+    const double read = gap >= r ? gap - r : std::min(gap, 0.0);
+    const Eigen::Vector2d shift = (gap - read) / 2 * iod * down;
+    out[upper] += shift;
+    out[lower] -= shift;
+  }
+  return out;
+}
 
 }  // namespace fapkit

@@ -2,14 +2,14 @@
 
 #include <filesystem>
 
-#include "fapkit/vision/fit.h"
-#include "fapkit/vision/landmarks.h"
-#include "fapkit/vision/track.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/output_plan.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
+#include "fapkit/vision/fit.h"
+#include "fapkit/vision/landmarks.h"
+#include "fapkit/vision/track.h"
 
 namespace fs = std::filesystem;
 
@@ -56,7 +56,7 @@ std::vector<Correspondence> find_correspondences(const FitOptions& o, const cv::
   const LandmarkDetector detector(o.landmark_model);
   if (const auto lm = detector.detect(photo)) {
     s.found_by = "dlib landmarks";
-    return landmarks_to_correspondences(*lm, m);
+    return landmarks_to_correspondences(*lm, m, lip_rest(*lm));
   }
   s.warnings.push_back("dlib finds no face in " + o.image +
                        "; Haar cascades and mean proportions instead");

@@ -184,8 +184,13 @@ class LandmarkFeed {
   }
   // The first box: the face on the neutral frame. (Not a measure of the detector's noise:
   // there, the fit may be what is wrong.)
+  // Its inner lips are the rest the others' are read against (LipRest).
   void start(const cv::Mat& frame) {
-    if (o_.landmark_weight > 0 && detector_) detect(frame);
+    if (o_.landmark_weight > 0 && detector_) {
+      if (const auto lm = detect(frame)) rest_ = lip_rest(*lm);
+    } else if (const Landmarks68* lm = given(0)) {
+      rest_ = lip_rest(*lm);
+    }
     targets_.clear();
   }
   // A frame between detections: the predictor refitted in the box (or the given frame's).
@@ -265,7 +270,7 @@ class LandmarkFeed {
     return lm;
   }
   void pull_to(const Landmarks68& lm) {
-    for (const Correspondence& c : landmarks_to_correspondences(lm, model_))
+    for (const Correspondence& c : landmarks_to_correspondences(lm, model_, rest_))
       if (const auto it = vertex_.find(c.fdp); it != vertex_.end())
         targets_.emplace_back(it->second, c.pixel);
     iod_ = interocular(lm);
@@ -290,6 +295,7 @@ class LandmarkFeed {
   cv::Vec4d box_in_points_;  // (x0, y0, w, h) of the box in units of the points' box
   std::vector<std::pair<int, Eigen::Vector2d>> targets_;
   double iod_ = 0;
+  LipRest rest_;        // the neutral frame's inner lips
   double spread2_ = 0;  // the measured noise, squared (fractions of the inter-ocular distance)
 };
 

@@ -58,8 +58,10 @@ Similarity fit_similarity(const std::vector<Eigen::Vector2d>& src,
                           const std::vector<Eigen::Vector2d>& dst);
 
 // The landmark mapping applied (fapkit/face/landmark_track.h): one correspondence per FDP
-// point the model has.
+// point the model has, the inner lips read relative to `rest` (a neutral's own
+// `lip_rest(points)` closes its shut lips).
 std::vector<Correspondence> landmarks_to_correspondences(const Landmarks68& points,
-                                                         const FaceModel& model);
+                                                         const FaceModel& model,
+                                                         const LipRest& rest = {});
 
 }  // namespace fapkit

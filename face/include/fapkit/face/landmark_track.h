@@ -79,4 +79,22 @@ Eigen::Vector2d landmark_fdp_position(const Landmarks68& points, const LandmarkF
 // The inter-ocular distance (outer eye corners 36–45), the unit landmark errors are given in.
 double interocular(const Landmarks68& points);
 
+// Shut lips, as a detector reads them: dlib puts the facing inner-lip points (61–67, 62–66,
+// 63–65) of closed lips 0.013–0.03 of the inter-ocular distance apart (cap12_edit,
+// cap13_edit2, franck). A face fitted with that gap shows its teeth through it, and one
+// tracked with it opens its lips where the person's are shut. So the inner lips are read
+// relative to the neutral's: `LipRest` holds the neutral's gap per facing pair (signed,
+// + apart, along the face's down direction, / inter-ocular distance), and `lips_at_rest`
+// takes that gap off a frame's — a gap up to the rest's reads as shut, a wider one as
+// that much less open, lips pressed past each other (a synthetic face's) stay so.
+// A neutral counts as shut up to kShutLipsGap; a wider one is an open mouth, kept open.
+inline constexpr double kShutLipsGap = 0.05;
+struct LipRest {
+  std::array<double, 3> gap{};  // pairs 61–67, 62–66, 63–65; zeros: read as detected
+};
+// The neutral's rest: its own gaps if its lips count as shut, else zeros.
+LipRest lip_rest(const Landmarks68& neutral);
+// The landmarks with the inner lips read relative to `rest` (the identity for zeros).
+Landmarks68 lips_at_rest(const Landmarks68& points, const LipRest& rest);
+
 }  // namespace fapkit
