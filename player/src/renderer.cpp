@@ -1,6 +1,6 @@
-#include "renderer_impl.h"
-
 #include <algorithm>
+
+#include "renderer_impl.h"
 
 namespace fapkit {
 
@@ -87,6 +87,16 @@ Renderer::Renderer(const FaceModel& model, const RenderOptions& options)
     for (int v = 0; v < s.head.face_vertices; ++v) s.atlas_vertex[v] = true;
     for (const HeadMesh::Eye& e : s.head.eyes)
       for (int v : e.vertices) s.atlas_vertex[v] = true;
+    s.mouth_vertex.assign(s.head.vertex_count(), false);
+    for (std::size_t t = 0; t < s.head.triangles.size(); ++t) {
+      const HeadPart p = s.head.parts[t];
+      if (p == HeadPart::Teeth || p == HeadPart::Tongue || p == HeadPart::Mouth)
+        for (int v : s.head.triangles[t]) s.mouth_vertex[v] = true;
+    }
+    const std::array<const char*, 4> lips = {"2.2", "2.3", "2.4", "2.5"};
+    for (std::size_t k = 0; k < lips.size(); ++k)
+      if (const auto it = model.fdp.find(lips[k]); it != model.fdp.end() && !it->second.empty())
+        s.lips[k] = it->second[0];
   }
   s.create_context(options_);
   s.create_buffers();
@@ -168,9 +178,26 @@ void Renderer::set_background(const cv::Mat& bgr) {
 // carries its own light and the person's own lines, so on it by less: at 0.45 the played
 // face's dlib landmarks drift (resynth on cap13_edit2 0.74 against 0.69 without folds), at
 // 0.2 they hold (0.70), and face-api reads the fitted target's expressions as well or better.
+//
+// The teeth and tongue sit in the lips' shadow until the lips part: lit fully from a gap of
+// kLitGap of the mouth's width (about 7 mm on a 50 mm mouth), kShutLight at none. Lit
+// regardless, lips a pixel apart showed a white line of teeth where the person's were shut
+// (cap12_edit: dlib read them parted by 0.05 of the inter-ocular distance where the video's
+// were at 0.015).
+float Renderer::Impl::mouth_light(const Vertices& control) const {
+  constexpr double kLitGap = 0.15, kShutLight = 0.2;
+  if (std::find(lips.begin(), lips.end(), -1) != lips.end()) return 1.f;
+  const Eigen::Vector3d upper = control.row(lips[0]), lower = control.row(lips[1]);
+  const double width = (control.row(lips[2]) - control.row(lips[3])).norm();
+  if (!(width > 0)) return 1.f;
+  const double x = std::clamp((lower - upper).norm() / (kLitGap * width), 0.0, 1.0);
+  return static_cast<float>(kShutLight + (1 - kShutLight) * x * x * (3 - 2 * x));
+}
+
 void Renderer::Impl::head_records(const Vertices& control) {
   constexpr float kFoldDepth = 0.45f, kPhotoFoldDepth = 0.2f, kFoldFrom = 0.02f, kFoldFull = 0.15f;
   const Vertices shape = head.shape(control);
+  const float in_mouth = mouth_light(control);
   const Vertices normals = vertex_normals(shape, head.triangles);
   const std::vector<float> compressed = folds ? head.compression(shape) : std::vector<float>{};
   for (int v = 0; v < head.vertex_count(); ++v) {
@@ -181,6 +208,7 @@ void Renderer::Impl::head_records(const Vertices& control) {
       const float x = std::clamp((compressed[v] - kFoldFrom) / (kFoldFull - kFoldFrom), 0.f, 1.f);
       shade = 1.f - (photo ? kPhotoFoldDepth : kFoldDepth) * x * x * (3 - 2 * x);
     }
+    if (mouth_vertex[v]) shade *= in_mouth;
     for (int k = 0; k < 3; ++k) {
       r.pos[k] = static_cast<float>(shape(v, k));
       r.normal[k] = static_cast<float>(normals(v, k));

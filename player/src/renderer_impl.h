@@ -1,21 +1,20 @@
 #pragma once
 #define GL_GLEXT_PROTOTYPES 1
-#include "fapkit/player/renderer.h"
-
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/osmesa.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat4x4.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "fapkit/face/head.h"
 #include "fapkit/base/error.h"
-
+#include "fapkit/face/head.h"
+#include "fapkit/player/renderer.h"
 
 // The renderer's state and its GL helpers, shared by renderer.cpp (camera, drawing,
 // read-back) and renderer_gl.cpp (the context, shaders, buffers and offscreen targets).
@@ -43,7 +42,6 @@ struct VertexRecord {
   float colour[3];
 };
 
-
 }  // namespace render_gl
 
 using render_gl::VertexRecord;
@@ -62,10 +60,12 @@ struct Renderer::Impl {
   GLuint texture = 0, background_texture = 0, atlas = 0;
   GLuint fbo = 0, fbo_colour = 0, fbo_depth = 0;  // multisampled, when anti-aliased
   bool textured = false;
-  std::vector<Eigen::Vector2d> uvs;       // top-down, per control vertex (photo)
-  std::vector<Eigen::Vector2d> head_uvs;  // the photo's, per head vertex
-  std::vector<bool> atlas_vertex;         // the face's and eyeballs': coloured by the atlas
-  bool folds = true;                      // RenderOptions::folds
+  std::vector<Eigen::Vector2d> uvs;         // top-down, per control vertex (photo)
+  std::vector<Eigen::Vector2d> head_uvs;    // the photo's, per head vertex
+  std::vector<bool> atlas_vertex;           // the face's and eyeballs': coloured by the atlas
+  std::vector<bool> mouth_vertex;           // teeth, tongue, cavity: in the lips' shadow
+  std::array<int, 4> lips{-1, -1, -1, -1};  // control vertices of FDP 2.2, 2.3, 2.4, 2.5
+  bool folds = true;                        // RenderOptions::folds
   std::vector<VertexRecord> records;
   std::vector<float> lines, points;
   std::vector<std::array<int, 2>> edges;
@@ -84,6 +84,7 @@ struct Renderer::Impl {
   void resolve(const RenderOptions& o);
   void set_camera(const RenderOptions& o);
   void head_records(const Vertices& shape);
+  float mouth_light(const Vertices& control) const;  // the teeth's light: how far the lips part
   void control_records(const Vertices& shape);
   void draw_background(const RenderOptions& o);
   void draw_face(const RenderOptions& o, const Vertices& shape);

@@ -186,6 +186,21 @@ TEST(HeadRendering, OpenJawShowsTeeth) {
   EXPECT_EQ(closed_teeth, 0) << "closed lips hide the teeth";
 }
 
+// Lips barely apart (a pixel or two at 512²) leave the teeth in their shadow: lit anyway,
+// they drew a white line where a person's mouth shows a dark one.
+TEST(HeadRendering, LipsBarelyApartKeepTheTeethInShadow) {
+  HeadView v;
+  const Vertices ajar = v.a.shape(frame({{4, -40}, {5, -40}}));
+  const cv::Rect box = mouth_box(v, ajar);
+  const double gap =
+      (v.r.project(*v.m.fdp_position("2.3", ajar)) - v.r.project(*v.m.fdp_position("2.2", ajar)))
+          .norm();
+  const int ajar_teeth = teeth_pixels(v.r.render(ajar), box);
+  std::printf("lips %.1f px apart: %d teeth-bright pixels\n", gap, ajar_teeth);
+  EXPECT_GT(gap, 1.5) << "the lips part";
+  EXPECT_EQ(ajar_teeth, 0);
+}
+
 TEST(HeadRendering, RaisedBrowsChangeTheBrowArea) {
   HeadView v;
   const cv::Mat neutral = v.at({});
