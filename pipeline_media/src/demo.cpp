@@ -9,27 +9,27 @@
 
 #include "demo_report.h"
 #include "fapkit/analysis/dataset.h"
-#include "fapkit/vision/fit.h"
 #include "fapkit/analysis/roundtrip.h"
-#include "fapkit/vision/synth.h"
 #include "fapkit/analysis/synthesis.h"
-#include "fapkit/vision/track.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/parallel.h"
 #include "fapkit/converters/gltf.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
-#include "fapkit/base/parallel.h"
 #include "fapkit/pipeline/analyze.h"
 #include "fapkit/pipeline/encode.h"
 #include "fapkit/pipeline/fit.h"
 #include "fapkit/pipeline/resynth.h"
-#include "fapkit/pipeline/track.h"
 #include "fapkit/pipeline/synth.h"
+#include "fapkit/pipeline/track.h"
 #include "fapkit/player/face_judge.h"
 #include "fapkit/player/play.h"
 #include "fapkit/player/sinks.h"
+#include "fapkit/vision/fit.h"
+#include "fapkit/vision/synth.h"
+#include "fapkit/vision/track.h"
 #include "synth_camera.h"
 
 namespace fs = std::filesystem;
@@ -341,7 +341,8 @@ void real_video_stage(DemoRun& run) {
   r.video = run.o.real_video;
   r.frames = ts.tracker.frames;
   r.track_fps = ts.tracker.track_seconds > 0 ? ts.tracker.frames / ts.tracker.track_seconds : 0;
-  r.landmark_share = ts.tracker.track_seconds > 0 ? ts.tracker.anchor_seconds / ts.tracker.track_seconds : 0;
+  r.landmark_share =
+      ts.tracker.track_seconds > 0 ? ts.tracker.anchor_seconds / ts.tracker.track_seconds : 0;
   r.faps = static_cast<int>(es.faps);
   r.bounded_faps = static_cast<int>(es.bound.size());
   ResynthOptions ro;
@@ -439,10 +440,10 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
   const RenderOptions ro = target_camera(run, t);
   Renderer renderer(t.model, ro);
   renderer.set_texture(t.photo, t.face.photo_uvs());
-  renderer.set_background(t.photo);
+  renderer.set_background(background_without_face(t.photo, t.face.photo_uvs(), t.model.triangles));
   const FaceAnimator animator(t.model);
   const GltfHead head = gltf_head(t.model, true);  // the photo's face, and the mouth
-  RenderOptions head_camera;  // the full head, as `fapkit play` draws it
+  RenderOptions head_camera;                       // the full head, as `fapkit play` draws it
   head_camera.width = head_camera.height = run.o.quick ? 256 : 512;
   Renderer head_renderer(builtin_face(), head_camera);
   const FaceAnimator head_animator(builtin_face());
@@ -470,8 +471,10 @@ void synthesis_stage(DemoRun& run, const Target& t, const fs::path& dir) {
     run.summary.faps.push_back(r.fap);
     if (run.progress) run.progress("apply + play + export", ++done, total);
   }
-  run.finish_stage("apply, play (PNG, video, contact sheet; the target and the built-in head) "
-                   "and export (.glb) for " + std::to_string(total) + " expressions");
+  run.finish_stage(
+      "apply, play (PNG, video, contact sheet; the target and the built-in head) "
+      "and export (.glb) for " +
+      std::to_string(total) + " expressions");
 }
 
 // Up to 8 of a stream's apex frames (fapkit/player/face_judge.h), evenly spread.
@@ -528,9 +531,9 @@ void judge_stage(DemoRun& run, const fs::path& target_dir) {
     run.summary.verdicts.push_back(v);
   }
   const std::string n = std::to_string(run.summary.verdicts.size());
-  run.finish_stage("expression classifier (face-api): " + std::to_string(head_recognized) +
-                   " of " + n + " recognized on the built-in head, " +
-                   std::to_string(target_recognized) + " of " + n + " on the target");
+  run.finish_stage("expression classifier (face-api): " + std::to_string(head_recognized) + " of " +
+                   n + " recognized on the built-in head, " + std::to_string(target_recognized) +
+                   " of " + n + " on the target");
 }
 
 }  // namespace
@@ -541,8 +544,8 @@ namespace {
 std::set<fs::path> paths_under(const fs::path& root) {
   std::set<fs::path> out;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec))
+  for (auto it = fs::recursive_directory_iterator(root, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
     out.insert(it->path());
   return out;
 }

@@ -1,4 +1,3 @@
-#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/resynth.h"
 
 #include <chrono>
@@ -6,18 +5,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/analysis/fitted_face.h"
-#include "fapkit/vision/landmarks.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/analysis/synthesis.h"
-#include "fapkit/vision/track.h"
-#include "fapkit/converters/fap_table_io.h"
-#include "fapkit/face/model_io.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/base/output_plan.h"
+#include "fapkit/converters/fap_table_io.h"
+#include "fapkit/face/model_io.h"
 #include "fapkit/fap/ops.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/renderer.h"
 #include "fapkit/player/sinks.h"
+#include "fapkit/vision/landmarks.h"
+#include "fapkit/vision/track.h"
 
 namespace fapkit::pipeline {
 namespace {
@@ -28,8 +28,9 @@ constexpr int kSheetPairs = 12;
 void draw_points(cv::Mat& img, const Landmarks68& p, const cv::Scalar& colour) {
   const int r = std::max(1, img.cols / 240);
   for (const Eigen::Vector2d& q : p)
-    cv::circle(img, cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))),
-               r, colour, cv::FILLED, cv::LINE_AA);
+    cv::circle(
+        img, cv::Point(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y()))),
+        r, colour, cv::FILLED, cv::LINE_AA);
 }
 
 // Real | played, each with its landmarks, the error written under them.
@@ -42,8 +43,10 @@ cv::Mat pair_image(cv::Mat real, cv::Mat played, const Landmarks68& real_points,
   char label[64];
   std::snprintf(label, sizeof label, "real | played   %.4f IOD", error);
   const double scale = std::max(0.4, pair.cols / 900.0);
-  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 3, cv::LINE_AA);
-  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, 1, cv::LINE_AA);
+  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {0, 0, 0}, 3,
+              cv::LINE_AA);
+  cv::putText(pair, label, {8, pair.rows - 10}, cv::FONT_HERSHEY_SIMPLEX, scale, {255, 255, 255}, 1,
+              cv::LINE_AA);
   return pair;
 }
 
@@ -61,17 +64,18 @@ void write_outputs(const ResynthOptions& o, const ResynthSummary& s, int total) 
   if (!o.plot.empty()) {
     std::vector<double> played(static_cast<std::size_t>(total), 0), still(played.size(), 0);
     for (std::size_t i = 0; i < s.frame.size(); ++i) {  // held until the next compared frame
-      const std::size_t end = i + 1 < s.frame.size() ? static_cast<std::size_t>(s.frame[i + 1]) : played.size();
+      const std::size_t end =
+          i + 1 < s.frame.size() ? static_cast<std::size_t>(s.frame[i + 1]) : played.size();
       for (auto f = static_cast<std::size_t>(s.frame[i]); f < end && f < played.size(); ++f)
         played[f] = s.played[i], still[f] = s.still[i];
     }
     char title[128];
     std::snprintf(title, sizeof title, "Re-synthesis: played %.4f, still face %.4f (ratio %.2f)",
                   s.median, s.still_median, s.ratio);
-    write_image(o.plot, plot_series({played, still}, {"the stream played on the face", "a still face"},
-                                    title, "dlib landmarks, error / inter-ocular distance"));
+    write_image(o.plot,
+                plot_series({played, still}, {"the stream played on the face", "a still face"},
+                            title, "dlib landmarks, error / inter-ocular distance"));
   }
-
 }
 
 }  // namespace
@@ -96,16 +100,18 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   RenderOptions ro;
   ro.width = ro.image_width = face.image_width;
   ro.height = ro.image_height = face.image_height;
-  Renderer renderer(face.as_model(base), ro);
-  renderer.set_background(photo);
+  const FaceModel model = face.as_model(base);
+  Renderer renderer(model, ro);
+  renderer.set_background(background_without_face(photo, face.photo_uvs(), model.triangles));
   renderer.set_texture(photo, face.photo_uvs());
   const LandmarkDetector detector(o.landmark_model);
 
   ResynthSummary s;
   std::optional<Landmarks68> still;  // the played stream's first frame
   cv::Mat real = photo;
-  const int total = std::min(static_cast<int>(anim.frames.size()),
-                             video.count() > 0 ? video.count() : static_cast<int>(anim.frames.size()));
+  const int total =
+      std::min(static_cast<int>(anim.frames.size()),
+               video.count() > 0 ? video.count() : static_cast<int>(anim.frames.size()));
   // The sheet's frames: evenly spaced compared frames (the nearest with faces in both).
   const int sheet_step = std::max(o.every, total / kSheetPairs);
   std::vector<cv::Mat> pairs;
@@ -127,21 +133,24 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
         s.still.push_back(still ? inner_landmark_error(*still, *truth) : 1.0);
         if (!o.sheet.empty() && f >= static_cast<int>(pairs.size()) * sheet_step &&
             static_cast<int>(pairs.size()) < kSheetPairs) {
-          pairs.push_back(pair_image(real.clone(), played_image.clone(), *truth, *played, s.played.back()));
+          pairs.push_back(
+              pair_image(real.clone(), played_image.clone(), *truth, *played, s.played.back()));
           pair_numbers.push_back(f);
         }
       }
     }
     if (progress) progress(f + 1, total);
   }
-  if (!still) throw Error("dlib finds no face on the stream's first frame played on the face", o.fap);
+  if (!still)
+    throw Error("dlib finds no face on the stream's first frame played on the face", o.fap);
   if (s.played.empty()) throw Error("dlib finds no face in any compared frame", o.video);
   s.median = median_of(s.played);
   s.still_median = median_of(s.still);
   s.ratio = s.still_median > 0 ? s.median / s.still_median : 0;
   write_outputs(o, s, total);
   if (!o.sheet.empty() && !pairs.empty())
-    write_image(o.sheet, contact_sheet(pairs, pair_numbers, 3, std::min(2 * face.image_width, 640)));
+    write_image(o.sheet,
+                contact_sheet(pairs, pair_numbers, 3, std::min(2 * face.image_width, 640)));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

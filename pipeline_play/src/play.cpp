@@ -1,4 +1,3 @@
-#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/play.h"
 
 #include <algorithm>
@@ -7,9 +6,10 @@
 #include <filesystem>
 
 #include "fapkit/analysis/synthesis.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/output_plan.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/ops.h"
 #include "fapkit/pipeline/inputs.h"
@@ -117,7 +117,7 @@ void dress(Renderer& renderer, const PlayOptions& o, const Scene& sc) {
   if (texture.empty() && !sc.photo.empty() && std::filesystem::exists(sc.photo))
     texture = read_image(sc.photo);
   if (background.empty() && o.background.empty() && !sc.photo.empty() && !texture.empty())
-    background = texture;  // a fitted face plays over its photo
+    background = background_without_face(texture, sc.uv, sc.model.triangles);  // its photo
   if (!background.empty()) renderer.set_background(background);
   if (!texture.empty()) {
     if (sc.uv.empty()) throw Error("the model has no UVs to map a texture with", o.model.model);

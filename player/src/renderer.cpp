@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <opencv2/photo.hpp>
 
 #include "renderer_impl.h"
 
@@ -395,6 +396,32 @@ cv::Mat Renderer::render(const Vertices& shape) {
   cv::Mat bgr;
   cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
   return bgr;
+}
+
+cv::Mat background_without_face(const cv::Mat& photo,
+                                const std::vector<Eigen::Vector2d>& uv_top_down,
+                                const std::vector<Triangle>& triangles) {
+  if (photo.empty()) return photo;
+  cv::Mat mask = cv::Mat::zeros(photo.size(), CV_8U);
+  for (const Triangle& t : triangles) {
+    std::array<cv::Point, 3> corners;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = static_cast<std::size_t>(t[static_cast<std::size_t>(k)]);
+      if (v >= uv_top_down.size() || !uv_top_down[v].allFinite()) inside = false;
+      if (!inside) break;
+      corners[static_cast<std::size_t>(k)] = {
+          static_cast<int>(std::lround(uv_top_down[v].x() * photo.cols)),
+          static_cast<int>(std::lround(uv_top_down[v].y() * photo.rows))};
+    }
+    if (inside) cv::fillConvexPoly(mask, corners.data(), 3, 255);
+  }
+  cv::erode(mask, mask, cv::Mat(), cv::Point(-1, -1), 2);
+  if (cv::countNonZero(mask) == 0) return photo;
+  cv::Mat bgr = photo, out;
+  if (photo.channels() == 4) cv::cvtColor(photo, bgr, cv::COLOR_BGRA2BGR);
+  cv::inpaint(bgr, mask, out, 3, cv::INPAINT_TELEA);
+  return out;
 }
 
 }  // namespace fapkit

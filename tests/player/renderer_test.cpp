@@ -384,6 +384,31 @@ TEST(Renderer, TexturesComeFromThePhoto) {
   EXPECT_THROW(r.set_texture(photo, {}), Error);
 }
 
+// The photo a fitted face plays over loses the face under the mesh (filled from around
+// it), keeps every pixel elsewhere, and the face at rest still covers what was filled.
+TEST(Renderer, TheBackgroundPhotoLosesTheFaceUnderTheMesh) {
+  cv::Mat photo(200, 200, CV_8UC3, cv::Scalar(90, 120, 160));
+  cv::circle(photo, {100, 95}, 10, cv::Scalar(0, 0, 0), -1);  // an eye
+  const std::vector<Eigen::Vector2d> uv = {{0.25, 0.25}, {0.75, 0.25}, {0.5, 0.8}};
+  const cv::Mat before = photo.clone();
+  const cv::Mat bg = background_without_face(photo, uv, {{0, 1, 2}});
+  ASSERT_EQ(bg.size(), photo.size());
+  ASSERT_EQ(bg.type(), photo.type());
+  const cv::Vec3b eye = bg.at<cv::Vec3b>(95, 100);
+  EXPECT_NEAR(eye[0], 90, 8);
+  EXPECT_NEAR(eye[1], 120, 8);
+  EXPECT_NEAR(eye[2], 160, 8);
+  cv::Mat mask = cv::Mat::zeros(photo.size(), CV_8U);
+  const std::array<cv::Point, 3> tri = {cv::Point(50, 50), cv::Point(150, 50), cv::Point(100, 160)};
+  cv::fillConvexPoly(mask, tri.data(), 3, 255);
+  cv::Mat diff;
+  cv::absdiff(photo, bg, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::countNonZero(diff & ~mask), 0) << "nothing outside the face changes";
+  EXPECT_EQ(cv::norm(photo, before, cv::NORM_INF), 0) << "the photo itself is left alone";
+  EXPECT_EQ(background_without_face(photo, uv, {}).data, photo.data) << "no mesh: the photo";
+}
+
 TEST(Renderer, BadOptionsAreRefused) {
   RenderOptions o;
   o.width = 100000;

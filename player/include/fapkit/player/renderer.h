@@ -79,4 +79,13 @@ class Renderer {
   RenderOptions options_;
 };
 
+// A fitted face's photo as the background it plays over, the face itself filled in from
+// around it: the pixels under the model's triangles at their photo UVs (v down), less a
+// pixel at the rim so that the face at rest covers them all. Over the photo as it is, a
+// face that turns or opens its mouth uncovered a second, still face beside the played one
+// (its eyes and nose, which a landmark detector then reads).
+cv::Mat background_without_face(const cv::Mat& photo,
+                                const std::vector<Eigen::Vector2d>& uv_top_down,
+                                const std::vector<Triangle>& triangles);
+
 }  // namespace fapkit
