@@ -51,6 +51,7 @@ target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc openc
 fapkit_test(analysis_tests analysis/encode_test.cpp analysis/statistics_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 fapkit_test(vision_tests vision/fit_test.cpp vision/track_test.cpp vision/synth_test.cpp
+  vision/landmarks_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 target_link_libraries(analysis_tests PRIVATE opencv_imgcodecs opencv_imgproc)
 target_link_libraries(vision_tests PRIVATE opencv_imgcodecs opencv_imgproc)

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "fapkit/face/animate.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/animate.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/fap/ops.h"
 
@@ -37,9 +37,10 @@ void set_bounded(FapFrame& frame, int fap, double value, EncodeReport* report) {
     auto it = std::find_if(report->bound.begin(), report->bound.end(),
                            [&](const RangeBinding& b) { return b.fap == fap; });
     if (it == report->bound.end()) {
-      it = report->bound.insert(std::upper_bound(report->bound.begin(), report->bound.end(), fap,
-                                                 [](int f, const RangeBinding& b) { return f < b.fap; }),
-                                RangeBinding{fap, 0, frame.number, value});
+      it = report->bound.insert(
+          std::upper_bound(report->bound.begin(), report->bound.end(), fap,
+                           [](int f, const RangeBinding& b) { return f < b.fap; }),
+          RangeBinding{fap, 0, frame.number, value});
     }
     ++it->frames;
     if (std::abs(value) > std::abs(it->extreme)) it->extreme = value;
@@ -111,8 +112,17 @@ std::vector<int> nodes_to_read(std::vector<int> rows, const std::vector<int>& fa
 // similarity U = A⁻¹ (also a similarity, [[u, −w], [w, u]]) and τ = −A⁻¹ t, the model is
 // U b + τ = Y + F α: linear in (u, w, τ, α), one least-squares solve. (Its residual is the
 // image's over the head's scale, the same for every node of the frame.)
+//
+// α is bounded (`lo`, `hi`: the human range, 0 below for a unidirectional FAP): a FAP whose
+// estimate leaves its bounds is held at the bound it crossed and the others are solved
+// again without it, until none crosses. Clamped only afterwards, the others kept what they
+// had taken on to balance it: the jaw of a mouth a little open in the neutral frame, read
+// closing (open_jaw < 0, clamped to 0), left the chin and the lower lip pulled down by
+// depress_chin and raise_b_midlip. `estimate` gets each FAP's value when it was held (what
+// the report tells), or its solved value.
 Eigen::VectorXd solve_in_head_frame(const Eigen::VectorXd& b, const Eigen::MatrixXd& Y,
-                                    const Eigen::MatrixXd& F) {
+                                    const Eigen::MatrixXd& F, const Eigen::VectorXd& lo,
+                                    const Eigen::VectorXd& hi, Eigen::VectorXd& estimate) {
   const Eigen::Index r = Y.rows(), K = F.cols();
   Eigen::MatrixXd M(2 * r, 4 + K);
   Eigen::VectorXd rhs(2 * r);
@@ -124,7 +134,32 @@ Eigen::VectorXd solve_in_head_frame(const Eigen::VectorXd& b, const Eigen::Matri
     rhs(2 * i + 1) = Y(i, 1);
   }
   M.rightCols(K) = -F;
-  return M.colPivHouseholderQr().solve(rhs).tail(K);
+  Eigen::VectorXd alpha = Eigen::VectorXd::Zero(K);
+  estimate.resize(K);
+  std::vector<char> held(static_cast<std::size_t>(K), 0);
+  for (Eigen::Index round = 0; round <= K; ++round) {
+    std::vector<Eigen::Index> free_cols = {0, 1, 2, 3};
+    Eigen::VectorXd target = rhs;
+    for (Eigen::Index k = 0; k < K; ++k)
+      if (held[static_cast<std::size_t>(k)])
+        target -= M.col(4 + k) * alpha(k);
+      else
+        free_cols.push_back(4 + k);
+    const Eigen::MatrixXd Mf = M(Eigen::all, free_cols);
+    const Eigen::VectorXd x = Mf.colPivHouseholderQr().solve(target);
+    bool crossed = false;
+    for (std::size_t j = 4; j < free_cols.size(); ++j) {
+      const Eigen::Index k = free_cols[j] - 4;
+      alpha(k) = estimate(k) = x(static_cast<Eigen::Index>(j));
+      if (alpha(k) < lo(k) || alpha(k) > hi(k)) {
+        alpha(k) = std::clamp(alpha(k), lo(k), hi(k));
+        held[static_cast<std::size_t>(k)] = 1;
+        crossed = true;
+      }
+    }
+    if (!crossed) break;
+  }
+  return alpha;
 }
 
 // The expression FAPs of upright pixel frames (+y up, frame 0 the neutral), read in the
@@ -133,7 +168,8 @@ Eigen::VectorXd solve_in_head_frame(const Eigen::VectorXd& b, const Eigen::Matri
 // X the neutral in 3-D, R_f the head's yaw and pitch (roll is in-plane, so A carries it
 // with the shift t and the scale), D_k the FAP fields on that neutral
 // (fapkit/face/animate.h: every vertex, as the model-based tracker deforms).
-FapStream encode_in_head_frame(const std::vector<Points2>& up, const std::vector<Eigen::Vector3d>& head,
+FapStream encode_in_head_frame(const std::vector<Points2>& up,
+                               const std::vector<Eigen::Vector3d>& head,
                                const std::vector<double>& depth, const std::vector<int>& measured,
                                const FaceModel& topology, double fps, EncodeReport* report) {
   const FaceModel face = neutral_in_3d(up[0], depth, topology);
@@ -149,15 +185,20 @@ FapStream encode_in_head_frame(const std::vector<Points2>& up, const std::vector
   X.rowwise() -= c;
   FapStream out;
   out.fps = fps;
-  Eigen::VectorXd b(2 * r);
+  Eigen::VectorXd b(2 * r), lo(K), hi(K), estimate(K);
+  for (Eigen::Index k = 0; k < K; ++k) {
+    const int fap = faps[static_cast<std::size_t>(k)];
+    const HumanRange range = human_range(fap);
+    lo(k) = fap_info(fap).bidirectional ? range.lo : 0.0;
+    hi(k) = range.hi;
+  }
   Eigen::MatrixXd Y(r, 2), F(2 * r, K);
   for (std::size_t f = 0; f < up.size(); ++f) {
     const Eigen::Vector3d angles = f < head.size() ? head[f] : Eigen::Vector3d::Zero();
-    const Eigen::Matrix<double, 2, 3> PR =
-        (Eigen::AngleAxisd(angles(1), Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(angles(0), Eigen::Vector3d::UnitX()))
-            .toRotationMatrix()
-            .topRows<2>();
+    const Eigen::Matrix<double, 2, 3> PR = (Eigen::AngleAxisd(angles(1), Eigen::Vector3d::UnitY()) *
+                                            Eigen::AngleAxisd(angles(0), Eigen::Vector3d::UnitX()))
+                                               .toRotationMatrix()
+                                               .topRows<2>();
     for (Eigen::Index i = 0; i < r; ++i) {
       const Eigen::Index v = rows[static_cast<std::size_t>(i)];
       Y.row(i) = (PR * X.row(v).transpose()).transpose();
@@ -169,8 +210,8 @@ FapStream encode_in_head_frame(const std::vector<Points2>& up, const std::vector
       for (Eigen::Index i = 0; i < r; ++i)
         F.block<2, 1>(2 * i, k) = PR * d.row(rows[static_cast<std::size_t>(i)]).transpose();
     }
-    out.frames.push_back(
-        fap_frame(static_cast<std::int64_t>(f), faps, solve_in_head_frame(b, Y, F), report));
+    solve_in_head_frame(b, Y, F, lo, hi, estimate);
+    out.frames.push_back(fap_frame(static_cast<std::int64_t>(f), faps, estimate, report));
   }
   return out;
 }

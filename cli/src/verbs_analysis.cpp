@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/landmark_track.h"
 #include "media.h"
 #include "progress.h"
 
@@ -251,7 +252,8 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--landmark-model", o->landmark_model,
                   "dlib's 68-point shape predictor (Debian libdlib-data)")
       ->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "per-frame errors (CSV: frame, played, still)");
+  cmd->add_option("-o,--output", o->output,
+                  "per-frame errors (CSV: frame, played, still, then each by face part)");
   cmd->add_option("--plot", o->plot, "those errors along the video (PNG)");
   cmd->add_option("--sheet", o->sheet,
                   "a contact sheet of real | played frames with dlib's landmarks (PNG)");
@@ -266,6 +268,11 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
                          "ratio %.2f (%.1f s)\n",
                          s.frames, s.real_found, s.played_found, s.median, s.still_median, s.ratio,
                          s.seconds);
+                     std::printf("by part (played / still):");
+                     for (std::size_t k = 0; k < s.part.size(); ++k)
+                       std::printf("%s %s %.4f / %.4f", k ? "," : "", kFacePartNames[k], s.part[k],
+                                   s.still_part[k]);
+                     std::printf("\n");
                      return 0;
                    }});
 }

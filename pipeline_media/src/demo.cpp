@@ -361,6 +361,8 @@ void real_video_stage(DemoRun& run) {
   r.median = rs.median;
   r.still_median = rs.still_median;
   r.ratio = rs.ratio;
+  r.part = rs.part;
+  r.still_part = rs.still_part;
   run.summary.real_video = r;
   run.finish_stage("real video: fit --auto, track --anchor, encode, resynth (" +
                    std::to_string(r.frames) + " frames)");

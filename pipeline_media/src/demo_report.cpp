@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "fapkit/face/landmark_track.h"
+
 namespace fapkit::pipeline {
 
 extern const char* const kDemoReportTemplate;  // demo_report.html, demo_report_html.cpp.in
@@ -76,9 +78,10 @@ std::string verdict_rows(const DemoSummary& s) {
     head += v.head.recognized;
     target += v.target.recognized;
   }
-  return rows + format("<tr><th class=\"name\" colspan=\"2\">recognized</th><th>%d of %zu</th>"
-                       "<th></th><th></th><th>%d of %zu</th><th></th><th></th></tr>\n",
-                       head, s.verdicts.size(), target, s.verdicts.size());
+  return rows + format(
+                    "<tr><th class=\"name\" colspan=\"2\">recognized</th><th>%d of %zu</th>"
+                    "<th></th><th></th><th>%d of %zu</th><th></th><th></th></tr>\n",
+                    head, s.verdicts.size(), target, s.verdicts.size());
 }
 
 // Per representative: the built-in head and the fitted target side by side.
@@ -159,14 +162,22 @@ std::string demo_report_html(const DemoOptions& o, const DemoSummary& s,
     real = format(
         "<p><code>%s</code>: %d frames, tracked at %.0f frames/s (dlib's landmarks %.0f %% of "
         "that time), %d FAPs encoded (%d bounded by the human range somewhere).</p>\n"
-        "<table><tr><th class=\"name\">stream played on the fitted face</th><th>median error / IOD</th></tr>\n"
+        "<table><tr><th class=\"name\">stream played on the fitted face</th><th>median error / "
+        "IOD</th></tr>\n"
         "<tr><td class=\"name\">the encoded .fap</td><td>%.4f</td></tr>\n"
         "<tr><td class=\"name\">a still face (its first frame)</td><td>%.4f</td></tr>\n"
-        "<tr><th class=\"name\">ratio (goal ≤ 0.70)</th><th>%.2f</th></tr></table>\n"
-        "<p>Every %d-th frame compared: %d, a face in %d real frames and %d played.</p>\n",
-        html_escape(r.video.filename().string()).c_str(), r.frames, r.track_fps, 100 * r.landmark_share,
-        r.faps, r.bounded_faps, r.median, r.still_median, r.ratio, r.every, r.compared, r.real_found,
-        r.played_found);
+        "<tr><th class=\"name\">ratio (goal ≤ 0.70)</th><th>%.2f</th></tr></table>\n",
+        html_escape(r.video.filename().string()).c_str(), r.frames, r.track_fps,
+        100 * r.landmark_share, r.faps, r.bounded_faps, r.median, r.still_median, r.ratio);
+    real +=
+        "<table><tr><th class=\"name\">by part</th><th>the .fap</th><th>a still face</th></tr>\n";
+    for (std::size_t k = 0; k < r.part.size(); ++k)
+      real += format("<tr><td class=\"name\">%s</td><td>%.4f</td><td>%.4f</td></tr>\n",
+                     kFacePartNames[k], r.part[k], r.still_part[k]);
+    real += format(
+        "</table>\n<p>Every %d-th frame compared: %d, a face in %d real frames and %d "
+        "played.</p>\n",
+        r.every, r.compared, r.real_found, r.played_found);
   }
   return fill_template(
       kDemoReportTemplate,

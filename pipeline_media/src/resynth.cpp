@@ -53,11 +53,20 @@ cv::Mat pair_image(cv::Mat real, cv::Mat played, const Landmarks68& real_points,
 // The per-frame errors as CSV, and as a plot along the video (`total` frames).
 void write_outputs(const ResynthOptions& o, const ResynthSummary& s, int total) {
   if (!o.output.empty()) {
-    std::string csv = "frame,played,still\n";
+    std::string csv = "frame,played,still";
+    for (const char* who : {"played", "still"})
+      for (const char* part : kFacePartNames) csv += std::string(",") + who + "_" + part;
+    csv += "\n";
     char row[96];
     for (std::size_t i = 0; i < s.frame.size(); ++i) {
-      std::snprintf(row, sizeof row, "%d,%.5f,%.5f\n", s.frame[i], s.played[i], s.still[i]);
+      std::snprintf(row, sizeof row, "%d,%.5f,%.5f", s.frame[i], s.played[i], s.still[i]);
       csv += row;
+      for (const auto* parts : {&s.played_parts[i], &s.still_parts[i]})
+        for (const double e : *parts) {
+          std::snprintf(row, sizeof row, ",%.5f", e);
+          csv += row;
+        }
+      csv += "\n";
     }
     write_file_atomic(o.output, csv);
   }
@@ -129,8 +138,15 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
       if (played) {
         ++s.played_found;
         s.frame.push_back(f);
-        s.played.push_back(inner_landmark_error(*played, *truth));
-        s.still.push_back(still ? inner_landmark_error(*still, *truth) : 1.0);
+        const InnerLandmarkError e = inner_landmark_error(*played, *truth);
+        InnerLandmarkError e_still;
+        e_still.all = 1.0;
+        e_still.part.fill(1.0);
+        if (still) e_still = inner_landmark_error(*still, *truth);
+        s.played.push_back(e.all);
+        s.still.push_back(e_still.all);
+        s.played_parts.push_back(e.part);
+        s.still_parts.push_back(e_still.part);
         if (!o.sheet.empty() && f >= static_cast<int>(pairs.size()) * sheet_step &&
             static_cast<int>(pairs.size()) < kSheetPairs) {
           pairs.push_back(
@@ -146,6 +162,13 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   if (s.played.empty()) throw Error("dlib finds no face in any compared frame", o.video);
   s.median = median_of(s.played);
   s.still_median = median_of(s.still);
+  for (std::size_t k = 0; k < s.part.size(); ++k) {
+    std::vector<double> played(s.frame.size()), still_part(s.frame.size());
+    for (std::size_t i = 0; i < s.frame.size(); ++i)
+      played[i] = s.played_parts[i][k], still_part[i] = s.still_parts[i][k];
+    s.part[k] = median_of(played);
+    s.still_part[k] = median_of(still_part);
+  }
   s.ratio = s.still_median > 0 ? s.median / s.still_median : 0;
   write_outputs(o, s, total);
   if (!o.sheet.empty() && !pairs.empty())

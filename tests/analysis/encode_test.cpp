@@ -6,10 +6,10 @@
 
 #include <cmath>
 
-#include "fapkit/vision/synth.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/human_range.h"
+#include "fapkit/vision/synth.h"
 
 namespace fapkit {
 namespace {
@@ -106,9 +106,11 @@ TEST(EncodeHeadFrame, ShiftZoomAndRollWithoutAnglesAreNotExpression) {
 // An impossible estimate (an upper lid closing by seven iris diameters) is bounded to the
 // human range, and the report says which FAP, on how many frames, from which, how far.
 TEST(EncodeHeadFrame, BoundsImpossibleValuesAndSaysWhere) {
-  const DynamicModel m = posed_track(
-      {{{}, {0, 0, 0}}, {{{19, 500}}, {0, 0, 0}}, {{{19, 7000}}, {0, 0, 0}}, {{{19, 7364}}, {0, 0, 0}}},
-      true);
+  const DynamicModel m = posed_track({{{}, {0, 0, 0}},
+                                      {{{19, 500}}, {0, 0, 0}},
+                                      {{{19, 7000}}, {0, 0, 0}},
+                                      {{{19, 7364}}, {0, 0, 0}}},
+                                     true);
   EncodeReport report;
   const FapStream s = encode_dynamic_model(m, builtin_face(), {}, &report);
   EXPECT_NEAR(s.frames[1].get(19), 500, 1);
@@ -119,6 +121,46 @@ TEST(EncodeHeadFrame, BoundsImpossibleValuesAndSaysWhere) {
   EXPECT_EQ(report.bound[0].frames, 2);
   EXPECT_EQ(report.bound[0].first, 2);
   EXPECT_NEAR(report.bound[0].extreme, 7364, 2);
+}
+
+// A bound holds the FAP that crosses it while the others are solved again: a jaw read
+// closing past the neutral (open_jaw −60, which cannot be: it is held at 0) leaves the
+// chin's and the lower lip's rise to the FAPs that can make it. Clamped only after the
+// solve, the others would keep the balance they struck with −60: the smile, and a chin
+// that does not move.
+TEST(EncodeHeadFrame, ABoundFapIsHeldAndTheOthersSolvedWithoutIt) {
+  const std::vector<std::pair<int, double>> smile = {{12, 200}, {13, 200}};
+  std::vector<std::pair<int, double>> closing = smile;
+  closing.push_back({3, -60});
+  const DynamicModel m = posed_track({{{}, {0, 0, 0}}, {closing, {0, 0, 0}}}, true);
+  const FapStream s = encode_dynamic_model(m, builtin_face());
+  EXPECT_EQ(s.frames[1].get(3), 0);  // unidirectional
+  EXPECT_NEAR(s.frames[1].get(12), 200, 20);
+  EXPECT_NEAR(s.frames[1].get(13), 200, 20);
+  // Played back through the frame's own scale and shift (posed_track), against the
+  // track's nodes, and against what clamping afterwards gives (the smile alone).
+  // Over the vertices the jaw moves.
+  const FaceAnimator animator(builtin_face());
+  const Vertices& jaw = animator.field(3);
+  const auto error = [&](const FapFrame& frame) {
+    const Vertices v = animator.shape(frame);
+    const double scale = 180 * 1.1, x0 = 327, y0 = 237;
+    double e2 = 0;
+    int count = 0;
+    for (Eigen::Index i = 0; i < v.rows(); ++i)
+      if (jaw.row(i).norm() > 1e-3 * jaw.cwiseAbs().maxCoeff()) {
+        e2 += (Eigen::Vector2d(x0 + scale * v(i, 0), y0 - scale * v(i, 1)) -
+               m.frames[1].row(i).transpose())
+                  .squaredNorm();
+        ++count;
+      }
+    return std::sqrt(e2 / count);
+  };
+  FapFrame smile_alone;
+  for (const auto& [fap, v] : smile) smile_alone.set(fap, static_cast<float>(v));
+  EXPECT_GT(s.frames[1].get(5), 20);  // raise_b_midlip: the lower lip rises with the chin
+  EXPECT_LT(error(s.frames[1]), 0.85 * error(smile_alone))
+      << error(s.frames[1]) << " px against " << error(smile_alone);
 }
 
 }  // namespace

@@ -3,19 +3,19 @@
 #include <dlib/image_processing.h>
 #include <dlib/image_processing/frontal_face_detector.h>
 #include <dlib/opencv.h>
-#include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/vision/track.h"
 #include "fapkit/base/error.h"
+#include "fapkit/vision/track.h"
 
 namespace fapkit {
 
@@ -62,7 +62,9 @@ std::optional<Landmarks68> LandmarkDetector::detect(const cv::Mat& bgr, cv::Rect
   if (faces.empty()) return std::nullopt;
   const auto l = *std::max_element(
       faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.area() < b.area(); });
-  const auto at = [&](long v) { return static_cast<long>(std::lround(static_cast<double>(v) / k)); };
+  const auto at = [&](long v) {
+    return static_cast<long>(std::lround(static_cast<double>(v) / k));
+  };
   const dlib::rectangle largest(at(l.left()), at(l.top()), at(l.right()), at(l.bottom()));
   if (box)
     *box = cv::Rect(static_cast<int>(largest.left()), static_cast<int>(largest.top()),
@@ -123,7 +125,7 @@ LandmarkAgreement compare_with_landmarks(FrameSource& frames, const DynamicModel
   return a;
 }
 
-double inner_landmark_error(const Landmarks68& played, const Landmarks68& real) {
+InnerLandmarkError inner_landmark_error(const Landmarks68& played, const Landmarks68& real) {
   constexpr int kFirst = 17, kCount = 68 - kFirst;
   Eigen::Matrix<double, 2, kCount> a, b;
   for (int i = 0; i < kCount; ++i) a.col(i) = played[kFirst + i], b.col(i) = real[kFirst + i];
@@ -132,7 +134,14 @@ double inner_landmark_error(const Landmarks68& played, const Landmarks68& real) 
   for (int i = 0; i < kCount; ++i)
     d[static_cast<std::size_t>(i)] =
         (T.topLeftCorner<2, 2>() * a.col(i) + T.topRightCorner<2, 1>() - b.col(i)).norm();
-  return median_of(d) / interocular(real);
+  const double iod = interocular(real);
+  InnerLandmarkError e;
+  for (std::size_t k = 0; k < e.part.size(); ++k)
+    e.part[k] = median_of(std::vector<double>(d.begin() + (kFacePartStart[k] - kFirst),
+                                              d.begin() + (kFacePartStart[k + 1] - kFirst))) /
+                iod;
+  e.all = median_of(d) / iod;
+  return e;
 }
 
 }  // namespace fapkit

@@ -32,6 +32,11 @@ namespace fapkit {
 
 using Landmarks68 = std::array<Eigen::Vector2d, 68>;
 
+// The inner parts of the 68 points: brows 17–26, nose 27–35, eyes 36–47, mouth 48–67
+// (kFacePartStart[k] up to kFacePartStart[k + 1]).
+inline constexpr std::array<const char*, 4> kFacePartNames = {"brows", "nose", "eyes", "mouth"};
+inline constexpr std::array<int, 5> kFacePartStart = {17, 27, 36, 48, 68};
+
 // The action units OpenFace 2.0 estimates intensities (0–5) of, in its column order
 // (AU01_r … AU45_r).
 inline constexpr std::array<int, 17> kOpenFaceActionUnits = {1,  2,  4,  5,  6,  7,  9,  10, 12,

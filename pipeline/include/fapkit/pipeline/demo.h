@@ -24,6 +24,7 @@
 // contact sheet), in the report beside the synthetic figures.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -35,7 +36,7 @@ namespace fapkit::pipeline {
 
 struct DemoOptions {
   std::filesystem::path out;
-  int persons = 20;  // the median of fewer misses the prototypes by up to 11 % on its own
+  int persons = 20;    // the median of fewer misses the prototypes by up to 11 % on its own
   bool quick = false;  // 4 persons, 320×240, short sequences: about 10 s
   unsigned seed = 1;
   std::filesystem::path guard_model;  // empty: no guard population
@@ -65,12 +66,13 @@ struct GuardRoundTrip {
 
 struct DemoRealVideo {
   std::filesystem::path video;
-  int frames = 0;             // tracked
-  double track_fps = 0;       // decoding excluded
-  double landmark_share = 0;  // of the tracking time, dlib's
+  int frames = 0;                  // tracked
+  double track_fps = 0;            // decoding excluded
+  double landmark_share = 0;       // of the tracking time, dlib's
   int faps = 0, bounded_faps = 0;  // encoded; of them, bounded by the human range
   int compared = 0, real_found = 0, played_found = 0, every = 1;
   double median = 0, still_median = 0, ratio = 0;  // resynth
+  std::array<double, 4> part{}, still_part{};      // … by face part (brows, nose, eyes, mouth)
 };
 
 struct DemoMotion {

@@ -11,6 +11,7 @@
 // stream worth having scores well below it.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -20,10 +21,10 @@
 namespace fapkit::pipeline {
 
 struct ResynthOptions {
-  std::string video;  // the real video (or folder of frames) the stream was made from
-  std::string face;   // its fitted face (fapkit fit on the first frame)
-  std::string fap;    // the stream (.fap/.csv/.json); resampled to the video's rate
-  std::string output;  // optional: per-frame errors as CSV (frame, played, still)
+  std::string video;   // the real video (or folder of frames) the stream was made from
+  std::string face;    // its fitted face (fapkit fit on the first frame)
+  std::string fap;     // the stream (.fap/.csv/.json); resampled to the video's rate
+  std::string output;  // optional: per-frame errors as CSV (frame, played, still, then by part)
   std::string plot;    // optional PNG: those errors along the video
   std::string sheet;   // optional PNG: real | played pairs, dlib's landmarks drawn on both
   std::string landmark_model = kDefaultLandmarkModel;
@@ -36,10 +37,13 @@ struct ResynthSummary {
   int played_found = 0;  // … and in the played frame
   double median = 0;     // over the frames with a face in both
   double still_median = 0;
-  double ratio = 0;      // median / still_median
-  std::vector<int> frame;                 // per compared frame with both faces
-  std::vector<double> played, still;      // its errors
-  int bounded_faps = 0;                   // (filled by callers that encode: the demo)
+  double ratio = 0;                            // median / still_median
+  std::array<double, 4> part{}, still_part{};  // the medians by face part (FacePart order:
+                                               // brows, nose, eyes, mouth)
+  std::vector<int> frame;                      // per compared frame with both faces
+  std::vector<double> played, still;           // its errors
+  std::vector<std::array<double, 4>> played_parts, still_parts;  // … by face part
+  int bounded_faps = 0;  // (filled by callers that encode: the demo)
   double seconds = 0;
 };
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "fapkit/vision/fit.h"
 #include "fapkit/analysis/track_options.h"
 #include "fapkit/face/landmark_track.h"
+#include "fapkit/vision/fit.h"
 
 namespace fapkit {
 
@@ -53,7 +53,12 @@ LandmarkAgreement compare_with_landmarks(FrameSource& frames, const DynamicModel
 // How far a played face's landmarks lie from a real face's, expression only: the 51 inner
 // points (17–67: brows, nose, eyes, mouth) of `played` aligned on `real`'s by the
 // least-squares similarity (so head pose, size and place do not count), then the median
-// point distance over `real`'s inter-ocular distance.
-double inner_landmark_error(const Landmarks68& played, const Landmarks68& real);
+// point distance over `real`'s inter-ocular distance — over all 51, and over each part's
+// points under the same alignment (which part of the face a stream gets wrong).
+struct InnerLandmarkError {
+  double all = 0;
+  std::array<double, 4> part{};  // by face part (kFacePartNames, fapkit/face/landmark_track.h)
+};
+InnerLandmarkError inner_landmark_error(const Landmarks68& played, const Landmarks68& real);
 
 }  // namespace fapkit
