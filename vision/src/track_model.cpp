@@ -262,7 +262,47 @@ Eigen::VectorXd ModelTracker::Impl::step_of(const Eigen::MatrixXd& B) const {
     grad(a) += c * u / pa;
     grad(b) -= c * u / pb;
   }
-  return -H.ldlt().solve(grad);
+  return bounded_step(H, grad);
+}
+
+// −H⁻¹ g, with each FAP the step would carry out of its bounds (what a face can do,
+// fapkit/fap/human_range.h; unidirectional ones not below 0) held at the bound it crosses
+// and the rest solved again given that: clamped only afterwards, the others would keep
+// what they took on to balance it.
+Eigen::VectorXd ModelTracker::Impl::bounded_step(const Eigen::MatrixXd& H,
+                                                 const Eigen::VectorXd& grad) const {
+  Eigen::VectorXd step = -H.ldlt().solve(grad);
+  std::vector<char> held(static_cast<std::size_t>(K), 0);
+  for (int round = 0; round < 4; ++round) {
+    bool crossed = false;
+    for (int c = 0; c < K; ++c) {
+      const double to = theta(kPose + c) + step(kPose + c);
+      if (!held[static_cast<std::size_t>(c)] && (to < lo[c] || to > hi[c])) {
+        held[static_cast<std::size_t>(c)] = 1;
+        crossed = true;
+      }
+    }
+    if (!crossed) break;
+    std::vector<Eigen::Index> free_dims, held_dims;
+    for (Eigen::Index d = 0; d < H.rows(); ++d) {
+      const bool h = d >= kPose && d < kPose + K && held[static_cast<std::size_t>(d - kPose)];
+      (h ? held_dims : free_dims).push_back(d);
+    }
+    Eigen::VectorXd fixed(static_cast<Eigen::Index>(held_dims.size()));
+    for (std::size_t i = 0; i < held_dims.size(); ++i) {
+      const int c = static_cast<int>(held_dims[i] - kPose);
+      fixed(static_cast<Eigen::Index>(i)) =
+          std::clamp(theta(kPose + c) + step(kPose + c), lo[c], hi[c]) - theta(kPose + c);
+    }
+    const Eigen::MatrixXd Hff = H(free_dims, free_dims);
+    const Eigen::VectorXd rhs = -(grad(free_dims) + H(free_dims, held_dims) * fixed);
+    const Eigen::VectorXd free_step = Hff.ldlt().solve(rhs);
+    for (std::size_t i = 0; i < free_dims.size(); ++i)
+      step(free_dims[i]) = free_step(static_cast<Eigen::Index>(i));
+    for (std::size_t i = 0; i < held_dims.size(); ++i)
+      step(held_dims[i]) = fixed(static_cast<Eigen::Index>(i));
+  }
+  return step;
 }
 
 double ModelTracker::Impl::align(const Level& lv, int l, int iterations) {
@@ -284,11 +324,7 @@ double ModelTracker::Impl::align(const Level& lv, int l, int iterations) {
     theta += step;
     // Within what a face can do (fapkit/fap/human_range.h), and unidirectional FAPs do
     // not go negative.
-    for (int c = 0; c < K; ++c) {
-      const HumanRange r = human_range(faps[c]);
-      const double lo = fap_info(faps[c]).bidirectional ? r.lo * peak[c] : 0.0;
-      theta(kPose + c) = std::clamp(theta(kPose + c), lo, r.hi * peak[c]);
-    }
+    for (int c = 0; c < K; ++c) theta(kPose + c) = std::clamp(theta(kPose + c), lo[c], hi[c]);
     // Converged when no vertex moves by more than a hundredth of a pixel (at this level).
     const Eigen::VectorXd moved = B.topRows(2 * n) * step;
     if (moved.cwiseAbs().maxCoeff() * s < o.converged_px) break;
@@ -385,6 +421,11 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
     depth_cols.push_back(f.col(2) / peak);
   }
   m.K = static_cast<int>(cols.size());
+  for (int k = 0; k < m.K; ++k) {  // θ is in units of each field's peak
+    const HumanRange r = human_range(m.faps[k]);
+    m.lo.push_back(fap_info(m.faps[k]).bidirectional ? r.lo * m.peak[k] : 0.0);
+    m.hi.push_back(r.hi * m.peak[k]);
+  }
   for (int k = 0; k < m.K; ++k)
     for (int j = 0; j < m.K; ++j) {
       const int a = m.faps[k], b = m.faps[j];

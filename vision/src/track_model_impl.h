@@ -144,8 +144,9 @@ struct ModelTracker::Impl {
   int n = 0;        // vertices
   Points2 neutral;  // N × 2 pixels
   Eigen::Vector2d center;
-  std::vector<int> faps;     // FAP of each deformation column
-  std::vector<double> peak;  // its largest vertex displacement per FAP unit (pixels)
+  std::vector<int> faps;       // FAP of each deformation column
+  std::vector<double> peak;    // its largest vertex displacement per FAP unit (pixels)
+  std::vector<double> lo, hi;  // its bounds in θ: the human range (≥ 0 if unidirectional)
   // Pairs of columns pulled together on their difference in FAP units, and the pull: an
   // inner lip corner's FAP and its outer one's (lip_coupling), a lid's and the other eye's
   // (lid_coupling).
@@ -263,6 +264,7 @@ struct ModelTracker::Impl {
   double accumulate(const std::vector<Sample>& S, const Residuals& r, double k);
   void add_pulls(int l, const Points2& P);
   Eigen::VectorXd step_of(const Eigen::MatrixXd& B) const;
+  Eigen::VectorXd bounded_step(const Eigen::MatrixXd& H, const Eigen::VectorXd& grad) const;
   double align(const Level& lv, int l, int iterations);
   // After the FAPs and pose: the per-vertex offsets, Gauss–Newton on the same objective
   // plus the membrane, the FAPs, pose and light held.
