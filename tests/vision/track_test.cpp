@@ -49,8 +49,9 @@ std::unique_ptr<Renderer> photo_renderer(const FittedFace& face) {
   RenderOptions ro;
   ro.width = ro.image_width = face.image_width;
   ro.height = ro.image_height = face.image_height;
-  auto r = std::make_unique<Renderer>(face.as_model(builtin_face()), ro);
-  r->set_background(photo);
+  const FaceModel model = face.as_model(builtin_face());
+  auto r = std::make_unique<Renderer>(model, ro);
+  r->set_background(background_without_face(photo, face.photo_uvs(), model.triangles));  // as play does
   r->set_texture(photo, face.photo_uvs());
   return r;
 }
