@@ -87,6 +87,30 @@ void write_outputs(const ResynthOptions& o, const ResynthSummary& s, int total) 
   }
 }
 
+// Compared frame f's errors, the played stream's and the still face's.
+void record(ResynthSummary& s, int f, const InnerLandmarkError& played,
+            const InnerLandmarkError& still) {
+  s.frame.push_back(f);
+  s.played.push_back(played.all);
+  s.still.push_back(still.all);
+  s.played_parts.push_back(played.part);
+  s.still_parts.push_back(still.part);
+}
+
+// The medians over the compared frames, over all points and by part, and the ratio.
+void summarise(ResynthSummary& s) {
+  s.median = median_of(s.played);
+  s.still_median = median_of(s.still);
+  s.ratio = s.still_median > 0 ? s.median / s.still_median : 0;
+  for (std::size_t k = 0; k < s.part.size(); ++k) {
+    std::vector<double> played(s.frame.size()), still(s.frame.size());
+    for (std::size_t i = 0; i < s.frame.size(); ++i)
+      played[i] = s.played_parts[i][k], still[i] = s.still_parts[i][k];
+    s.part[k] = median_of(played);
+    s.still_part[k] = median_of(still);
+  }
+}
+
 }  // namespace
 
 ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
@@ -137,16 +161,9 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
       const auto played = detector.detect(played_image);
       if (played) {
         ++s.played_found;
-        s.frame.push_back(f);
-        const InnerLandmarkError e = inner_landmark_error(*played, *truth);
-        InnerLandmarkError e_still;
-        e_still.all = 1.0;
-        e_still.part.fill(1.0);
-        if (still) e_still = inner_landmark_error(*still, *truth);
-        s.played.push_back(e.all);
-        s.still.push_back(e_still.all);
-        s.played_parts.push_back(e.part);
-        s.still_parts.push_back(e_still.part);
+        record(
+            s, f, inner_landmark_error(*played, *truth),
+            still ? inner_landmark_error(*still, *truth) : InnerLandmarkError{1.0, {1, 1, 1, 1}});
         if (!o.sheet.empty() && f >= static_cast<int>(pairs.size()) * sheet_step &&
             static_cast<int>(pairs.size()) < kSheetPairs) {
           pairs.push_back(
@@ -160,16 +177,7 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   if (!still)
     throw Error("dlib finds no face on the stream's first frame played on the face", o.fap);
   if (s.played.empty()) throw Error("dlib finds no face in any compared frame", o.video);
-  s.median = median_of(s.played);
-  s.still_median = median_of(s.still);
-  for (std::size_t k = 0; k < s.part.size(); ++k) {
-    std::vector<double> played(s.frame.size()), still_part(s.frame.size());
-    for (std::size_t i = 0; i < s.frame.size(); ++i)
-      played[i] = s.played_parts[i][k], still_part[i] = s.still_parts[i][k];
-    s.part[k] = median_of(played);
-    s.still_part[k] = median_of(still_part);
-  }
-  s.ratio = s.still_median > 0 ? s.median / s.still_median : 0;
+  summarise(s);
   write_outputs(o, s, total);
   if (!o.sheet.empty() && !pairs.empty())
     write_image(o.sheet,
