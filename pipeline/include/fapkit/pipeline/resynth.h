@@ -38,7 +38,7 @@ struct ResynthSummary {
   double median = 0;     // over the frames with a face in both
   double still_median = 0;
   double ratio = 0;                            // median / still_median
-  std::array<double, 4> part{}, still_part{};  // the medians by face part (FacePart order:
+  std::array<double, 4> part{}, still_part{};  // the medians by face part (kFacePartNames:
                                                // brows, nose, eyes, mouth)
   std::vector<int> frame;                      // per compared frame with both faces
   std::vector<double> played, still;           // its errors
