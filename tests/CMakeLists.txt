@@ -49,6 +49,7 @@ fapkit_test(player_tests player/renderer_test.cpp player/image_io_test.cpp playe
   LIBS fapkit::player fapkit::converters nlohmann_json::nlohmann_json)
 target_link_libraries(player_tests PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
 fapkit_test(analysis_tests analysis/encode_test.cpp analysis/statistics_test.cpp
+  analysis/head_pose_test.cpp
   LIBS fapkit::vision fapkit::pipeline_media)
 fapkit_test(vision_tests vision/fit_test.cpp vision/track_test.cpp vision/synth_test.cpp
   vision/landmarks_test.cpp

@@ -7,6 +7,7 @@
 
 #include "fapkit/analysis/correspondences.h"
 #include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/head_pose.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
@@ -18,6 +19,11 @@ namespace {
 
 // The points no FAP moves: nose bridge and eye corners.
 constexpr int kRigid[] = {27, 28, 36, 39, 42, 45};
+// The points a head turn moves as one, for the pose where the tool gives none: the nose's
+// tip and base (in front of the eyes: their depth tells a turn from a shift) and the eye
+// corners. The bridge (27–29) was left out: detectors place it anywhere along the ridge
+// (franck through import, encode and resynth: 0.0212 with it, 0.0210 without).
+constexpr int kPoseRigid[] = {30, 31, 33, 35, 36, 39, 42, 45};
 // Interpolation fills skipped frame numbers: up to 4 frames per row of the file and 250
 // more (10 s at 25 fps: a face lost for a while), so the track stays in proportion to
 // the file (1 MB of rows 64 frames apart made a 253 MB track in 2.4 s and 925 MB).
@@ -122,6 +128,24 @@ Landmarks68 stabilised(const Landmarks68& frame, const Landmarks68& neutral) {
   const Similarity s = fit_similarity(src, dst);
   Landmarks68 out;
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = s(frame[i]);
+  return out;
+}
+
+// The head's rotation per frame from the rigid landmarks (fapkit/analysis/head_pose.h),
+// their depth the fitted neutral's under them.
+std::vector<Eigen::Vector3d> head_from_landmarks(const std::vector<Landmarks68>& frames,
+                                                 const Landmarks68& neutral, const FittedFace& face,
+                                                 const FaceModel& model) {
+  constexpr auto n = static_cast<Eigen::Index>(std::size(kPoseRigid));
+  const auto rigid = [&](const Landmarks68& f) {
+    Points2 p(n, 2);
+    for (Eigen::Index k = 0; k < n; ++k) p.row(k) = f[kPoseRigid[k]].transpose();
+    return p;
+  };
+  HeadPose pose(points_on_mesh(rigid(neutral), face.positions, model.triangles));
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(frames.size());
+  for (const Landmarks68& f : frames) out.push_back(pose(rigid(f)));
   return out;
 }
 
@@ -267,6 +291,9 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
   if (first.head)
     m.head = interpolate<Eigen::Vector3d>(
         t, [](const LandmarkFrame& f) { return f.head.value_or(Eigen::Vector3d::Zero()); });
+  else
+    m.head = head_from_landmarks(points, neutral, face, model);
+  for (Eigen::Index v = 0; v < face.positions.rows(); ++v) m.depth.push_back(face.positions(v, 2));
   if (first.gaze)
     m.gaze = interpolate<Eigen::Vector2d>(
         t, [](const LandmarkFrame& f) { return f.gaze.value_or(Eigen::Vector2d::Zero()); });
@@ -276,6 +303,7 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
     report->interpolated = static_cast<int>(m.interpolated.size());
     report->neutral_frame = first.number;
     report->fit_rms_px = fit.final_rms_px;
+    report->head_from_landmarks = !first.head;
   }
   return m;
 }

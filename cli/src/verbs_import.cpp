@@ -37,9 +37,10 @@ void add_import(CLI::App& app, std::vector<Verb>& verbs) {
       ->check(within(0.01, 1000));
   cmd->add_option("--image-size", a->size,
                   "WxH of the video (default: the landmarks' extent and a margin)");
-  cmd->add_flag("--keep-head-motion", a->o.import.keep_head_motion,
-                "keep the head's translation, scale and roll in the positions (default: taken "
-                "out, the head's rotation goes to FAPs 48-50 from OpenFace's pose)");
+  cmd->add_flag(
+      "--keep-head-motion", a->o.import.keep_head_motion,
+      "keep the head's translation, scale and roll in the positions (default: taken "
+      "out; the head's rotation goes to FAPs 48-50, from OpenFace's pose or the landmarks)");
   cmd->add_option("--expression", a->o.expression, "label stored in the track (analyze)");
   cmd->add_option("--person", a->o.person, "label stored in the track (analyze)");
   cmd->add_option("--fitted", a->o.fitted, "also write the fitted neutral face (JSON)");
@@ -62,7 +63,10 @@ void add_import(CLI::App& app, std::vector<Verb>& verbs) {
              "(%.2f px at the landmarks), %d nodes at %g fps%s%s -> %s\n",
              s.report.frames, s.report.interpolated, o.input.c_str(),
              static_cast<long long>(s.report.neutral_frame), s.report.fit_rms_px, s.nodes, s.fps,
-             s.has_head ? ", head pose" : "", s.has_gaze ? ", gaze" : "", o.output.c_str());
+             s.has_head ? (s.report.head_from_landmarks ? ", head pose (from the landmarks)"
+                                                        : ", head pose")
+                        : "",
+             s.has_gaze ? ", gaze" : "", o.output.c_str());
          return 0;
        }});
 }

@@ -9,18 +9,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/action_units.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/file_io.h"
 #include "fapkit/fap/tables.h"
 #include "fapkit/pipeline/analyze.h"
 #include "fapkit/pipeline/landmarks.h"
 #include "fapkit/pipeline/synth.h"
-#include "error_message.h"
 #include "truth_landmarks.h"
 
 namespace fapkit {
@@ -159,13 +159,13 @@ TEST_F(ImportRun, HeadPoseAndGazeBecomeTheirFapsAndHeadMotionIsNoExpression) {
     // The landmarks of the model turned by that pose (as a tool sees a turning head),
     // then zoomed and shifted in the image.
     FapFrame pose;
-    for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>((*lf.head)(i) * 1e5));
+    for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>((*lf.head)(i)*1e5));
     const Vertices v = animator.shape(pose);
     Points2 turned(v.rows(), 2);
     turned.col(0) = (320 + 90 * v.col(0).array()).matrix();
     turned.col(1) = (240 - 90 * v.col(1).array()).matrix();
     lf.points = moved(test::truth_landmarks(turned, model), 0, 1 + 0.2 * a, {25 * a, -12 * a});
-    lf.gaze = Eigen::Vector2d(0.2 * a, -0.05 * a);       // eyes left and up
+    lf.gaze = Eigen::Vector2d(0.2 * a, -0.05 * a);  // eyes left and up
     t.frames.push_back(lf);
   }
   const fs::path csv = dir_ / "pose.csv";
@@ -194,7 +194,64 @@ TEST_F(ImportRun, HeadPoseAndGazeBecomeTheirFapsAndHeadMotionIsNoExpression) {
   // for the chin boss (FAP 18), which no landmark sees and the spring mesh places; read
   // without the head's angles, the same turn gives up to 251.
   for (int fap : observable_faps(model))
-    EXPECT_LE(std::abs(last.get(fap)), fap == 18 ? 80 : 50) << "FAP " << fap << " " << fap_info(fap).name;
+    EXPECT_LE(std::abs(last.get(fap)), fap == 18 ? 80 : 50)
+        << "FAP " << fap << " " << fap_info(fap).name;
+}
+
+// A 68-point track carries no pose (dlib, face-api): the head's rotation comes from the
+// nose and eye corners on the fitted face, so a turning head still reads as FAPs 48–50
+// and not as expression.
+TEST_F(ImportRun, AHeadTurnInLandmarksWithoutAPoseBecomesFaps48To50) {
+  const FaceModel& model = builtin_face();
+  const FaceAnimator animator(model);
+  LandmarkTrack t;
+  t.fps = 25;
+  const int n = 31;
+  const Eigen::Vector3d end(-0.1, 0.25, 0.1);  // pitch up, yaw left, roll right (radians)
+  for (int f = 0; f < n; ++f) {
+    const double a = static_cast<double>(f) / (n - 1);
+    FapFrame pose;
+    for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>(end(i) * a * 1e5));
+    const Vertices v = animator.shape(pose);
+    Points2 turned(v.rows(), 2);
+    turned.col(0) = (320 + 90 * v.col(0).array()).matrix();
+    turned.col(1) = (240 - 90 * v.col(1).array()).matrix();
+    LandmarkFrame lf;
+    lf.number = f;
+    lf.points = test::truth_landmarks(turned, model);
+    t.frames.push_back(lf);
+  }
+  fs::create_directories(dir_);
+  const fs::path file = dir_ / "turn.landmarks.json";
+  write_file_atomic(file, write_landmarks_json(t));
+  pipeline::ImportOptions io;
+  io.source = pipeline::LandmarkSource::Landmarks;
+  io.input = file.string();
+  io.output = (dir_ / "turn.json").string();
+  const pipeline::ImportSummary s = pipeline::run_import(io);
+  EXPECT_TRUE(s.has_head);
+  EXPECT_TRUE(s.report.head_from_landmarks);
+  EncodeOptions at_25;
+  at_25.fps = 25;
+  const FapStream faps = encode_dynamic_model(read_dynamic_model_file(io.output), model, at_25);
+  ASSERT_EQ(faps.frames.size(), static_cast<std::size_t>(n));
+  const FapFrame& last = faps.frames.back();
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(last.get(48 + i), end(i) * 1e5, 0.05 * std::abs(end(i)) * 1e5) << "FAP " << 48 + i;
+  // The expression FAPs stay near 0, as with OpenFace's pose above (measured: at most 56,
+  // the chin boss no landmark sees); read without the estimated pose, the same turn makes
+  // expressions of up to 213.
+  DynamicModel without = read_dynamic_model_file(io.output);
+  without.head.clear();
+  const FapFrame unposed = encode_dynamic_model(without, model, at_25).frames.back();
+  double posed_worst = 0, unposed_worst = 0;
+  for (int fap : observable_faps(model)) {
+    EXPECT_LE(std::abs(last.get(fap)), fap == 18 ? 80 : 50)
+        << "FAP " << fap << " " << fap_info(fap).name;
+    posed_worst = std::max(posed_worst, std::abs(static_cast<double>(last.get(fap))));
+    unposed_worst = std::max(unposed_worst, std::abs(static_cast<double>(unposed.get(fap))));
+  }
+  EXPECT_GT(unposed_worst, 3 * posed_worst);
 }
 
 // Frames OpenFace did not find the face in, found with low confidence, or skipped, are
@@ -246,7 +303,8 @@ namespace {
 // a frame rate that is not one, is refused before anything is written.
 TEST_F(ImportRun, HostileFramesOutputsAndRatesAreRefused) {
   fs::create_directories(dir_);
-  const Landmarks68 face = test::truth_landmarks(test::frontal_pixels(builtin_face()), builtin_face());
+  const Landmarks68 face =
+      test::truth_landmarks(test::frontal_pixels(builtin_face()), builtin_face());
   auto file = [&](const std::string& name, std::vector<std::int64_t> numbers) {
     LandmarkTrack t;
     for (std::int64_t n : numbers) {
@@ -262,8 +320,7 @@ TEST_F(ImportRun, HostileFramesOutputsAndRatesAreRefused) {
   pipeline::ImportOptions io;
   io.source = pipeline::LandmarkSource::Landmarks;
   io.output = (dir_ / "hostile.track.json").string();
-  for (const auto& [name, numbers] :
-       std::vector<std::pair<std::string, std::vector<std::int64_t>>>{
+  for (const auto& [name, numbers] : std::vector<std::pair<std::string, std::vector<std::int64_t>>>{
            {"extremes.json", {INT64_MIN, INT64_MAX}}, {"gap.json", {0, 200000}}}) {
     io.input = file(name, numbers);
     const std::string m = test::message_of([&] { pipeline::run_import(io); });

@@ -8,7 +8,8 @@
 //  2. Each frame's landmarks are taken into the neutral's head frame — the similarity of
 //     the rigid points (nose bridge 27, 28; eye corners 36, 39, 42, 45) onto the neutral's
 //     — so that head translation, scale and roll do not read as expression (the head's
-//     rotation is carried by the tool's pose, FAPs 48–50, where it gives one).
+//     rotation is carried by FAPs 48–50: the tool's pose where it gives one, else the
+//     pose of the nose and eye corners on the fitted face, fapkit/analysis/head_pose.h).
 //  3. The model follows them through the spring mesh: the mapped FDP points (not the
 //     pupil estimates) pull, the other nodes follow — the same deformation as fitting
 //     and tracking (fapkit/face/deform.h), factorised once.
@@ -34,16 +35,19 @@ struct LandmarkImportOptions {
 };
 
 struct LandmarkImportReport {
-  int frames = 0;                  // in the track (first to last frame number)
-  int interpolated = 0;            // of them
-  std::int64_t neutral_frame = 0;  // the tool's number of the frame fitted
-  double fit_rms_px = 0;           // the fit's residual at the landmarks
+  int frames = 0;                    // in the track (first to last frame number)
+  int interpolated = 0;              // of them
+  std::int64_t neutral_frame = 0;    // the tool's number of the frame fitted
+  double fit_rms_px = 0;             // the fit's residual at the landmarks
+  bool head_from_landmarks = false;  // the tool gave no pose: estimated from the landmarks
 };
 
 // `model_spec` is stored in the track and the fitted face. `neutral`, when given, receives
 // the fitted face. Throws fapkit::Error when no frame is confident enough.
 DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& model,
-                                  const std::string& model_spec, const LandmarkImportOptions& options = {},
-                                  FittedFace* neutral = nullptr, LandmarkImportReport* report = nullptr);
+                                  const std::string& model_spec,
+                                  const LandmarkImportOptions& options = {},
+                                  FittedFace* neutral = nullptr,
+                                  LandmarkImportReport* report = nullptr);
 
 }  // namespace fapkit

@@ -1,0 +1,42 @@
+// A head's rotation from 2-D points whose place on the 3-D neutral face is known: what
+// `import` writes to a track's `head` when the other tool gives landmarks but no pose, so
+// that `encode` reads a head turn as FAPs 48–50 and not as expression.
+//
+// The points of a frame are modelled as the neutral's posed by a scaled orthographic
+// camera, the model-based tracker's (fapkit/vision/track.h):
+//   p_i ≈ t + s Π R_z(roll) R_y(yaw) R_x(pitch) (X_i − X̄),
+// in the image frame (y down, z the depth towards the camera), solved by Gauss–Newton on
+// the six parameters from the previous frame's answer. With the nose in front of the eye
+// corners, a turn moves the points each by its own depth; that is what tells yaw and pitch
+// from a shift or a change of scale.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "fapkit/face/model.h"
+
+namespace fapkit {
+
+// The depth under each 2-D point of a mesh (x, y in pixels, z the depth): barycentric
+// inside the triangle that holds it, the nearest vertex's outside the mesh.
+Vertices points_on_mesh(const Points2& points, const Vertices& mesh,
+                        const std::vector<Triangle>& triangles);
+
+class HeadPose {
+ public:
+  // `neutral`: the points in the neutral frame, x, y in pixels and z the depth (≥ 3 points
+  // with some depth between them).
+  explicit HeadPose(const Vertices& neutral);
+
+  // The head's rotation in a frame given the same points there (pixels, y down): pitch, yaw
+  // and roll in radians as FAPs 48–50 take them (MPEG-4's sense, as ModelTracker::head()).
+  // The neutral's own points give 0. Each call starts from the previous call's pose.
+  Eigen::Vector3d operator()(const Points2& points);
+
+ private:
+  Eigen::Matrix<double, Eigen::Dynamic, 3> centred_;  // X_i − X̄
+  Eigen::Matrix<double, 6, 1> theta_;                 // tx, ty, s, roll, yaw, pitch
+};
+
+}  // namespace fapkit
