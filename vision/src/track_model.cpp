@@ -17,7 +17,7 @@ Points2 ModelTracker::Impl::shape(const Eigen::VectorXd& th) const {
 
 Eigen::MatrixXd ModelTracker::Impl::jacobian(const Eigen::VectorXd& th) const {
   const int D = dims();
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * n + 2, D);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(2 * n + kPhoto, D);
   const Eigen::VectorXd xy = fields * th.segment(kPose, K), z = depth_fields * th.segment(kPose, K);
   const auto R = rotation(th(3), th(4), th(5));
   const double scale = 1 + th(2);
@@ -42,8 +42,7 @@ Eigen::MatrixXd ModelTracker::Impl::jacobian(const Eigen::VectorXd& th) const {
       B(2 * v + 1, kPose + k) = f.y();
     }
   }
-  B(2 * n, D - 2) = 1;
-  B(2 * n + 1, D - 1) = 1;
+  for (int c = 0; c < kPhoto; ++c) B(2 * n + c, photo() + c) = 1;
   return B;
 }
 
@@ -96,7 +95,7 @@ Eigen::MatrixXd ModelTracker::Impl::vertex_hessian_times(const Eigen::MatrixXd& 
   const int D = static_cast<int>(B.cols());
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const RowMajor Br = B;
-  RowMajor HBr = RowMajor::Zero(2 * n + 2, D);
+  RowMajor HBr = RowMajor::Zero(2 * n + kPhoto, D);
   auto add_block = [&](int to, int from) {
     const double h00 = HP(2 * to, 2 * from), h01 = HP(2 * to, 2 * from + 1),
                  h10 = HP(2 * to + 1, 2 * from), h11 = HP(2 * to + 1, 2 * from + 1);
@@ -114,8 +113,9 @@ Eigen::MatrixXd ModelTracker::Impl::vertex_hessian_times(const Eigen::MatrixXd& 
     if (u != v) add_block(v, u);
   }
   Eigen::MatrixXd HB = HBr;
-  HB.middleRows(0, 2 * n).noalias() += HP.block(0, 2 * n, 2 * n, 2) * B.middleRows(2 * n, 2);
-  HB.middleRows(2 * n, 2).noalias() += HP.middleRows(2 * n, 2) * B;
+  HB.middleRows(0, 2 * n).noalias() +=
+      HP.block(0, 2 * n, 2 * n, kPhoto) * B.middleRows(2 * n, kPhoto);
+  HB.middleRows(2 * n, kPhoto).noalias() += HP.middleRows(2 * n, kPhoto) * B;
   return HB;
 }
 
@@ -136,13 +136,13 @@ void ModelTracker::Impl::add_landmark_term(const Points2& P) {
 // The residuals of the samples of level `l` against the shape `P`, and their image gradients.
 void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Residuals& r) const {
   const double s = 1.0 / (1 << l);
-  const int D = dims();
   const std::vector<Sample>& S = samples[l];
   r.res.assign(S.size(), 0);
   r.gx.assign(S.size(), 0);
   r.gy.assign(S.size(), 0);
   r.valid.assign(S.size(), 0);
-  const double gain = 1 + theta(D - 2), bias = theta(D - 1);
+  const double gain = 1 + theta(photo()), bias = theta(photo() + 1);
+  const Light slope = theta.segment<kLight>(photo() + 2);
   for (std::size_t j = 0; j < S.size(); ++j) {
     const Sample& q = S[j];
     const double x =
@@ -151,7 +151,7 @@ void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Res
         s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) - lv.origin.y;
     double v = 0, dx = 0, dy = 0;
     r.valid[j] = sample_at(lv, x, y, v, dx, dy);
-    r.res[j] = r.valid[j] ? v - (gain * q.t + bias) : 0;
+    r.res[j] = r.valid[j] ? v - ((gain + slope.dot(light_at(q))) * q.t + bias) : 0;
     r.gx[j] = static_cast<float>(dx * s);
     r.gy[j] = static_cast<float>(dy * s);
   }
@@ -159,23 +159,23 @@ void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Res
 }
 
 // Normal equations in vertex space, H_P (2N + 2)² and g_P, summed triangle by triangle
-// (8 × 8: its three vertices' x, y, then gain and bias), each sample weighted by Tukey's
+// (its three vertices' x, y, then the light's kPhoto terms), each sample weighted by Tukey's
 // biweight with cut-off `k`. Returns the weighted RMS residual.
 double ModelTracker::Impl::accumulate(const std::vector<Sample>& S, const Residuals& rs, double k) {
-  HP.setZero(2 * n + 2, 2 * n + 2);
-  gP.setZero(2 * n + 2);
+  HP.setZero(2 * n + kPhoto, 2 * n + kPhoto);
+  gP.setZero(2 * n + kPhoto);
   double wsum = 0, r2 = 0;
-  Eigen::Matrix<double, 8, 8> Ht;
-  Eigen::Matrix<double, 8, 1> gt;
+  constexpr int kT = 6 + kPhoto;
+  Eigen::Matrix<double, kT, kT> Ht;
+  Eigen::Matrix<double, kT, 1> gt;
   auto flush = [&](const Sample& q) {
     Ht.triangularView<Eigen::StrictlyUpper>() = Ht.transpose();
-    int idx[8];
+    int idx[kT];
     for (int i = 0; i < 3; ++i) idx[2 * i] = 2 * q.v[i], idx[2 * i + 1] = 2 * q.v[i] + 1;
-    idx[6] = 2 * n;
-    idx[7] = 2 * n + 1;
-    for (int u = 0; u < 8; ++u) {
+    for (int c = 0; c < kPhoto; ++c) idx[6 + c] = 2 * n + c;
+    for (int u = 0; u < kT; ++u) {
       gP(idx[u]) += gt(u);
-      for (int v = 0; v < 8; ++v) HP(idx[u], idx[v]) += Ht(u, v);
+      for (int v = 0; v < kT; ++v) HP(idx[u], idx[v]) += Ht(u, v);
     }
   };
   Ht.setZero();
@@ -195,10 +195,11 @@ double ModelTracker::Impl::accumulate(const std::vector<Sample>& S, const Residu
     const double w = (1 - z * z) * (1 - z * z);
     wsum += w;
     r2 += w * r * r;
-    Eigen::Matrix<double, 8, 1> J;
+    Eigen::Matrix<double, kT, 1> J;
     for (int i = 0; i < 3; ++i) J(2 * i) = q.b[i] * rs.gx[j], J(2 * i + 1) = q.b[i] * rs.gy[j];
     J(6) = -q.t;
     J(7) = -1;
+    J.tail<kLight>() = -q.t * light_at(q);
     Ht.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
     gt.noalias() += (w * r) * J;
   }
@@ -440,6 +441,9 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
   for (int k = 0; k < m.K; ++k) m.fields.col(k) = cols[k], m.depth_fields.col(k) = depth_cols[k];
   m.depth = init.positions.col(2);
   m.center_z = m.depth.mean();
+  m.light_scale =
+      std::max(1.0, std::sqrt((m.neutral.rowwise() - m.center.transpose()).squaredNorm() /
+                              static_cast<double>(m.n)));
   m.theta = Eigen::VectorXd::Zero(m.dims());
   Level levels[kLevels];
   make_levels(first_grey, region_of(m.neutral, first_grey.size(), 8), levels);
@@ -484,7 +488,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     m.landmark_noise_px = std::max(noise_px, 0.25);
     m.landmark_trust = trust;
     // Start where the face would be at the last frame's speed (the photometric terms stay).
-    m.theta.head(m.dims() - 2) = start.head(m.dims() - 2);
+    m.theta.head(m.photo()) = start.head(m.photo());
     double rms = 0;
     for (int l = kLevels - 1; l >= 0; --l) {
       if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
@@ -496,7 +500,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     }
     // Not the face any more (a black frame, a cut, a hand over all of it): the light it
     // would take is implausible or nothing matches.
-    const double gain = 1 + m.theta(m.dims() - 2);
+    const double gain = 1 + m.theta(m.photo());
     const bool gone = !(gain > 0.5 && gain < 2 && rms < m.o.lost_residual) || !m.theta.allFinite();
     return std::pair{rms, gone};
   };

@@ -9,8 +9,10 @@
 // turns moves its nose, cheeks and eye corners each by its own depth. Each frame
 // is aligned with the neutral appearance — frame 0 seen through the mesh, pixels sampled
 // inside every non-eye triangle — by Gauss–Newton on
-//   Σ_j w_j (I(W_j(θ)) − (1 + g) T_j − b)²,   W_j = Σ_i β_ji P_i,
-// with a photometric gain g and bias b, Tukey weights w_j against occlusion and
+//   Σ_j w_j (I(W_j(θ)) − (1 + g + c · x_j) T_j − b)²,   W_j = Σ_i β_ji P_i,
+// with a photometric gain g, its slopes c across the face (x_j: the sample's place on the
+// neutral, light_at; the shading of a head turned from the light) and a bias b, Tukey
+// weights w_j against occlusion and
 // appearance change, coarse to fine over two pyramid levels, starting from the previous
 // frame's parameters. Aligning with frame 0 rather than the previous frame is what keeps
 // it from drifting. The normal equations are formed in vertex space (each sample touches
@@ -159,6 +161,7 @@ struct ModelTracker::Impl {
   Eigen::VectorXd depth;         // N: the neutral's depth (pixels, +z towards the camera)
   Eigen::MatrixXd depth_fields;  // N × K: its change per parameter unit
   double center_z = 0;           // the neutral's mean depth: the rotation's centre
+  double light_scale = 1;        // the neutral's RMS radius: the light's slopes per radius
   std::vector<Sample> samples[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
   Eigen::VectorXd theta;                   // tx, ty, ρ, roll, yaw, pitch, a_1..a_K, g, b
@@ -175,7 +178,13 @@ struct ModelTracker::Impl {
   bool local_pattern_known = false;
 
   static constexpr int kPose = 6;  // tx, ty, ρ, roll, yaw, pitch
-  int dims() const { return kPose + K + 2; }
+  // The light, after the pose and the FAPs: a gain, a bias and the gain's slopes across
+  // the face (x, y), the shading a head turned from the light takes on.
+  static constexpr int kLight = 2;  // the gain's slopes across the face, x and y
+  static constexpr int kPhoto = 2 + kLight;
+  using Light = Eigen::Matrix<double, kLight, 1>;
+  int dims() const { return kPose + K + kPhoto; }
+  int photo() const { return kPose + K; }  // the gain's index; bias, slope x, slope y follow
 
   // R = R_z(roll) R_y(yaw) R_x(pitch), and its three partial derivatives.
   static std::array<Eigen::Matrix3d, 4> rotation(double roll, double yaw, double pitch) {
@@ -198,6 +207,13 @@ struct ModelTracker::Impl {
   }
 
   Points2 shape(const Eigen::VectorXd& th) const;
+  // Where a sample sits on the neutral, about its centre, in radii: what the light's
+  // slopes multiply.
+  Light light_at(const Sample& q) const {
+    Eigen::Vector2d p = -center;
+    for (int i = 0; i < 3; ++i) p += q.b[i] * neutral.row(q.v[i]).transpose();
+    return p / light_scale;
+  }
 
   // ∂P/∂θ: (2N + 2) × D, the last two rows the photometric parameters.
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& th) const;
