@@ -73,11 +73,13 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
           const Level& lv = levels[l];
           if (!sample_at(lv, x - lv.origin.x, y - lv.origin.y, v, dx, dy)) continue;
           if (std::hypot(dx, dy) < o.min_gradient) continue;  // flat: says nothing about motion
+          const Eigen::Vector2d at = (p / s - center) / light_scale;
           samples[l].push_back(
               {static_cast<int>(t),
                {tri[0], tri[1], tri[2]},
                {static_cast<float>(w0), static_cast<float>(w1), static_cast<float>(w2)},
-               static_cast<float>(v)});
+               static_cast<float>(v),
+               {static_cast<float>(at.x()), static_cast<float>(at.y())}});
         }
     }
   }

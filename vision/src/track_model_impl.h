@@ -11,7 +11,7 @@
 // inside every non-eye triangle — by Gauss–Newton on
 //   Σ_j w_j (I(W_j(θ)) − (1 + g + c · x_j) T_j − b)²,   W_j = Σ_i β_ji P_i,
 // with a photometric gain g, its slopes c across the face (x_j: the sample's place on the
-// neutral, light_at; the shading of a head turned from the light) and a bias b, Tukey
+// neutral, Sample::at; the shading of a head turned from the light) and a bias b, Tukey
 // weights w_j against occlusion and
 // appearance change, coarse to fine over two pyramid levels, starting from the previous
 // frame's parameters. Aligning with frame 0 rather than the previous frame is what keeps
@@ -54,6 +54,8 @@ struct Sample {
   int v[3];
   float b[3];  // barycentric weights
   float t;     // template intensity
+  float
+      at[2];  // where on the neutral, about its centre, in radii: what the light's slopes multiply
 };
 
 // One pyramid level: the smoothed grey image and its gradients, interleaved (value, ∂x,
@@ -207,13 +209,7 @@ struct ModelTracker::Impl {
   }
 
   Points2 shape(const Eigen::VectorXd& th) const;
-  // Where a sample sits on the neutral, about its centre, in radii: what the light's
-  // slopes multiply.
-  Light light_at(const Sample& q) const {
-    Eigen::Vector2d p = -center;
-    for (int i = 0; i < 3; ++i) p += q.b[i] * neutral.row(q.v[i]).transpose();
-    return p / light_scale;
-  }
+  Light light_at(const Sample& q) const { return {q.at[0], q.at[1]}; }
 
   // ∂P/∂θ: (2N + 2) × D, the last two rows the photometric parameters.
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& th) const;
