@@ -51,7 +51,8 @@ std::unique_ptr<Renderer> photo_renderer(const FittedFace& face) {
   ro.height = ro.image_height = face.image_height;
   const FaceModel model = face.as_model(builtin_face());
   auto r = std::make_unique<Renderer>(model, ro);
-  r->set_background(background_without_face(photo, face.photo_uvs(), model.triangles));  // as play does
+  r->set_background(
+      background_without_face(photo, face.photo_uvs(), model.triangles));  // as play does
   r->set_texture(photo, face.photo_uvs());
   return r;
 }
@@ -279,6 +280,36 @@ TEST_F(TrackTest, RecoversFromAnOcclusion) {
   ASSERT_EQ(e.size(), 24u);
   EXPECT_LT(*std::max_element(e.begin() + 8, e.begin() + 13), 3.0) << "held through the occlusion";
   for (std::size_t f = 13; f < e.size(); ++f) EXPECT_LE(e[f], 1.0) << "frame " << f;
+}
+
+// A head turned from the light darkens on one side (franck: the far cheek at 0.85 of the
+// near one): the same sequence with a shade across the face that deepens to ±20 % at its
+// sides by the last frame. The light's slopes take it; with gain and bias alone, the
+// shading gradient reads as motion. Measured on the last frame: 0.10 px from the truth,
+// against 0.58 px with gain and bias alone.
+TEST_F(TrackTest, AShadeAcrossTheFaceIsLightNotMotion) {
+  const fs::path seq = dir_ / "p00_surprise";
+  const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
+  const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
+  const double x0 = init.positions.col(0).minCoeff(), x1 = init.positions.col(0).maxCoeff();
+  const fs::path shaded = dir_ / "shaded";
+  fs::create_directories(shaded);
+  for (const auto& e : fs::directory_iterator(seq / "frames")) {
+    cv::Mat img = cv::imread(e.path().string());
+    const int k = std::stoi(e.path().stem().string().substr(6));
+    const double depth = 0.2 * k / 23.0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const double u = std::clamp((2 * x - x0 - x1) / (x1 - x0), -1.0, 1.0);
+        cv::Vec3b& px = img.at<cv::Vec3b>(y, x);
+        for (int c = 0; c < 3; ++c) px[c] = cv::saturate_cast<uchar>(px[c] * (1 - depth * u));
+      }
+    cv::imwrite((shaded / e.path().filename()).string(), img);
+  }
+  FrameSource frames(shaded.string());
+  const auto e = tracking_error(track(frames, builtin_face(), init), truth);
+  ASSERT_EQ(e.size(), 24u);
+  EXPECT_LE(*std::max_element(e.begin(), e.end()), 0.25);
 }
 
 // A landmark source that keeps disagreeing with the image — every point a quarter of the
