@@ -89,4 +89,32 @@ Eigen::Vector3d HeadPose::operator()(const Points2& points) {
   return {-theta_(5), theta_(4), -theta_(3)};
 }
 
+std::vector<Eigen::Vector3d> head_from_nodes(const std::vector<Points2>& frames,
+                                             const Vertices& neutral, const FaceModel& model) {
+  std::vector<std::vector<int>> points;
+  for (const char* name : kHeadPosePoints)
+    if (const auto it = model.fdp.find(name); it != model.fdp.end() && !it->second.empty())
+      points.push_back(it->second);
+  const auto n = static_cast<Eigen::Index>(points.size());
+  if (n < 3) return {};
+  auto mean_of = [&](const auto& rows, auto& out) {  // each point: the mean of its vertices
+    for (Eigen::Index k = 0; k < n; ++k) {
+      out.row(k).setZero();
+      for (int v : points[static_cast<std::size_t>(k)]) out.row(k) += rows.row(v);
+      out.row(k) /= static_cast<double>(points[static_cast<std::size_t>(k)].size());
+    }
+  };
+  Vertices x(n, 3);
+  mean_of(neutral, x);
+  HeadPose pose(x);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(frames.size());
+  Points2 p(n, 2);
+  for (const Points2& f : frames) {
+    mean_of(f, p);
+    out.push_back(pose(p));
+  }
+  return out;
+}
+
 }  // namespace fapkit

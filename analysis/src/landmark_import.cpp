@@ -19,11 +19,6 @@ namespace {
 
 // The points no FAP moves: nose bridge and eye corners.
 constexpr int kRigid[] = {27, 28, 36, 39, 42, 45};
-// The points a head turn moves as one, for the pose where the tool gives none: the nose's
-// tip and base (in front of the eyes: their depth tells a turn from a shift) and the eye
-// corners. The bridge (27–29) was left out: detectors place it anywhere along the ridge
-// (franck through import, encode and resynth: 0.0212 with it, 0.0210 without).
-constexpr int kPoseRigid[] = {30, 31, 33, 35, 36, 39, 42, 45};
 // Interpolation fills skipped frame numbers: up to 4 frames per row of the file and 250
 // more (10 s at 25 fps: a face lost for a while), so the track stays in proportion to
 // the file (1 MB of rows 64 frames apart made a 253 MB track in 2.4 s and 925 MB).
@@ -131,15 +126,20 @@ Landmarks68 stabilised(const Landmarks68& frame, const Landmarks68& neutral) {
   return out;
 }
 
-// The head's rotation per frame from the rigid landmarks (fapkit/analysis/head_pose.h),
-// their depth the fitted neutral's under them.
+// The head's rotation per frame from the landmarks of kHeadPosePoints
+// (fapkit/analysis/head_pose.h), their depth the fitted neutral's under them.
 std::vector<Eigen::Vector3d> head_from_landmarks(const std::vector<Landmarks68>& frames,
                                                  const Landmarks68& neutral, const FittedFace& face,
                                                  const FaceModel& model) {
-  constexpr auto n = static_cast<Eigen::Index>(std::size(kPoseRigid));
+  std::vector<const LandmarkFdp*> entries;
+  for (const char* name : kHeadPosePoints)
+    for (const LandmarkFdp& e : landmark_fdp_map())
+      if (e.fdp == name) entries.push_back(&e);
+  const auto n = static_cast<Eigen::Index>(entries.size());
   const auto rigid = [&](const Landmarks68& f) {
     Points2 p(n, 2);
-    for (Eigen::Index k = 0; k < n; ++k) p.row(k) = f[kPoseRigid[k]].transpose();
+    for (Eigen::Index k = 0; k < n; ++k)
+      p.row(k) = landmark_fdp_position(f, *entries[static_cast<std::size_t>(k)]).transpose();
     return p;
   };
   HeadPose pose(points_on_mesh(rigid(neutral), face.positions, model.triangles));

@@ -168,6 +168,23 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
         std::snprintf(file, sizeof file, "frame_%05d.png", f);
         cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(a.frames[f])));
       }
+      // KLT follows points, not a pose: the head's rotation is read from its eye corners
+      // and nose (fapkit/analysis/head_pose.h). Measured: the moved angles at 0.69–0.84 of
+      // the played pitch and yaw (the tracked points lag the turn) and 0.97–1.01 of the
+      // roll, the others within 0.04; before, none came back at all.
+      {
+        FrameSource source(frames.string());
+        TrackOptions klt;
+        klt.method = TrackMethod::Klt;
+        const FapStream s =
+            encode_dynamic_model(track(source, builtin_face(), face, klt), builtin_face());
+        for (int fap = 48; fap <= 50; ++fap) {
+          const bool moved = std::find(turned.begin(), turned.end(), fap) != turned.end();
+          EXPECT_NEAR(s.frames.back().get(fap), moved ? sign * kAngle : 0,
+                      (moved ? 0.35 : 0.05) * kAngle)
+              << "KLT " << name << " FAP " << fap;
+        }
+      }
       FrameSource source(frames.string());
       const FapStream s = encode_dynamic_model(track(source, builtin_face(), face), builtin_face());
       ASSERT_EQ(s.frames.size(), static_cast<std::size_t>(kFrames));

@@ -11,6 +11,7 @@
 #include <opencv2/videoio.hpp>
 #include <optional>
 
+#include "fapkit/analysis/head_pose.h"
 #include "fapkit/analysis/statistics.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
@@ -433,8 +434,13 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
 
   if (o.method == TrackMethod::Model)
     track_model(frames, model, init, o, sum, progress, out, frame, prev_grey);
-  else
+  else {
     track_klt(frames, model, o, sum, progress, out, pos, prev_grey, index);
+    // Points, not a pose: the head's rotation read from the eye corners and the nose.
+    out.head = head_from_nodes(out.frames, init.positions, model);
+    for (Eigen::Index v = 0; v < init.positions.rows(); ++v)
+      out.depth.push_back(init.positions(v, 2));
+  }
   sum.frames = static_cast<int>(out.frames.size());
   sum.warnings.insert(sum.warnings.begin(), frames.warnings().begin(), frames.warnings().end());
   return out;

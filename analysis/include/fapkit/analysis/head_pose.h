@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "fapkit/face/model.h"
@@ -22,6 +23,13 @@ namespace fapkit {
 // inside the triangle that holds it, the nearest vertex's outside the mesh.
 Vertices points_on_mesh(const Points2& points, const Vertices& mesh,
                         const std::vector<Triangle>& triangles);
+
+// The FDP points a head turn moves as one, that the pose is read from: the eye corners and
+// the nose's tip and base (in front of the eyes: their depth tells a turn from a shift).
+// The nose bridge was left out: detectors place it anywhere along the ridge (franck through
+// import, encode and resynth: 0.0212 with the bridge's landmarks 27–29, 0.0210 without).
+inline constexpr std::array<const char*, 8> kHeadPosePoints = {"3.12", "3.8", "3.11", "3.7",
+                                                               "9.3",  "9.2", "9.15", "9.1"};
 
 class HeadPose {
  public:
@@ -38,5 +46,12 @@ class HeadPose {
   Eigen::Matrix<double, Eigen::Dynamic, 3> centred_;  // X_i − X̄
   Eigen::Matrix<double, 6, 1> theta_;                 // tx, ty, s, roll, yaw, pitch
 };
+
+// The head's rotation (as HeadPose gives it) per frame of a track of `model`'s nodes
+// (pixels, frame 0 the neutral), read from the kHeadPosePoints the model has, their depth
+// the fitted neutral's (`neutral`: N × 3). For trackers that follow points, not a pose
+// (KLT). Empty when the model has fewer than 3 of the points.
+std::vector<Eigen::Vector3d> head_from_nodes(const std::vector<Points2>& frames,
+                                             const Vertices& neutral, const FaceModel& model);
 
 }  // namespace fapkit
