@@ -149,6 +149,23 @@ std::vector<Eigen::Vector3d> head_from_landmarks(const std::vector<Landmarks68>&
   return out;
 }
 
+// The head's rotation per frame (the tool's, else read from the landmarks), the fitted
+// neutral's depth it turns, and the gaze where the tool gives it.
+void head_and_gaze(const Timeline& t, const std::vector<Landmarks68>& points,
+                   const Landmarks68& neutral, const FittedFace& face, const FaceModel& model,
+                   DynamicModel& m) {
+  const LandmarkFrame& first = *t.frames[static_cast<std::size_t>(t.measured[0])];
+  if (first.head)
+    m.head = interpolate<Eigen::Vector3d>(
+        t, [](const LandmarkFrame& f) { return f.head.value_or(Eigen::Vector3d::Zero()); });
+  else
+    m.head = head_from_landmarks(points, neutral, face, model);
+  for (Eigen::Index v = 0; v < face.positions.rows(); ++v) m.depth.push_back(face.positions(v, 2));
+  if (first.gaze)
+    m.gaze = interpolate<Eigen::Vector2d>(
+        t, [](const LandmarkFrame& f) { return f.gaze.value_or(Eigen::Vector2d::Zero()); });
+}
+
 // The model's own motion fitted to the pulled points: the FAP values that explain their
 // displacements best (least squares over the FAPs some pulled point sees; the others
 // take the tool's action units where it gives them, fapkit/face/action_units.h), moving
@@ -288,15 +305,7 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
     if (!measured) m.interpolated.push_back(static_cast<int>(i));
   }
   const LandmarkFrame& first = *t.frames[static_cast<std::size_t>(t.measured[0])];
-  if (first.head)
-    m.head = interpolate<Eigen::Vector3d>(
-        t, [](const LandmarkFrame& f) { return f.head.value_or(Eigen::Vector3d::Zero()); });
-  else
-    m.head = head_from_landmarks(points, neutral, face, model);
-  for (Eigen::Index v = 0; v < face.positions.rows(); ++v) m.depth.push_back(face.positions(v, 2));
-  if (first.gaze)
-    m.gaze = interpolate<Eigen::Vector2d>(
-        t, [](const LandmarkFrame& f) { return f.gaze.value_or(Eigen::Vector2d::Zero()); });
+  head_and_gaze(t, points, neutral, face, model, m);
   if (neutral_out) *neutral_out = face;
   if (report) {
     report->frames = static_cast<int>(m.frames.size());

@@ -209,6 +209,50 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
   fs::remove_all(dir);
 }
 
+// One side of the face moving alone comes back on that side. A smile on the left (FAPs 12
+// and 59 to 250): measured 247 and 250, the right side 0. One upper lid closing by 250: 84,
+// the other lid 1 — the lids' pull on their difference (TrackOptions::lid_coupling), as
+// strong as the less seen lid's curvature; pulled by the mean of the two, the still lid
+// held the wink at 6, and without the pull it is 268. A pull of the lips' left FAPs to
+// their right ones (0.3 × the mean curvature) was tried (franck from 8 clicks: the worst
+// block 1.36 → 1.27 × the first) and lost the smile (12 at 0): once the corner lags, its
+// samples no longer match, the robust weights drop them and the pull takes what is left.
+TEST(TrackOneSided, ASmileOrAWinkOnOneSideStaysThere) {
+  const fs::path dir = synth_one("fapkit_one_sided_test", "joy", 2);
+  const FittedFace face = read_fitted_face_file(dir / "p00_joy" / "fitted_truth.json");
+  const std::unique_ptr<Renderer> renderer = photo_renderer(face);
+  constexpr int kFrames = 12;
+  struct Case {
+    std::vector<int> moved;  // to 250
+    int other;               // the other side's FAP
+    double least;            // of 250
+  };
+  for (const Case& c : {Case{{12, 59}, 13, 225}, Case{{19}, 20, 60}}) {
+    FapStream played;
+    for (int f = 0; f < kFrames; ++f) {
+      FapFrame frame;
+      frame.number = f;
+      for (int fap : c.moved) frame.set(fap, 250.f * f / (kFrames - 1));
+      played.frames.push_back(frame);
+    }
+    const Animation a = apply_stream(played, builtin_face(), face);
+    const fs::path frames = dir / ("fap_" + std::to_string(c.moved[0]));
+    fs::create_directories(frames);
+    for (int f = 0; f < kFrames; ++f) {
+      char file[32];
+      std::snprintf(file, sizeof file, "frame_%05d.png", f);
+      cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(a.frames[f])));
+    }
+    FrameSource source(frames.string());
+    const FapFrame last =
+        encode_dynamic_model(track(source, builtin_face(), face), builtin_face()).frames.back();
+    for (int fap : c.moved)
+      EXPECT_GE(last.get(fap), c.least) << fap_info(fap).name << " moved alone";
+    EXPECT_LE(std::abs(last.get(c.other)), 10) << fap_info(c.other).name << " still";
+  }
+  fs::remove_all(dir);
+}
+
 // Motion no FAP field makes — the outer eye corners drawn 3 px apart, as another face's
 // proportions would — rendered on the fitted face (its photo as texture), with a perfect
 // landmark track given (track --landmarks): the FAP fields alone cannot put the corners

@@ -252,11 +252,14 @@ Eigen::VectorXd ModelTracker::Impl::step_of(const Eigen::MatrixXd& B) const {
   // the outer one.
   // Likewise the two eyes' lids: blinks and the expressions' lid actions are bilateral, and
   // a pitched head foreshortens the lids, which one eye's sliver of image can take for a lid
-  // moving on its own.
-  for (const auto& [i, j, weight] : twins) {
+  // moving on its own. Their pull is as strong as the less seen lid's curvature, not the
+  // mean of the two: a wink is seen on one eye only, and pulled by the mean, the other
+  // eye's still lid held it shut (one upper lid closed by 250 came back as 6; now 84).
+  for (const auto& [i, j, weight, by_weaker] : twins) {
     const int a = kPose + i, b = kPose + j;
     const double pa = peak[i], pb = peak[j];
-    const double c = weight * 0.5 * (H(a, a) * pa * pa + H(b, b) * pb * pb);
+    const double ha = H(a, a) * pa * pa, hb = H(b, b) * pb * pb;  // in FAP units
+    const double c = weight * (by_weaker ? std::min(ha, hb) : 0.5 * (ha + hb));
     const double u = theta(a) / pa - theta(b) / pb;
     H(a, a) += c / (pa * pa);
     H(b, b) += c / (pb * pb);
@@ -434,9 +437,9 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
       const int a = m.faps[k], b = m.faps[j];
       // the inner lip corners' FAPs (6, 7, 12, 13) and the outer's (53, 54, 59, 60)
       if ((a == 6 || a == 7 || a == 12 || a == 13) && b == a + 47)
-        m.twins.push_back({k, j, m.o.lip_coupling});
+        m.twins.push_back({k, j, m.o.lip_coupling, false});
       // the upper lids (19, 20) and the lower (21, 22)
-      if ((a == 19 || a == 21) && b == a + 1) m.twins.push_back({k, j, m.o.lid_coupling});
+      if ((a == 19 || a == 21) && b == a + 1) m.twins.push_back({k, j, m.o.lid_coupling, true});
     }
   m.fields.resize(2 * m.n, m.K);
   m.depth_fields.resize(m.n, m.K);

@@ -157,6 +157,7 @@ struct ModelTracker::Impl {
   struct Twins {
     int a, b;
     double weight;
+    bool by_weaker;  // the pull × the less seen one's curvature, else × the two's mean
   };
   std::vector<Twins> twins;
   Eigen::MatrixXd fields;        // 2N × K pixel displacement (x, y) per parameter unit

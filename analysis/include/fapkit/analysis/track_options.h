@@ -59,7 +59,8 @@ struct TrackOptions {
   // 60), on their difference in FAP units (× their curvature): where the lips meet, the
   // two corners move together unless the image says otherwise. 0: independent.
   double lip_coupling = 0.3;
-  // The same pull between the two eyes' lids (FAPs 19 and 20, 21 and 22). 0: independent.
+  // The same pull between the two eyes' lids (FAPs 19 and 20, 21 and 22), × the less seen
+  // lid's curvature, so that a wink, seen on one eye only, is not held shut. 0: independent.
   double lid_coupling = 1.0;
   // Freedom beyond the FAP fields: after them, every vertex may move by a small offset
   // of its own (fapkit/vision/src/track_model_impl.h), kept smooth by a membrane of
