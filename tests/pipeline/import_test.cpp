@@ -140,6 +140,18 @@ Landmarks68 moved(const Landmarks68& l, double roll, double scale, Eigen::Vector
   return out;
 }
 
+// The 68 landmarks of the model's face turned by (pitch, yaw, roll) radians, as FAPs 48–50
+// turn it, seen at 90 px per model unit about (320, 240).
+Landmarks68 turned_landmarks(const FaceAnimator& animator, const Eigen::Vector3d& angles) {
+  FapFrame pose;
+  for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>(angles(i) * 1e5));
+  const Vertices v = animator.shape(pose);
+  Points2 turned(v.rows(), 2);
+  turned.col(0) = (320 + 90 * v.col(0).array()).matrix();
+  turned.col(1) = (240 - 90 * v.col(1).array()).matrix();
+  return test::truth_landmarks(turned, animator.model());
+}
+
 // Head pose and gaze written as OpenFace's columns come back as FAPs 48–50 and 23–26
 // within 2 %; the head's turn (its landmarks seen turned), roll, scale and shift in the
 // image do not read as expression.
@@ -158,13 +170,7 @@ TEST_F(ImportRun, HeadPoseAndGazeBecomeTheirFapsAndHeadMotionIsNoExpression) {
     lf.head = Eigen::Vector3d(-0.1 * a, 0.3 * a, roll);  // pitch up, yaw left, roll right
     // The landmarks of the model turned by that pose (as a tool sees a turning head),
     // then zoomed and shifted in the image.
-    FapFrame pose;
-    for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>((*lf.head)(i)*1e5));
-    const Vertices v = animator.shape(pose);
-    Points2 turned(v.rows(), 2);
-    turned.col(0) = (320 + 90 * v.col(0).array()).matrix();
-    turned.col(1) = (240 - 90 * v.col(1).array()).matrix();
-    lf.points = moved(test::truth_landmarks(turned, model), 0, 1 + 0.2 * a, {25 * a, -12 * a});
+    lf.points = moved(turned_landmarks(animator, *lf.head), 0, 1 + 0.2 * a, {25 * a, -12 * a});
     lf.gaze = Eigen::Vector2d(0.2 * a, -0.05 * a);  // eyes left and up
     t.frames.push_back(lf);
   }
@@ -209,16 +215,9 @@ TEST_F(ImportRun, AHeadTurnInLandmarksWithoutAPoseBecomesFaps48To50) {
   const int n = 31;
   const Eigen::Vector3d end(-0.1, 0.25, 0.1);  // pitch up, yaw left, roll right (radians)
   for (int f = 0; f < n; ++f) {
-    const double a = static_cast<double>(f) / (n - 1);
-    FapFrame pose;
-    for (int i = 0; i < 3; ++i) pose.set(48 + i, static_cast<float>(end(i) * a * 1e5));
-    const Vertices v = animator.shape(pose);
-    Points2 turned(v.rows(), 2);
-    turned.col(0) = (320 + 90 * v.col(0).array()).matrix();
-    turned.col(1) = (240 - 90 * v.col(1).array()).matrix();
     LandmarkFrame lf;
     lf.number = f;
-    lf.points = test::truth_landmarks(turned, model);
+    lf.points = turned_landmarks(animator, end * f / (n - 1));
     t.frames.push_back(lf);
   }
   fs::create_directories(dir_);

@@ -57,6 +57,19 @@ std::unique_ptr<Renderer> photo_renderer(const FittedFace& face) {
   return r;
 }
 
+// A stream applied to the fitted face and drawn by `renderer` into `folder` as PNG frames.
+fs::path play_to_frames(const FapStream& stream, const FittedFace& face, Renderer& renderer,
+                        const fs::path& folder) {
+  const Animation a = apply_stream(stream, builtin_face(), face);
+  fs::create_directories(folder);
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    char file[32];
+    std::snprintf(file, sizeof file, "frame_%05zu.png", f);
+    cv::imwrite((folder / file).string(), renderer.render(pixels_to_up(a.frames[f])));
+  }
+  return folder;
+}
+
 class TrackTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { dir_ = synth_one("fapkit_track_test", "surprise", 24); }
@@ -160,14 +173,7 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
           frame.set(fap, static_cast<float>(sign * kAngle * f / (kFrames - 1)));
         played.frames.push_back(frame);
       }
-      const Animation a = apply_stream(played, builtin_face(), face);
-      const fs::path frames = dir / name;
-      fs::create_directories(frames);
-      for (int f = 0; f < kFrames; ++f) {
-        char file[32];
-        std::snprintf(file, sizeof file, "frame_%05d.png", f);
-        cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(a.frames[f])));
-      }
+      const fs::path frames = play_to_frames(played, face, *renderer, dir / name);
       // KLT follows points, not a pose: the head's rotation is read from its eye corners
       // and nose (fapkit/analysis/head_pose.h). Measured: the moved angles at 0.69–0.84 of
       // the played pitch and yaw (the tracked points lag the turn) and 0.97–1.01 of the
@@ -235,14 +241,8 @@ TEST(TrackOneSided, ASmileOrAWinkOnOneSideStaysThere) {
       for (int fap : c.moved) frame.set(fap, 250.f * f / (kFrames - 1));
       played.frames.push_back(frame);
     }
-    const Animation a = apply_stream(played, builtin_face(), face);
-    const fs::path frames = dir / ("fap_" + std::to_string(c.moved[0]));
-    fs::create_directories(frames);
-    for (int f = 0; f < kFrames; ++f) {
-      char file[32];
-      std::snprintf(file, sizeof file, "frame_%05d.png", f);
-      cv::imwrite((frames / file).string(), renderer->render(pixels_to_up(a.frames[f])));
-    }
+    const fs::path frames =
+        play_to_frames(played, face, *renderer, dir / ("fap_" + std::to_string(c.moved[0])));
     FrameSource source(frames.string());
     const FapFrame last =
         encode_dynamic_model(track(source, builtin_face(), face), builtin_face()).frames.back();
