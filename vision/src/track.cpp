@@ -336,7 +336,6 @@ void track_model(FrameSource& frames, const FaceModel& model, const FittedFace& 
                  DynamicModel& out, cv::Mat& frame, cv::Mat& prev_grey) {
   const int n = model.vertex_count();
   out.head.emplace_back(Eigen::Vector3d::Zero());  // the neutral faces the camera
-  for (int v = 0; v < n; ++v) out.depth.push_back(init.positions(v, 2));
   auto t0 = Clock::now();
   ModelTracker tracker(model, init, prev_grey, o);
   std::unique_ptr<LandmarkFeed> feed;
@@ -430,16 +429,16 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   Points2 pos = init.positions.leftCols(2);
   out.frames.push_back(pos);
   out.lost.emplace_back(n, 0);
+  // The fitted neutral's depth, which the head's angles turn (encode poses it).
+  for (int v = 0; v < n; ++v) out.depth.push_back(init.positions(v, 2));
   int index = 0;
 
-  if (o.method == TrackMethod::Model)
+  if (o.method == TrackMethod::Model) {
     track_model(frames, model, init, o, sum, progress, out, frame, prev_grey);
-  else {
+  } else {
     track_klt(frames, model, o, sum, progress, out, pos, prev_grey, index);
     // Points, not a pose: the head's rotation read from the eye corners and the nose.
     out.head = head_from_nodes(out.frames, init.positions, model);
-    for (Eigen::Index v = 0; v < init.positions.rows(); ++v)
-      out.depth.push_back(init.positions(v, 2));
   }
   sum.frames = static_cast<int>(out.frames.size());
   sum.warnings.insert(sum.warnings.begin(), frames.warnings().begin(), frames.warnings().end());
