@@ -4,11 +4,13 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <set>
 
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 
@@ -18,6 +20,41 @@ namespace {
 
 const char* region_name(Region r) {
   return r == Region::Eye ? "eye" : r == Region::Lip ? "lip" : "skin";
+}
+
+// The eye opening of a model whose pupil is a patch of vertices (Candide-3's iris corners):
+// the outline of the triangles that touch them, from the inner corner `start`, the lower
+// lid first. Candide-3's is 8 vertices (corners, lid centres and the lids' quarter points
+// FAPs 19–22 move at 0.75); the 4 FDP points alone make a diamond that cuts the upper
+// lid's triangles off the opening and the iris off the eye. Empty when the outline is not
+// one closed loop through `start`.
+std::vector<int> opening_around(const FaceModel& m, const char* pupil, int start) {
+  const auto it = m.fdp.find(pupil);
+  if (start < 0 || it == m.fdp.end() || it->second.size() < 2) return {};
+  const std::set<int> iris(it->second.begin(), it->second.end());
+  std::map<std::pair<int, int>, int> uses;  // undirected edge → triangles of the patch
+  for (const Triangle& t : m.triangles)
+    if (iris.count(t[0]) || iris.count(t[1]) || iris.count(t[2]))
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  std::map<int, std::vector<int>> next;  // outline vertex → its outline neighbours
+  for (const auto& [e, count] : uses)
+    if (count == 1) next[e.first].push_back(e.second), next[e.second].push_back(e.first);
+  if (!next.count(start)) return {};
+  for (const auto& [v, ns] : next)
+    if (ns.size() != 2) return {};
+  const auto& first = next[start];
+  std::vector<int> out = {start};
+  int prev = start;
+  int at = m.vertices(first[0], 1) < m.vertices(first[1], 1) ? first[0] : first[1];
+  while (at != start) {
+    if (out.size() > next.size()) return {};
+    out.push_back(at);
+    const auto& ns = next[at];
+    const int to = ns[0] == prev ? ns[1] : ns[0];
+    prev = at;
+    at = to;
+  }
+  return out.size() == next.size() ? out : std::vector<int>{};
 }
 
 // Mouth and eye loops from the FDP points, for models that do not list them.
@@ -38,8 +75,13 @@ void derive_loops(FaceModel& m) {
   if (m.mouth_loop.empty())
     m.mouth_loop = loop({"2.4", "2.6", "2.2", "2.7", "2.5", "2.9", "2.3", "2.8"});
   if (m.eye_loops.empty()) {
-    for (auto l : {loop({"3.11", "3.3", "3.7", "3.1"}), loop({"3.12", "3.4", "3.8", "3.2"})})
+    const std::vector<std::pair<const char*, std::vector<int>>> eyes = {
+        {"3.5", loop({"3.11", "3.3", "3.7", "3.1"})}, {"3.6", loop({"3.12", "3.4", "3.8", "3.2"})}};
+    for (const auto& [pupil, corners] : eyes) {
+      std::vector<int> l = corners.empty() ? corners : opening_around(m, pupil, corners[0]);
+      if (l.empty()) l = corners;
       if (!l.empty()) m.eye_loops.push_back(l);
+    }
   }
 }
 

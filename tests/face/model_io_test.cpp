@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 
@@ -122,6 +123,26 @@ TEST(Candide3, LoadsWithItsQuirks) {
   EXPECT_NE(m.fdp.at("2.2")[0], m.fdp.at("2.3")[0]);
   EXPECT_EQ(m.fdp.at("3.5").size(), 4u);
   EXPECT_EQ(m.mouth_loop.size(), 8u);
+}
+
+// Candide-3 lists no eye openings. Each is the outline of the triangles round its iris: 8
+// vertices, the corners, the lid centres and the lids' quarter points, which FAPs 19–22
+// move at 0.75 of the centres. The 4 FDP points alone make a diamond that leaves the
+// quarter points out: its upper edges run under them, and the player drew the strip
+// between as skin over the eye, a slit with the iris cut off.
+TEST(Candide3, EyeOpeningsAreTheOutlinesRoundTheIrises) {
+  FAPKIT_REQUIRE_SHARED(kCandide);
+  const FaceModel m = load_face_model(kCandide.string());
+  ASSERT_EQ(m.eye_loops.size(), 2u);
+  EXPECT_EQ(m.eye_loops[0], (std::vector<int>{23, 107, 22, 99, 20, 97, 21, 105}));
+  EXPECT_EQ(m.eye_loops[1], (std::vector<int>{53, 100, 55, 108, 56, 106, 54, 98}));
+  // Every vertex a lid FAP moves is on its eye's opening.
+  for (const auto& [fap, eye] : {std::pair{19, 0}, {21, 0}, {20, 1}, {22, 1}}) {
+    const std::vector<int>& loop = m.eye_loops[static_cast<std::size_t>(eye)];
+    for (const FapDrive& d : m.drives_for(fap))
+      EXPECT_NE(std::find(loop.begin(), loop.end(), d.vertex), loop.end())
+          << "FAP " << fap << " moves vertex " << d.vertex << ", not on the opening";
+  }
 }
 
 TEST(Candide3, FapuMatchTheKnownValues) {
