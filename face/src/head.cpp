@@ -1,8 +1,8 @@
 #include "fapkit/face/head.h"
 
-#include "head_builder.h"
-
 #include <algorithm>
+
+#include "head_builder.h"
 
 namespace fapkit {
 namespace head_build {
@@ -134,19 +134,58 @@ bool inside_loop(const Vertices& v, const std::vector<int>& loop, double x, doub
   return in;
 }
 
-// The face: the control mesh refined, eye openings as their own patches (a model without
-// regions, as Candide-3, has its eye triangles found inside its eye loops).
+// The eye triangles of a model without regions (Candide-3): those a walk from a triangle
+// whose centroid lies inside an eye loop reaches across edges that are not the loop's. The
+// loop's edges wall the opening off, so triangles inside it that reach out past the lid
+// line in the picture (Candide-3's iris corners sit behind the lids, above the opening)
+// are the eye's too: by their centroids alone they were skin, a flap drawn over the iris.
+// A loop that does not run along the mesh's edges walls nothing off: centroids alone.
+std::vector<char> eye_triangles(const FaceModel& m) {
+  std::vector<char> eye(m.triangles.size(), 0);
+  std::map<std::pair<int, int>, std::vector<int>> by_edge;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      by_edge[std::minmax(m.triangles[t][k], m.triangles[t][(k + 1) % 3])].push_back(
+          static_cast<int>(t));
+  for (const auto& loop : m.eye_loops) {
+    if (loop.size() < 3) continue;
+    std::set<std::pair<int, int>> wall;
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      wall.insert(std::minmax(loop[i], loop[(i + 1) % loop.size()]));
+    // Only a loop along the mesh's edges walls anything off; another keeps to the centroids.
+    const bool walled =
+        std::all_of(wall.begin(), wall.end(), [&](const auto& e) { return by_edge.count(e) > 0; });
+    std::vector<int> todo;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int v : m.triangles[t]) c += m.vertices.row(v).transpose() / 3;
+      if (!eye[t] && inside_loop(m.vertices, loop, c.x(), c.y()))
+        eye[t] = 1, todo.push_back(static_cast<int>(t));
+    }
+    while (walled && !todo.empty()) {
+      const Triangle& tri = m.triangles[static_cast<std::size_t>(todo.back())];
+      todo.pop_back();
+      for (int k = 0; k < 3; ++k) {
+        const auto e = std::minmax(tri[k], tri[(k + 1) % 3]);
+        if (wall.count(e)) continue;
+        for (int u : by_edge[e])
+          if (!eye[static_cast<std::size_t>(u)])
+            eye[static_cast<std::size_t>(u)] = 1, todo.push_back(u);
+      }
+    }
+  }
+  return eye;
+}
+
+// The face: the control mesh refined, eye openings as their own patches.
 }  // namespace
 
 void add_face(Builder& b, int subdivisions) {
   const FaceModel& m = b.model;
+  const std::vector<char> eye = m.regions.empty() ? eye_triangles(m) : std::vector<char>{};
   auto region = [&](std::size_t t) {
     if (!m.regions.empty()) return m.regions[t];
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int v : m.triangles[t]) c += m.vertices.row(v).transpose() / 3;
-    for (const auto& loop : m.eye_loops)
-      if (loop.size() >= 3 && inside_loop(m.vertices, loop, c.x(), c.y())) return Region::Eye;
-    return Region::Skin;
+    return eye[t] ? Region::Eye : Region::Skin;
   };
   for (bool eyes : {false, true}) {
     std::vector<Triangle> tris;
@@ -182,7 +221,6 @@ void add_face(Builder& b, int subdivisions) {
 }  // namespace head_build
 
 using namespace head_build;
-
 
 Vertices HeadMesh::shape(const Vertices& control) const {
   // The head's pose: the rigid motion that best takes the neutral anchors to these.
@@ -228,7 +266,6 @@ Vertices HeadMesh::shape(const Vertices& control) const {
     out.row(i) = out.row(i) * r.transpose() + t.transpose();
   return out;
 }
-
 
 HeadMesh build_head(const FaceModel& model, const HeadOptions& o) {
   Builder b(model);

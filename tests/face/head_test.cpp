@@ -123,7 +123,8 @@ double redness(const FaceModel& m, const std::vector<std::uint8_t>& rgb, int siz
       best = v;
   const Eigen::Vector2d uv = atlas_face_uv(m.uvs[best]);
   const std::size_t i =
-      (static_cast<std::size_t>(uv.y() * size) * size + static_cast<std::size_t>(uv.x() * size)) * 3;
+      (static_cast<std::size_t>(uv.y() * size) * size + static_cast<std::size_t>(uv.x() * size)) *
+      3;
   return (rgb[i] - rgb[i + 1]) / 255.0;
 }
 
@@ -149,14 +150,16 @@ TEST(Head, CompressionIsTheSkinsShortening) {
   EXPECT_GT(skin, h.face_vertices / 2);
 
   FapFrame joy;  // the joy profile's apex (AU 6 + 12)
-  for (const auto& [fap, v] : find_expression_profile("joy").faps) joy.set(fap, static_cast<float>(v));
+  for (const auto& [fap, v] : find_expression_profile("joy").faps)
+    joy.set(fap, static_cast<float>(v));
   const Vertices smile = h.shape(a.shape(joy));
   const std::vector<float> c = h.compression(smile);
   auto near = [&](const char* fdp) {  // the largest compression within 0.15 ES of the point
     const Eigen::Vector3d p = *m.fdp_position(fdp);
     float best = 0;
     for (int v = 0; v < h.face_vertices; ++v)
-      if ((h.neutral.row(v).transpose() - p).norm() < 0.15 * m.fapu().es0) best = std::max(best, c[v]);
+      if ((h.neutral.row(v).transpose() - p).norm() < 0.15 * m.fapu().es0)
+        best = std::max(best, c[v]);
     return best;
   };
   // The cheek bunches under the lower lids and beside the mouth corners; the forehead,
@@ -171,8 +174,10 @@ TEST(Head, CompressionIsTheSkinsShortening) {
 TEST(Head, EyeballsStayBehindTheLids) {
   const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
   std::vector<FaceModel> models = {builtin_face()};
-  if (std::filesystem::exists(candide)) models.push_back(load_face_model(candide.string()));
-  else std::printf("note: Candide-3 not checked: needs %s\n", candide.c_str());
+  if (std::filesystem::exists(candide))
+    models.push_back(load_face_model(candide.string()));
+  else
+    std::printf("note: Candide-3 not checked: needs %s\n", candide.c_str());
   for (const FaceModel& m : models) {
     const HeadMesh h = build_head(m);
     ASSERT_EQ(h.eyes.size(), 2u);
@@ -191,7 +196,8 @@ TEST(Head, EyeballsStayBehindTheLids) {
 
 TEST(Head, AtlasPaintsCandideLipsFromItsFdpPoints) {
   const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  if (!std::filesystem::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
+  if (!std::filesystem::exists(candide))
+    GTEST_SKIP() << "needs " << candide << " (../shared/models)";
   const FaceModel m = load_face_model(candide.string());
   const HeadMesh h = build_head(m);
   constexpr int kSize = 512;
@@ -199,6 +205,30 @@ TEST(Head, AtlasPaintsCandideLipsFromItsFdpPoints) {
   const Eigen::Vector3d lip = (*m.fdp_position("8.2") + *m.fdp_position("8.1")) / 2;
   const Eigen::Vector3d cheek = *m.fdp_position("5.3");
   EXPECT_GT(redness(m, rgb, kSize, lip), redness(m, rgb, kSize, cheek) + 0.12);
+}
+
+// Candide-3's eye openings are the 14 triangles round each iris. Its iris corners sit
+// behind the lids and reach past the lids' lines in the picture, so 6 of them per
+// eye have their centroids outside the opening's outline; by the centroids alone they
+// were skin, a flap over the iris that a raised lid dragged down into a notch.
+TEST(Head, CandidesEyeOpeningsAreTheTrianglesRoundTheIrises) {
+  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (!std::filesystem::exists(candide))
+    GTEST_SKIP() << "needs " << candide << " (../shared/models)";
+  const FaceModel m = load_face_model(candide.string());
+  int round_irises = 0;
+  for (const Triangle& t : m.triangles)
+    for (const char* pupil : {"3.5", "3.6"}) {
+      const std::vector<int>& iris = m.fdp.at(pupil);
+      if (std::any_of(t.begin(), t.end(),
+                      [&](int v) { return std::find(iris.begin(), iris.end(), v) != iris.end(); }))
+        ++round_irises;
+    }
+  ASSERT_EQ(round_irises, 28);
+  HeadOptions o;
+  o.subdivisions = 1;  // each control triangle becomes 4
+  const HeadMesh h = build_head(m, o);
+  EXPECT_EQ(std::count(h.parts.begin(), h.parts.end(), HeadPart::EyeOpening), 4 * round_irises);
 }
 
 TEST(Head, AtlasPaintsBrowsLipsAndTheIris) {

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "fapkit/base/error.h"
@@ -16,6 +17,7 @@
 #include "fapkit/face/model_io.h"
 #include "fapkit/player/face_judge.h"
 #include "fapkit/player/renderer.h"
+#include "shared_data.h"
 
 namespace fapkit {
 namespace {
@@ -23,13 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // Each profile at 80, 90 and 100 % of its apex (the apex frames of a played stream), on
-// the full head at 512², as `fapkit play` draws it. The classifier's mean probability of
-// the expression's class over the three must be its largest and at least 0.6.
-TEST(ExpressionJudge, AnIndependentClassifierReadsEachProfileOnTheHead) {
-  if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
+// the full head at 512², as `fapkit play` draws it, judged; the verdict per expression.
+std::map<std::string, ExpressionVerdict> judge_profiles(const FaceModel& model) {
   const fs::path dir = fs::temp_directory_path() / ("fapkit_judge_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const FaceModel& model = builtin_face();
   const FaceAnimator animator(model);
   Renderer renderer(model, RenderOptions{});
   std::vector<fs::path> images;
@@ -39,22 +38,53 @@ TEST(ExpressionJudge, AnIndependentClassifierReadsEachProfileOnTheHead) {
       FapFrame f;
       for (const auto& [fap, v] : e.faps) f.set(fap, static_cast<float>(w * v));
       images.push_back(dir / (e.name + "_" + std::to_string(static_cast<int>(w * 100)) + ".png"));
-      ASSERT_TRUE(cv::imwrite(images.back().string(), renderer.render(animator.shape(f))));
+      EXPECT_TRUE(cv::imwrite(images.back().string(), renderer.render(animator.shape(f))));
       expression_of.push_back(e.name);
     }
   const std::vector<FaceJudgement> judged = judge_faces(images);
   fs::remove_all(dir);
-  ASSERT_EQ(judged.size(), images.size());
+  EXPECT_EQ(judged.size(), images.size());
+  std::map<std::string, ExpressionVerdict> out;
   for (const ExpressionProfile& e : expression_profiles()) {
     std::vector<FaceJudgement> apex;
-    for (std::size_t k = 0; k < images.size(); ++k)
+    for (std::size_t k = 0; k < std::min(images.size(), judged.size()); ++k)
       if (expression_of[k] == e.name) apex.push_back(judged[k]);
-    const ExpressionVerdict v = expression_verdict(e.name, apex);
-    std::string all;
-    for (const auto& [cls, p] : v.mean) all += " " + cls + "=" + std::to_string(p).substr(0, 4);
-    EXPECT_EQ(v.found, 3) << e.name << ": no face found in some frames";
-    EXPECT_EQ(v.read, v.expected) << e.name << " reads as" << all;
-    EXPECT_GE(v.p_expected, 0.6) << e.name << " reads as" << all;
+    out[e.name] = expression_verdict(e.name, apex);
+  }
+  return out;
+}
+
+std::string readings(const ExpressionVerdict& v) {
+  std::string all;
+  for (const auto& [cls, p] : v.mean) all += " " + cls + "=" + std::to_string(p).substr(0, 4);
+  return all;
+}
+
+// On the built-in head: the classifier's mean probability of each expression's class over
+// the three apex frames must be its largest and at least 0.6.
+TEST(ExpressionJudge, AnIndependentClassifierReadsEachProfileOnTheHead) {
+  if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
+  for (const auto& [name, v] : judge_profiles(builtin_face())) {
+    EXPECT_EQ(v.found, 3) << name << ": no face found in some frames";
+    EXPECT_EQ(v.read, v.expected) << name << " reads as" << readings(v);
+    EXPECT_GE(v.p_expected, 0.6) << name << " reads as" << readings(v);
+  }
+}
+
+// On Candide-3 (its eye openings the outlines round its irises): a face in every frame, and
+// anger, fear, joy and surprise read as themselves (measured: angry 0.96, fearful 0.53 with
+// surprised next at 0.27, happy 0.99, surprised 0.99). Disgust (neutral 0.38, angry 0.31)
+// and sadness (neutral 0.56, sad 0.15) do not yet: printed, not asserted.
+TEST(ExpressionJudge, FourProfilesOfSixReadOnCandide3) {
+  if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (!fs::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
+  for (const auto& [name, v] : judge_profiles(load_face_model(candide.string()))) {
+    EXPECT_EQ(v.found, 3) << name << ": no face found in some frames";
+    std::printf("note: %s on Candide-3 reads as %s:%s\n", name.c_str(), v.read.c_str(),
+                readings(v).c_str());
+    if (name != "disgust" && name != "sadness")
+      EXPECT_EQ(v.read, v.expected) << name << " reads as" << readings(v);
   }
 }
 
