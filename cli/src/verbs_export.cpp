@@ -48,7 +48,9 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                   "keyframe reduction tolerance, in weight units")
       ->check(within(0, 1))
       ->capture_default_str();
-  cmd->add_option("--targets", a->targets, "used (the stream's FAP directions), all, or arkit (the 52 ARKit shapes, by their names)")
+  cmd->add_option(
+         "--targets", a->targets,
+         "used (the stream's FAP directions), all, or arkit (the 52 ARKit shapes, by their names)")
       ->capture_default_str();
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");
   cmd->add_flag("--control-mesh", flags.control_mesh,
@@ -56,7 +58,8 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
                 "tongue; exported when there is no photo texture)");
   auto* out = cmd->add_option("-o,--output", flags.output, "output .glb or .gltf");
   cmd->add_option("inputs", flags.inputs,
-                  "with --output-dir: streams to export (.fap/.csv/.json, or folders of them)");
+                  "streams to export (.fap/.csv/.json): one with -o, as --fap; several, or folders "
+                  "of them, with --output-dir");
   auto* dir = cmd->add_option("--output-dir", flags.output_dir,
                               "export every input on the one model into this folder (<stem>.<to>)");
   out->excludes(dir);
@@ -73,8 +76,14 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          pipeline::ExportOptions o = a->o;
          if (o.output.empty() == o.output_dir.empty())
            throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
+         // One stream named without --fap and written to -o: the stream to play.
+         if (o.inputs.size() == 1 && o.output_dir.empty() && o.fap.empty() && o.anim.empty())
+           o.fap = o.inputs.front(), o.inputs.clear();
          if (!o.inputs.empty() && o.output_dir.empty())
-           throw Error("several inputs go with --output-dir DIR");
+           throw Error(o.inputs.size() > 1
+                           ? std::to_string(o.inputs.size()) +
+                                 " inputs: -o takes one; several go with --output-dir DIR"
+                           : "an input and --fap or --anim: give one stream to -o");
          o.all_targets = a->targets == "all";
          o.arkit_targets = a->targets == "arkit";
          const pipeline::ExportSummary s = pipeline::run_export(o);

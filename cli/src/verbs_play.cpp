@@ -62,7 +62,8 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   auto* out = cmd->add_option("-o,--output", flags.output,
                               "a folder (frame_%05d.png) or a .mp4/.avi/.mkv video");
   cmd->add_option("inputs", flags.inputs,
-                  "with --output-dir: streams to play (.fap/.csv/.json, or folders of them)");
+                  "streams to play (.fap/.csv/.json): one with -o, as --fap; several, or folders "
+                  "of them, with --output-dir");
   auto* dir = cmd->add_option("--output-dir", flags.output_dir,
                               "play every input into this folder: <stem>/frame_%05d.png or "
                               "<stem>.<to> each, with one renderer");
@@ -75,10 +76,18 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          pipeline::PlayOptions o = a->o;
          if (o.output.empty() == o.output_dir.empty())
            throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
+         // One stream named without --fap and written to -o: the stream to play.
+         if (o.inputs.size() == 1 && o.output_dir.empty() && o.fap.empty() && o.anim.empty())
+           o.fap = o.inputs.front(), o.inputs.clear();
          if (!o.inputs.empty() && o.output_dir.empty())
-           throw Error("several inputs go with --output-dir DIR");
-         if (a->size.empty()) o.width_px = o.height_px = 0;  // the photo's, or 512 x 512
-         else parse_size(a->size, o.width_px, o.height_px);
+           throw Error(o.inputs.size() > 1
+                           ? std::to_string(o.inputs.size()) +
+                                 " inputs: -o takes one; several go with --output-dir DIR"
+                           : "an input and --fap or --anim: give one stream to -o");
+         if (a->size.empty())
+           o.width_px = o.height_px = 0;  // the photo's, or 512 x 512
+         else
+           parse_size(a->size, o.width_px, o.height_px);
          if (a->camera != "ortho" && a->camera != "persp")
            throw Error("--camera must be ortho or persp");
          o.perspective = a->camera == "persp";

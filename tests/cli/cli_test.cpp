@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fapkit/base/file_io.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
 #include "fapkit/fap/validate.h"
 #include "run_cli.h"
 #include "shared_data.h"
@@ -321,10 +321,11 @@ TEST_F(CliTest, FromALiveLinkFaceTakeToEveryOutput) {
   const std::string d = dir_.string();
   auto r = run_fapkit("convert --from-arkit " + take.string() + " " + d + "/take.fap");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const std::string& note : std::vector<std::string>{"Live Link Face CSV, 4030 rows at 30 frames/s (from the timecodes)",
-                           "1 row on a time step another row had (duplicated timecodes), dropped",
-                           "3 time steps no row had (dropped timecodes), interpolated",
-                           "gaze (FAPs 23-26): from the eye angles", "-> " + d + "/take.fap (4032 frames)"})
+  for (const std::string& note : std::vector<std::string>{
+           "Live Link Face CSV, 4030 rows at 30 frames/s (from the timecodes)",
+           "1 row on a time step another row had (duplicated timecodes), dropped",
+           "3 time steps no row had (dropped timecodes), interpolated",
+           "gaze (FAPs 23-26): from the eye angles", "-> " + d + "/take.fap (4032 frames)"})
     EXPECT_NE(r.output.find(note), std::string::npos) << note << "\n" << r.output;
   const FapStream s = read_fap_file(dir_ / "take.fap");
   EXPECT_EQ(s.fps, 30);
@@ -375,10 +376,12 @@ TEST_F(CliTest, BadCapturesExit2WithFileLineAndColumnAndWriteNothing) {
       {"empty", "", "empty file: no header, no rows"},
       {"ragged", header + row("10:00:00:00.0", "0.5") + "10:00:00:02.0,52,0.1,0.2\n",
        ":3: expected 54 columns as the header has, found 4"},
-      {"missing_shape", missing + "10:00:00:00.0,52\n", ":1: no column for the blendshape 'jawOpen'"},
+      {"missing_shape", missing + "10:00:00:00.0,52\n",
+       ":1: no column for the blendshape 'jawOpen'"},
       {"not_a_number", header + row("10:00:00:00.0", "wide"),
        ":2: column 20 'JawOpen': expected a number, found 'wide'"},
-      {"nan", header + row("10:00:00:00.0", "NaN"), ":2: column 20 'JawOpen': expected a number, found 'NaN'"},
+      {"nan", header + row("10:00:00:00.0", "NaN"),
+       ":2: column 20 'JawOpen': expected a number, found 'NaN'"},
       {"out_of_range", header + row("10:00:00:00.0", "7"),
        ":2: column 20 'JawOpen': expected a weight in [0, 1], found 7"},
       {"time_goes_back", header + row("10:00:01:00.0", "0") + row("10:00:00:10.0", "0"),
@@ -407,10 +410,22 @@ TEST_F(CliTest, PlayAndExportManyInputs) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "g" / "smile.gltf"));
   EXPECT_NE(r.output.find("exported 1 of 1 streams"), std::string::npos) << r.output;
-  r = run_fapkit("play " + smile + " -o " + (dir_ / "p").string());
+  // One stream and -o: the stream is played (as with --fap); two and -o: refused.
+  r = run_fapkit("play " + smile + " --size 32x32 -o " + (dir_ / "one").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "one" / "frame_00000.png"));
+  r = run_fapkit("export " + smile + " -o " + (dir_ / "one.glb").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "one.glb"));
+  r = run_fapkit("play " + smile + " " + smile + " -o " + (dir_ / "p").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("several inputs go with --output-dir DIR"), std::string::npos)
+  EXPECT_NE(r.output.find("2 inputs: -o takes one; several go with --output-dir DIR"),
+            std::string::npos)
       << r.output;
+  r = run_fapkit("play " + smile + " --fap " + smile + " -o " + (dir_ / "p").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("an input and --fap or --anim"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "p"));
   r = run_fapkit("play " + smile + " --size 32x32 --output-dir " + (dir_ / "p").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "p" / "smile" / "frame_00000.png"));
