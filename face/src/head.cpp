@@ -155,13 +155,17 @@ std::vector<char> eye_triangles(const FaceModel& m) {
     // Only a loop along the mesh's edges walls anything off; another keeps to the centroids.
     const bool walled =
         std::all_of(wall.begin(), wall.end(), [&](const auto& e) { return by_edge.count(e) > 0; });
+    std::vector<char> in(m.triangles.size(), 0);
     std::vector<int> todo;
     for (std::size_t t = 0; t < m.triangles.size(); ++t) {
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (int v : m.triangles[t]) c += m.vertices.row(v).transpose() / 3;
-      if (!eye[t] && inside_loop(m.vertices, loop, c.x(), c.y()))
-        eye[t] = 1, todo.push_back(static_cast<int>(t));
+      if (inside_loop(m.vertices, loop, c.x(), c.y()))
+        in[t] = 1, todo.push_back(static_cast<int>(t));
     }
+    const std::size_t seeds = todo.size();
+    std::vector<char> walked = in;
+    std::size_t reached = seeds;
     while (walled && !todo.empty()) {
       const Triangle& tri = m.triangles[static_cast<std::size_t>(todo.back())];
       todo.pop_back();
@@ -169,10 +173,14 @@ std::vector<char> eye_triangles(const FaceModel& m) {
         const auto e = std::minmax(tri[k], tri[(k + 1) % 3]);
         if (wall.count(e)) continue;
         for (int u : by_edge[e])
-          if (!eye[static_cast<std::size_t>(u)])
-            eye[static_cast<std::size_t>(u)] = 1, todo.push_back(u);
+          if (!walked[static_cast<std::size_t>(u)])
+            walked[static_cast<std::size_t>(u)] = 1, todo.push_back(u), ++reached;
       }
     }
+    // A walk that got out (a skin triangle folded over the opening in the picture seeds
+    // it outside the wall) would reach the whole face: then the centroids alone.
+    if (walled && reached <= 4 * seeds) in = walked;
+    for (std::size_t t = 0; t < in.size(); ++t) eye[t] = eye[t] || in[t];
   }
   return eye;
 }
