@@ -40,6 +40,11 @@ void add_model_flags(CLI::App* app, pipeline::ModelSpec& spec);
 // "--fps: expected a number above 0 and at most 1000, found nan".
 CLI::Validator within(double lo, double hi, bool above_lo = false);
 
+// play's and export's inputs: -o OUTPUT with --fap, --anim or one stream named alone (it
+// becomes `fap`), or streams with --output-dir DIR. Throws fapkit::Error saying which.
+void take_stream_inputs(std::vector<std::string>& inputs, std::string& fap, const std::string& anim,
+                        const std::string& output, const std::string& output_dir);
+
 // Prints "warning: <path>: <w>" on stderr for each of `warnings`.
 void print_warnings(const std::string& path, const std::vector<std::string>& warnings);
 

@@ -74,16 +74,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          if (a->targets != "used" && a->targets != "all" && a->targets != "arkit")
            throw Error("--targets must be used, all or arkit");
          pipeline::ExportOptions o = a->o;
-         if (o.output.empty() == o.output_dir.empty())
-           throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
-         // One stream named without --fap and written to -o: the stream to play.
-         if (o.inputs.size() == 1 && o.output_dir.empty() && o.fap.empty() && o.anim.empty())
-           o.fap = o.inputs.front(), o.inputs.clear();
-         if (!o.inputs.empty() && o.output_dir.empty())
-           throw Error(o.inputs.size() > 1
-                           ? std::to_string(o.inputs.size()) +
-                                 " inputs: -o takes one; several go with --output-dir DIR"
-                           : "an input and --fap or --anim: give one stream to -o");
+         take_stream_inputs(o.inputs, o.fap, o.anim, o.output, o.output_dir);
          o.all_targets = a->targets == "all";
          o.arkit_targets = a->targets == "arkit";
          const pipeline::ExportSummary s = pipeline::run_export(o);

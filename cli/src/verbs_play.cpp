@@ -18,6 +18,19 @@ void parse_size(const std::string& s, int& width_px, int& height_px) {
 
 }  // namespace
 
+void take_stream_inputs(std::vector<std::string>& inputs, std::string& fap, const std::string& anim,
+                        const std::string& output, const std::string& output_dir) {
+  if (output.empty() == output_dir.empty())
+    throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
+  // One stream named without --fap and written to -o: the stream to play.
+  if (inputs.size() == 1 && output_dir.empty() && fap.empty() && anim.empty())
+    fap = inputs.front(), inputs.clear();
+  if (!inputs.empty() && output_dir.empty())
+    throw Error(inputs.size() > 1 ? std::to_string(inputs.size()) +
+                                        " inputs: -o takes one; several go with --output-dir DIR"
+                                  : "an input and --fap or --anim: give one stream to -o");
+}
+
 void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   auto* cmd =
       app.add_subcommand("play", "Play a FAP stream headlessly to PNG frames or a video (OSMesa)");
@@ -74,16 +87,7 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   verbs.push_back(
       {cmd, [a] {
          pipeline::PlayOptions o = a->o;
-         if (o.output.empty() == o.output_dir.empty())
-           throw Error("give -o OUTPUT, or inputs and --output-dir DIR");
-         // One stream named without --fap and written to -o: the stream to play.
-         if (o.inputs.size() == 1 && o.output_dir.empty() && o.fap.empty() && o.anim.empty())
-           o.fap = o.inputs.front(), o.inputs.clear();
-         if (!o.inputs.empty() && o.output_dir.empty())
-           throw Error(o.inputs.size() > 1
-                           ? std::to_string(o.inputs.size()) +
-                                 " inputs: -o takes one; several go with --output-dir DIR"
-                           : "an input and --fap or --anim: give one stream to -o");
+         take_stream_inputs(o.inputs, o.fap, o.anim, o.output, o.output_dir);
          if (a->size.empty())
            o.width_px = o.height_px = 0;  // the photo's, or 512 x 512
          else
