@@ -23,7 +23,8 @@ const char* region_name(Region r) {
 }
 
 // The eye opening of a model whose pupil is a patch of vertices (Candide-3's iris corners):
-// the outline of the triangles that touch them, from the inner corner `start`, the lower
+// the outline of the triangles that touch them, from the eye corner `start` (the first of
+// the FDP points' loop: the left eye's inner corner, the right eye's outer one), the lower
 // lid first. Candide-3's is 8 vertices (corners, lid centres and the lids' quarter points
 // FAPs 19–22 move at 0.75); the 4 FDP points alone make a diamond that cuts the upper
 // lid's triangles off the opening and the iris off the eye. Empty when the outline is not
