@@ -127,7 +127,8 @@ const ExpressionProfile& find_expression_profile(std::string_view name,
   throw Error("unknown expression '" + std::string(name) + "' (expected " + known + ")");
 }
 
-std::vector<std::pair<int, double>> faps_of_units(const std::vector<std::pair<int, double>>& units) {
+std::vector<std::pair<int, double>> faps_of_units(
+    const std::vector<std::pair<int, double>>& units) {
   std::array<double, 17> intensities;
   intensities.fill(0);
   for (const auto& [au, x] : units) intensities[unit_index(au)] += x;
@@ -147,15 +148,19 @@ std::vector<ExpressionProfile> read_expression_profiles(std::string_view text,
         const nlohmann::json& e = j.at("expressions");
         if (!e.is_object() || e.empty())
           throw Error("\"expressions\" must be a non-empty object of named profiles", src);
-        for (const auto& [name, body] : e.items()) {
+        for (const auto& item : e.items()) {
+          // Named copies, not structured bindings: clang 14 (the fuzz preset's, Debian 12)
+          // cannot capture those in the lambdas below.
+          const std::string& name = item.key();
+          const nlohmann::json& body = item.value();
           if (name.empty() || name.size() > 64 ||
               name.find_first_of("/\\ \t\n.") != std::string::npos)
             throw Error("expression name \"" + name +
                             "\" must be 1–64 characters without spaces, dots or slashes",
                         src);
           ExpressionProfile p = naming(src, [&] { return read_profile(name, body); });
-          const auto same = std::find_if(out.begin(), out.end(),
-                                         [&](const ExpressionProfile& q) { return q.name == name; });
+          const auto same = std::find_if(
+              out.begin(), out.end(), [&](const ExpressionProfile& q) { return q.name == name; });
           if (same != out.end())
             *same = std::move(p);
           else
