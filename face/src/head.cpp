@@ -11,12 +11,13 @@ namespace {
 // One refinement step of the butterfly scheme (Dyn, Levin & Gregory 1990) on `tris`,
 // whose vertices are `rows`: new vertices are appended to rows, old ones keep their index.
 void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<HeadPart>& parts) {
-  using Edge = std::pair<int, int>;
-  auto key = [](int a, int b) { return a < b ? Edge{a, b} : Edge{b, a}; };
-  std::map<Edge, std::vector<std::pair<int, int>>> faces;  // edge → (triangle, opposite)
-  for (int t = 0; t < static_cast<int>(tris.size()); ++t)
-    for (int k = 0; k < 3; ++k)
-      faces[key(tris[t][k], tris[t][(k + 1) % 3])].push_back({t, tris[t][(k + 2) % 3]});
+  const EdgeTriangles faces = edge_triangles(tris);
+  // The vertex of triangle t opposite its edge (a, b).
+  auto opposite = [&](int t, int a, int b) {
+    for (int v : tris[static_cast<std::size_t>(t)])
+      if (v != a && v != b) return v;
+    return -1;
+  };
   std::map<int, std::vector<int>> boundary_next;  // boundary neighbours of a vertex
   for (const auto& [e, fs] : faces)
     if (fs.size() == 1) {
@@ -25,10 +26,10 @@ void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<
     }
   // The vertex across edge (a, b) from triangle t, or -1.
   auto across = [&](int a, int b, int t) {
-    auto it = faces.find(key(a, b));
+    auto it = faces.find(std::minmax(a, b));
     if (it == faces.end() || it->second.size() != 2) return -1;
-    for (const auto& [ft, opp] : it->second)
-      if (ft != t) return opp;
+    for (int ft : it->second)
+      if (ft != t) return opposite(ft, a, b);
     return -1;
   };
   auto other_boundary = [&](int v, int not_this) {
@@ -36,14 +37,14 @@ void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<
     if (it == boundary_next.end() || it->second.size() != 2) return -1;
     return it->second[0] == not_this ? it->second[1] : it->second[0];
   };
-  std::map<Edge, int> midpoint;
+  std::map<std::pair<int, int>, int> midpoint;
   for (const auto& [e, fs] : faces) {
     const auto [a, b] = e;
     Row r;
     if (fs.size() == 2) {
-      const int c = fs[0].second, d = fs[1].second;
-      const int wing[4] = {across(a, c, fs[0].first), across(b, c, fs[0].first),
-                           across(a, d, fs[1].first), across(b, d, fs[1].first)};
+      const int c = opposite(fs[0], a, b), d = opposite(fs[1], a, b);
+      const int wing[4] = {across(a, c, fs[0]), across(b, c, fs[0]), across(a, d, fs[1]),
+                           across(b, d, fs[1])};
       const bool full = std::all_of(wing, wing + 4, [](int w) { return w >= 0; });
       // The 8-point stencil; near a boundary, a milder 4-point one.
       add_to(r, rows[a], full ? 0.5 : 7.0 / 16);
@@ -69,7 +70,8 @@ void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<
   std::vector<HeadPart> out_parts;
   for (std::size_t t = 0; t < tris.size(); ++t) {
     const auto [a, b, c] = tris[t];
-    const int ab = midpoint[key(a, b)], bc = midpoint[key(b, c)], ca = midpoint[key(c, a)];
+    const int ab = midpoint.at(std::minmax(a, b)), bc = midpoint.at(std::minmax(b, c)),
+              ca = midpoint.at(std::minmax(c, a));
     for (const Triangle& n :
          {Triangle{a, ab, ca}, Triangle{b, bc, ab}, Triangle{c, ca, bc}, Triangle{ab, bc, ca}}) {
       out.push_back(n);
@@ -84,12 +86,8 @@ void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<
 // the mesh from each triangle's neighbours), then the whole so that most face the front:
 // Candide-3's own winding is mixed.
 void orient(std::vector<Triangle>& tris, const Vertices& v) {
-  std::map<std::pair<int, int>, std::vector<int>> by_edge;
-  for (int t = 0; t < static_cast<int>(tris.size()); ++t)
-    for (int k = 0; k < 3; ++k) {
-      const int a = tris[t][k], b = tris[t][(k + 1) % 3];
-      by_edge[{std::min(a, b), std::max(a, b)}].push_back(t);
-    }
+  // Turning a triangle keeps its edges: the map holds through the walk.
+  const EdgeTriangles by_edge = edge_triangles(tris);
   auto runs = [&](const Triangle& t, int a, int b) {
     for (int k = 0; k < 3; ++k)
       if (t[k] == a && t[(k + 1) % 3] == b) return true;
@@ -106,7 +104,7 @@ void orient(std::vector<Triangle>& tris, const Vertices& v) {
       component.push_back(t);
       for (int k = 0; k < 3; ++k) {
         const int a = tris[t][k], b = tris[t][(k + 1) % 3];
-        for (int u : by_edge[{std::min(a, b), std::max(a, b)}]) {
+        for (int u : by_edge.at(std::minmax(a, b))) {
           if (done[u]) continue;
           if (runs(tris[u], a, b)) std::swap(tris[u][1], tris[u][2]);
           done[u] = true;
@@ -142,11 +140,7 @@ bool inside_loop(const Vertices& v, const std::vector<int>& loop, double x, doub
 // A loop that does not run along the mesh's edges walls nothing off: centroids alone.
 std::vector<char> eye_triangles(const FaceModel& m) {
   std::vector<char> eye(m.triangles.size(), 0);
-  std::map<std::pair<int, int>, std::vector<int>> by_edge;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-    for (int k = 0; k < 3; ++k)
-      by_edge[std::minmax(m.triangles[t][k], m.triangles[t][(k + 1) % 3])].push_back(
-          static_cast<int>(t));
+  const EdgeTriangles by_edge = edge_triangles(m.triangles);
   for (const auto& loop : m.eye_loops) {
     if (loop.size() < 3) continue;
     std::set<std::pair<int, int>> wall;
@@ -172,7 +166,7 @@ std::vector<char> eye_triangles(const FaceModel& m) {
       for (int k = 0; k < 3; ++k) {
         const auto e = std::minmax(tri[k], tri[(k + 1) % 3]);
         if (wall.count(e)) continue;
-        for (int u : by_edge[e])
+        for (int u : by_edge.at(e))
           if (!walked[static_cast<std::size_t>(u)])
             walked[static_cast<std::size_t>(u)] = 1, todo.push_back(u), ++reached;
       }

@@ -24,26 +24,19 @@ std::array<float, 3> mix(std::array<float, 3> a, std::array<float, 3> b, double 
 
 }  // namespace
 
-
 // The boundary loops of the refined face (skin and lips), each in the order its
 // triangles run along it.
 std::vector<std::vector<int>> face_loops(const Builder& b) {
-  std::map<std::pair<int, int>, int> count;
-  for (std::size_t t = 0; t < b.tris.size(); ++t) {
-    if (b.parts[t] == HeadPart::EyeOpening) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int u = b.tris[t][k], v = b.tris[t][(k + 1) % 3];
-      ++count[{std::min(u, v), std::max(u, v)}];
-    }
-  }
+  std::vector<Triangle> face;  // skin and lips: the eye openings left out
+  for (std::size_t t = 0; t < b.tris.size(); ++t)
+    if (b.parts[t] != HeadPart::EyeOpening) face.push_back(b.tris[t]);
+  const EdgeTriangles uses = edge_triangles(face);
   std::map<int, int> next;
-  for (std::size_t t = 0; t < b.tris.size(); ++t) {
-    if (b.parts[t] == HeadPart::EyeOpening) continue;
+  for (const Triangle& t : face)
     for (int k = 0; k < 3; ++k) {
-      const int u = b.tris[t][k], v = b.tris[t][(k + 1) % 3];
-      if (count[{std::min(u, v), std::max(u, v)}] == 1) next.emplace(u, v);
+      const int u = t[k], v = t[(k + 1) % 3];
+      if (uses.at(std::minmax(u, v)).size() == 1) next.emplace(u, v);
     }
-  }
   std::vector<std::vector<int>> loops;
   std::set<int> used;
   for (const auto& [start, _] : next) {
@@ -72,7 +65,6 @@ double loop_extent(const Builder& b, const std::vector<int>& loop) {
   }
   return (hi - lo).head<2>().norm();
 }
-
 
 // Skull, ears and neck around the face's outline.
 void add_skull(Builder& b, const Frame& f, const std::vector<int>& outline) {

@@ -1,10 +1,9 @@
 #include "fapkit/face/model.h"
 
-#include <optional>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "fapkit/base/error.h"
 
@@ -146,6 +145,14 @@ std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangle
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   return edges;
+}
+
+EdgeTriangles edge_triangles(const std::vector<Triangle>& triangles) {
+  EdgeTriangles out;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      out[std::minmax(triangles[t][k], triangles[t][(k + 1) % 3])].push_back(static_cast<int>(t));
+  return out;
 }
 
 Vertices vertex_normals(const Vertices& shape, const std::vector<Triangle>& triangles) {

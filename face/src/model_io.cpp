@@ -1,8 +1,10 @@
 #include "fapkit/face/model_io.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <set>
@@ -33,13 +35,13 @@ std::vector<int> opening_around(const FaceModel& m, const char* pupil, int start
   const auto it = m.fdp.find(pupil);
   if (start < 0 || it == m.fdp.end() || it->second.size() < 2) return {};
   const std::set<int> iris(it->second.begin(), it->second.end());
-  std::map<std::pair<int, int>, int> uses;  // undirected edge → triangles of the patch
-  for (const Triangle& t : m.triangles)
-    if (iris.count(t[0]) || iris.count(t[1]) || iris.count(t[2]))
-      for (int k = 0; k < 3; ++k) ++uses[std::minmax(t[k], t[(k + 1) % 3])];
+  std::vector<Triangle> patch;  // the triangles that touch the pupil
+  std::copy_if(
+      m.triangles.begin(), m.triangles.end(), std::back_inserter(patch),
+      [&](const Triangle& t) { return iris.count(t[0]) || iris.count(t[1]) || iris.count(t[2]); });
   std::map<int, std::vector<int>> next;  // outline vertex → its outline neighbours
-  for (const auto& [e, count] : uses)
-    if (count == 1) next[e.first].push_back(e.second), next[e.second].push_back(e.first);
+  for (const auto& [e, ts] : edge_triangles(patch))
+    if (ts.size() == 1) next[e.first].push_back(e.second), next[e.second].push_back(e.first);
   if (!next.count(start)) return {};
   for (const auto& [v, ns] : next)
     if (ns.size() != 2) return {};

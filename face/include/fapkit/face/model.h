@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fapkit/fap/fapu.h"
@@ -75,6 +76,11 @@ struct FaceModel {
 
 // Unique undirected edges of the triangles, (i < j), sorted.
 std::vector<std::array<int, 2>> mesh_edges(const std::vector<Triangle>& triangles);
+
+// Each undirected edge (i < j) of the triangles → the indices of the triangles that use it,
+// in ascending order: one on a boundary, two inside a manifold mesh.
+using EdgeTriangles = std::map<std::pair<int, int>, std::vector<int>>;
+EdgeTriangles edge_triangles(const std::vector<Triangle>& triangles);
 
 // A FAP's unit direction in the model's frame (x to the face's left, y up, z forward),
 // from the FAP table's axis and sign; zero for rotations and the visemes/expressions.
