@@ -32,6 +32,22 @@ Eigen::Vector3d part_centre(const HeadMesh& h, const Vertices& shape, HeadPart p
   return n ? Eigen::Vector3d(c / n) : c;
 }
 
+TEST(Head, EdgeTrianglesListEachEdgesTrianglesOnce) {
+  // Two triangles sharing 1-2, the second wound the other way: the shared edge is listed
+  // once, with both; the others with one each; the keys are (low, high).
+  const EdgeTriangles e = edge_triangles({{0, 1, 2}, {3, 1, 2}});
+  ASSERT_EQ(e.size(), 5u);
+  EXPECT_EQ(e.at({1, 2}), (std::vector<int>{0, 1}));
+  EXPECT_EQ(e.at({0, 2}), (std::vector<int>{0}));
+  EXPECT_EQ(e.at({1, 3}), (std::vector<int>{1}));
+  EXPECT_EQ(e.count({2, 1}), 0u);
+  // On the built-in face every edge mesh_edges lists has one or two triangles.
+  const FaceModel& m = builtin_face();
+  const EdgeTriangles b = edge_triangles(m.triangles);
+  EXPECT_EQ(b.size(), mesh_edges(m.triangles).size());
+  for (const auto& [edge, ts] : b) EXPECT_TRUE(ts.size() == 1 || ts.size() == 2);
+}
+
 TEST(Head, KeepsEveryControlVertexAndIsClosedAndFine) {
   const FaceModel& m = builtin_face();
   const HeadMesh h = build_head(m);
