@@ -8,9 +8,37 @@ namespace fapkit {
 namespace head_build {
 namespace {
 
+// The point a row of control-vertex weights stands for on the neutral control mesh.
+Eigen::Vector3d at_rest(const Row& r, const Vertices& control) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const auto& [c, w] : r) p += w * control.row(c).transpose();
+  return p;
+}
+
+// The butterfly's midpoint r of edge (a, b), its pull away from the straight midpoint held
+// to kMaxBulge of the edge's length. On a coarse, uneven mesh the stencil overshoots:
+// under each of Candide-3's lower lids a short edge (0.018 long, lid centre to the point
+// below it) has wings far down the cheek, and its midpoint rose 0.03 past the lid, a
+// spike of skin over the iris. A smooth patch bulges by far less (a sphere's, for edges of
+// half its radius, by 1/16 of the edge).
+Row held_bulge(Row r, const Row& ra, const Row& rb, const Vertices& control) {
+  constexpr double kMaxBulge = 0.25;
+  Row mid;
+  add_to(mid, ra, 0.5);
+  add_to(mid, rb, 0.5);
+  const double bulge = (at_rest(r, control) - at_rest(mid, control)).norm();
+  const double limit = kMaxBulge * (at_rest(ra, control) - at_rest(rb, control)).norm();
+  if (!(bulge > limit)) return r;
+  Row held = scaled(mid, 1 - limit / bulge);
+  add_to(held, r, limit / bulge);
+  return held;
+}
+
 // One refinement step of the butterfly scheme (Dyn, Levin & Gregory 1990) on `tris`,
-// whose vertices are `rows`: new vertices are appended to rows, old ones keep their index.
-void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<HeadPart>& parts) {
+// whose vertices are `rows` (weights of the `control` vertices): new vertices are
+// appended to rows, old ones keep their index.
+void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<HeadPart>& parts,
+               const Vertices& control) {
   const EdgeTriangles faces = edge_triangles(tris);
   // The vertex of triangle t opposite its edge (a, b).
   auto opposite = [&](int t, int a, int b) {
@@ -64,7 +92,7 @@ void butterfly(std::vector<Row>& rows, std::vector<Triangle>& tris, std::vector<
       add_to(r, rows[b], 0.5);
     }
     midpoint[e] = static_cast<int>(rows.size());
-    rows.push_back(std::move(r));
+    rows.push_back(held_bulge(std::move(r), rows[a], rows[b], control));
   }
   std::vector<Triangle> out;
   std::vector<HeadPart> out_parts;
@@ -212,7 +240,7 @@ void add_face(Builder& b, int subdivisions) {
     }
     for (Triangle& t : tris)
       for (int& v : t) v = local[v];
-    for (int s = 0; s < subdivisions; ++s) butterfly(rows, tris, parts);
+    for (int s = 0; s < subdivisions; ++s) butterfly(rows, tris, parts, m.vertices);
     const int base = static_cast<int>(b.rows.size());
     for (const Row& r : rows) b.add(r, Eigen::Vector3d::Zero(), kSkin, {0, 0});
     for (std::size_t t = 0; t < tris.size(); ++t)
