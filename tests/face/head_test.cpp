@@ -247,6 +247,47 @@ TEST(Head, CandidesEyeOpeningsAreTheTrianglesRoundTheIrises) {
   EXPECT_EQ(std::count(h.parts.begin(), h.parts.end(), HeadPart::EyeOpening), 4 * round_irises);
 }
 
+// How far (x, y) lies inside the polygon of `loop`'s vertices (0 outside it).
+double depth_inside(const Vertices& v, const std::vector<int>& loop, const Eigen::Vector2d& p) {
+  bool in = false;
+  double nearest = 1e300;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+    const Eigen::Vector2d a = v.row(loop[j]).head<2>(), b = v.row(loop[i]).head<2>();
+    if ((b.y() > p.y()) != (a.y() > p.y()) &&
+        p.x() < b.x() + (p.y() - b.y()) * (a.x() - b.x()) / (a.y() - b.y()))
+      in = !in;
+    const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    nearest = std::min(nearest, (p - a - t * (b - a)).norm());
+  }
+  return in ? nearest : 0.0;
+}
+
+// No skin of the refined face reaches into an eye's opening: the lids keep to the model's
+// lid lines (the lid rims behind them, the lids' thickness, are not the face's surface).
+// The butterfly's stencil overshot under Candide-3's lower lids (a short edge whose wings
+// reach far down the cheek): a skin vertex 0.020 above the lid, a spike over the iris.
+TEST(Head, NoSkinReachesIntoTheEyes) {
+  std::vector<FaceModel> models = {builtin_face()};
+  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (std::filesystem::exists(candide))
+    models.push_back(load_face_model(candide.string()));
+  else
+    std::printf("note: Candide-3 not checked: needs %s (../shared/models)\n", candide.c_str());
+  for (const FaceModel& m : models) {
+    const HeadMesh h = build_head(m);
+    const double es0 = m.fapu().es0;
+    double deepest = 0;
+    for (std::size_t t = 0; t < h.triangles.size(); ++t)
+      if (h.parts[t] == HeadPart::Skin)
+        for (int v : h.triangles[t])
+          for (const auto& loop : m.eye_loops)
+            if (v < h.face_vertices)
+              deepest =
+                  std::max(deepest, depth_inside(m.vertices, loop, h.neutral.row(v).head<2>()));
+    EXPECT_LT(deepest, 0.01 * es0) << m.name;
+  }
+}
+
 TEST(Head, AtlasPaintsBrowsLipsAndTheIris) {
   const FaceModel& m = builtin_face();
   const HeadMesh h = build_head(m);

@@ -71,11 +71,12 @@ TEST(ExpressionJudge, AnIndependentClassifierReadsEachProfileOnTheHead) {
   }
 }
 
-// On Candide-3 (its eye openings the outlines round its irises): a face in every frame, and
-// anger, fear, joy and surprise read as themselves (measured: angry 0.96, fearful 0.53 with
-// surprised next at 0.27, happy 0.99, surprised 0.99). Disgust (neutral 0.38, angry 0.31)
-// and sadness (neutral 0.56, sad 0.15) do not yet: printed, not asserted.
-TEST(ExpressionJudge, FourProfilesOfSixReadOnCandide3) {
+// On Candide-3 (its eye openings the outlines round its irises, no skin spike over their
+// bottoms): a face in every frame, and anger, fear, joy, sadness and surprise read as
+// themselves (measured: angry 0.97, fearful 0.62 with surprised next at 0.21, happy 0.99,
+// sad 0.51 with fearful next at 0.23, surprised 0.99). Disgust (angry 0.42, surprised
+// 0.33, disgusted 0.02) does not yet: printed, not asserted.
+TEST(ExpressionJudge, FiveProfilesOfSixReadOnCandide3) {
   if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
   const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
   if (!fs::exists(candide)) GTEST_SKIP() << "needs " << candide << " (../shared/models)";
@@ -83,8 +84,7 @@ TEST(ExpressionJudge, FourProfilesOfSixReadOnCandide3) {
     EXPECT_EQ(v.found, 3) << name << ": no face found in some frames";
     std::printf("note: %s on Candide-3 reads as %s:%s\n", name.c_str(), v.read.c_str(),
                 readings(v).c_str());
-    if (name != "disgust" && name != "sadness")
-      EXPECT_EQ(v.read, v.expected) << name << " reads as" << readings(v);
+    if (name != "disgust") EXPECT_EQ(v.read, v.expected) << name << " reads as" << readings(v);
   }
 }
 
