@@ -22,6 +22,17 @@ FapFrame frame(std::initializer_list<std::pair<int, float>> faps) {
   return f;
 }
 
+// The built-in face, and Candide-3 when ../shared has it (a note says when it does not).
+std::vector<FaceModel> builtin_and_candide() {
+  std::vector<FaceModel> models = {builtin_face()};
+  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (std::filesystem::exists(candide))
+    models.push_back(load_face_model(candide.string()));
+  else
+    std::printf("note: Candide-3 not checked: needs %s (../shared/models)\n", candide.c_str());
+  return models;
+}
+
 // The mean head position of the vertices of `part`.
 Eigen::Vector3d part_centre(const HeadMesh& h, const Vertices& shape, HeadPart part) {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -188,13 +199,7 @@ TEST(Head, CompressionIsTheSkinsShortening) {
 // on or before its surface, so no sclera shows through the skin beside the eye (Candide-3's
 // outer corners lie 0.11 behind its inner ones).
 TEST(Head, EyeballsStayBehindTheLids) {
-  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  std::vector<FaceModel> models = {builtin_face()};
-  if (std::filesystem::exists(candide))
-    models.push_back(load_face_model(candide.string()));
-  else
-    std::printf("note: Candide-3 not checked: needs %s\n", candide.c_str());
-  for (const FaceModel& m : models) {
+  for (const FaceModel& m : builtin_and_candide()) {
     const HeadMesh h = build_head(m);
     ASSERT_EQ(h.eyes.size(), 2u);
     for (const HeadMesh::Eye& e : h.eyes) {
@@ -267,13 +272,7 @@ double depth_inside(const Vertices& v, const std::vector<int>& loop, const Eigen
 // The butterfly's stencil overshot under Candide-3's lower lids (a short edge whose wings
 // reach far down the cheek): a skin vertex 0.020 above the lid, a spike over the iris.
 TEST(Head, NoSkinReachesIntoTheEyes) {
-  std::vector<FaceModel> models = {builtin_face()};
-  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  if (std::filesystem::exists(candide))
-    models.push_back(load_face_model(candide.string()));
-  else
-    std::printf("note: Candide-3 not checked: needs %s (../shared/models)\n", candide.c_str());
-  for (const FaceModel& m : models) {
+  for (const FaceModel& m : builtin_and_candide()) {
     const HeadMesh h = build_head(m);
     const double es0 = m.fapu().es0;
     double deepest = 0;
