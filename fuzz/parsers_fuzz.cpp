@@ -13,6 +13,7 @@
 #include "fapkit/converters/arkit_capture.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
+#include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
@@ -31,6 +32,12 @@ void parse(std::string_view text) {
   fapkit::read_candide("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n", text, "w.wfm", "fuzz.tsv");
 #elif defined(FAPKIT_FUZZ_FACE_JSON)
   fapkit::read_face_json(text, "fuzz.json");
+#elif defined(FAPKIT_FUZZ_HEAD)
+  // What `play --model M.json` builds from a model that loads: the refined face (the
+  // butterfly step, the eye walk, the lids' outline), the skull, eyes, teeth and atlas.
+  const fapkit::FaceModel m = fapkit::read_face_json(text, "fuzz.json");
+  const fapkit::HeadMesh head = fapkit::build_head(m);
+  fapkit::head_skin_atlas(m, head, 64);
 #elif defined(FAPKIT_FUZZ_FITTED)
   fapkit::read_fitted_face(text, "fuzz.json");
 #elif defined(FAPKIT_FUZZ_TRACK)

@@ -13,7 +13,7 @@ cd "$root"
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json fitted track anim manifest clicks fap_csv image_header openface landmarks arkit boundary)
+[ ${#targets[@]} -gt 0 ] || targets=(fap_reader wfm face_json head fitted track anim manifest clicks fap_csv image_header openface landmarks arkit boundary)
 shared="$root/../shared"
 
 command -v clang++ >/dev/null || { echo "fuzz: needs clang (apt-get install -y clang)" >&2; exit 2; }
@@ -40,7 +40,7 @@ seed_of() {
   case "$1" in
     fap_reader) echo samples/fap tests/fap/regressions "$shared/samples/fap" ;;
     wfm) echo "$shared/models" ;;
-    face_json) echo "$seeds/builtin.json" ;;
+    face_json | head) echo "$seeds/builtin.json" ;;
     fitted) echo "$seeds"/demo/target/fitted.json "$seeds"/demo/dataset/p00_anger/fitted.json ;;
     track) echo "$seeds"/demo/dataset/p00_anger/track.json "$seeds"/demo/analysis/joy/representative.json ;;
     anim) echo "$seeds"/demo/target/joy_anim.json ;;

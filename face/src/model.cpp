@@ -99,8 +99,14 @@ void FaceModel::validate(const std::string& source) const {
       bad(where + " refers to vertex " + std::to_string(v) + ", outside 0.." +
           std::to_string(n - 1));
   };
-  for (std::size_t t = 0; t < triangles.size(); ++t)
-    for (int v : triangles[t]) check(v, "triangle " + std::to_string(t));
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const Triangle& tri = triangles[t];
+    for (int v : tri) check(v, "triangle " + std::to_string(t));
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0])
+      bad("triangle " + std::to_string(t) + " uses vertex " +
+          std::to_string(tri[0] == tri[1] || tri[0] == tri[2] ? tri[0] : tri[1]) +
+          " twice: a triangle needs three different vertices");
+  }
   if (!uvs.empty() && static_cast<int>(uvs.size()) != n)
     bad("model has " + std::to_string(uvs.size()) + " UVs for " + std::to_string(n) + " vertices");
   if (!regions.empty() && regions.size() != triangles.size())

@@ -104,8 +104,27 @@ TEST(FaceJson, BadInputNamesTheProblem) {
       "m.json: triangle 0 refers to vertex 5, outside 0..0");
   EXPECT_EQ(
       message(
+          R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0],[1,0,0]],"triangles":[[1,0,1]]})"),
+      "m.json: triangle 0 uses vertex 1 twice: a triangle needs three different vertices");
+  EXPECT_EQ(
+      message(
           R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[],"fdp":{"99.1":[0]}})"),
       "m.json: unknown FDP point '99.1'");
+}
+
+// scripts/fuzz.sh's head target: the built-in model with its triangle 90 made [0, 0, 73]
+// loaded, and building its head read a vertex -1 (the butterfly step's "vertex opposite
+// the edge" of a triangle that has none). Such a model is refused as it loads.
+TEST(FaceJson, AFuzzedModelWithARepeatedVertexIsRefused) {
+  const auto file =
+      test::source_dir() / "tests" / "face" / "regressions" / "head-repeated-vertex.json";
+  try {
+    load_face_model(file.string());
+    ADD_FAILURE() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 90 uses vertex 0 twice"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Candide3, LoadsWithItsQuirks) {
