@@ -8,13 +8,6 @@ namespace fapkit {
 namespace head_build {
 namespace {
 
-// The point a row of control-vertex weights stands for on the neutral control mesh.
-Eigen::Vector3d at_rest(const Row& r, const Vertices& control) {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (const auto& [c, w] : r) p += w * control.row(c).transpose();
-  return p;
-}
-
 // The butterfly's midpoint r of edge (a, b), its pull away from the straight midpoint held
 // to kMaxBulge of the edge's length. On a coarse, uneven mesh the stencil overshoots:
 // under each of Candide-3's lower lids a short edge (0.018 long, lid centre to the point

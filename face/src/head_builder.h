@@ -11,7 +11,6 @@
 #include <set>
 
 #include "fapkit/base/error.h"
-
 #include "fapkit/face/head.h"
 
 namespace fapkit::head_build {
@@ -26,6 +25,12 @@ inline Row scaled(const Row& r, double k) {
 }
 inline void add_to(Row& into, const Row& r, double k) {
   for (const auto& [v, w] : r) into[v] += w * k;
+}
+// The point a row stands for on the neutral control mesh (without an offset).
+inline Eigen::Vector3d at_rest(const Row& r, const Vertices& control) {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (const auto& [c, w] : r) p += w * control.row(c).transpose();
+  return p;
 }
 
 // Head proportions in eye distances (ES0): the skull is an ellipsoid through the face's
@@ -55,11 +60,7 @@ struct Builder {
   std::vector<Triangle> tris;
   std::vector<HeadPart> parts;
 
-  Eigen::Vector3d neutral(int v) const {
-    Eigen::Vector3d p = offsets[v];
-    for (const auto& [c, w] : rows[v]) p += w * model.vertices.row(c).transpose();
-    return p;
-  }
+  Eigen::Vector3d neutral(int v) const { return offsets[v] + at_rest(rows[v], model.vertices); }
   Eigen::Vector3d point(std::string_view fdp) const {
     auto p = model.fdp_position(fdp);
     if (!p) throw Error("the head needs FDP point " + std::string(fdp));
