@@ -36,11 +36,17 @@ if [ ! -d "$seeds" ]; then
   i=0
   for v in 25 0.01 1e3 nan -5 joy ../../x "p 01" 1e-300; do printf '%s' "$v" >"$seeds/boundary/$i"; i=$((i + 1)); done
 fi
+# Candide-3 as a fapkit model (no regions: its eye openings are found, not listed), for the
+# head target; built each run from ../shared, never kept in the repository.
+if [ -f "$shared/models/candide3.wfm" ] && [ ! -f "$seeds/candide3.json" ] && [ -x build/dev/cli/fapkit ]; then
+  build/dev/cli/fapkit model export --model "$shared/models/candide3.wfm" "$seeds/candide3.json" >/dev/null
+fi
 seed_of() {
   case "$1" in
     fap_reader) echo samples/fap tests/fap/regressions "$shared/samples/fap" ;;
     wfm) echo "$shared/models" ;;
-    face_json | head) echo "$seeds/builtin.json" ;;
+    face_json) echo "$seeds/builtin.json" ;;
+    head) echo "$seeds/builtin.json" "$seeds/candide3.json" ;;
     fitted) echo "$seeds"/demo/target/fitted.json "$seeds"/demo/dataset/p00_anger/fitted.json ;;
     track) echo "$seeds"/demo/dataset/p00_anger/track.json "$seeds"/demo/analysis/joy/representative.json ;;
     anim) echo "$seeds"/demo/target/joy_anim.json ;;
