@@ -40,6 +40,10 @@ void add_model_flags(CLI::App* app, pipeline::ModelSpec& spec);
 // "--fps: expected a number above 0 and at most 1000, found nan".
 CLI::Validator within(double lo, double hi, bool above_lo = false);
 
+// "WIDTHxHEIGHT", all of it, each side within [lo, hi]; else fapkit::Error naming `option`
+// ("512x512junk", "0x0" and "-5x5" are refused, not read as 512x512 or the default).
+void parse_size(const std::string& s, const char* option, int lo, int hi, int& width, int& height);
+
 // play's and export's inputs: -o OUTPUT with --fap, --anim or one stream named alone (it
 // becomes `fap`), or streams with --output-dir DIR. Throws fapkit::Error saying which.
 void take_stream_inputs(std::vector<std::string>& inputs, std::string& fap, const std::string& anim,

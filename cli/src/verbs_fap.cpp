@@ -1,7 +1,7 @@
 // fapkit info | validate | convert — FAP files.
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -144,8 +144,9 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--from-arkit", a->o.from_arkit,
                 "read a blendshape capture (Live Link Face CSV, MediaPipe JSON or CSV) and write "
                 "FAPs: the ARKit shapes, head and eye angles");
-  cmd->add_option("--fps", a->o.fps,
-                  "with --from-arkit: output frame rate (default: the capture's timecodes, else 30)")
+  cmd->add_option(
+         "--fps", a->o.fps,
+         "with --from-arkit: output frame rate (default: the capture's timecodes, else 30)")
       ->check(within(0.01, 1000));
   cmd->add_option("files", a->files,
                   "INPUT OUTPUT (.fap, .csv or .json); with -o, every argument is an input "
@@ -164,13 +165,15 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
                      pipeline::ConvertOptions o = a->o;
                      o.inputs = a->files;
                      // `-o out.csv` reads as a file but names a folder: refused, not made.
-                     if (const std::string ext = std::filesystem::path(o.output_dir).extension().string();
+                     if (const std::string ext =
+                             std::filesystem::path(o.output_dir).extension().string();
                          !std::filesystem::is_directory(o.output_dir) &&
                          (ext == ".fap" || ext == ".csv" || ext == ".json"))
-                       throw Error("-o names the folder that takes one output per input; to "
-                                   "convert one file, give both: fapkit convert INPUT " +
-                                       o.output_dir,
-                                   o.output_dir);
+                       throw Error(
+                           "-o names the folder that takes one output per input; to "
+                           "convert one file, give both: fapkit convert INPUT " +
+                               o.output_dir,
+                           o.output_dir);
                      if (o.output_dir.empty()) {
                        if (a->files.size() != 2)
                          throw Error("give an input and an output, or inputs and -o DIR (" +
@@ -200,8 +203,17 @@ void add_convert(CLI::App& app, std::vector<Verb>& verbs) {
 CLI::Validator within(double lo, double hi, bool above_lo) {
   char range[64];
   std::snprintf(range, sizeof range, "in %s%g, %g]", above_lo ? "(" : "[", lo, hi);
-  return CLI::Validator(
-      [=](const std::string& s) { return number_problem(s, lo, hi, above_lo); }, range);
+  return CLI::Validator([=](const std::string& s) { return number_problem(s, lo, hi, above_lo); },
+                        range);
+}
+
+void parse_size(const std::string& s, const char* option, int lo, int hi, int& width, int& height) {
+  char x = 0;
+  int used = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%n", &width, &x, &height, &used) != 3 || x != 'x' ||
+      used != static_cast<int>(s.size()) || width < lo || height < lo || width > hi || height > hi)
+    throw Error(std::string(option) + " must be WIDTHxHEIGHT, each " + std::to_string(lo) + ".." +
+                std::to_string(hi) + " (got '" + s + "')");
 }
 
 void print_warnings(const std::string& path, const std::vector<std::string>& warnings) {

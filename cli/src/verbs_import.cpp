@@ -1,5 +1,6 @@
 // fapkit import | landmarks — other trackers' landmark tracks in, and dlib's out.
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "cli.h"
@@ -54,9 +55,9 @@ void add_import(CLI::App& app, std::vector<Verb>& verbs) {
          o.source = a->openface.empty() ? pipeline::LandmarkSource::Landmarks
                                         : pipeline::LandmarkSource::OpenFace;
          o.input = a->openface.empty() ? a->landmarks : a->openface;
-         if (!a->size.empty() && std::sscanf(a->size.c_str(), "%dx%d", &o.import.image_width,
-                                             &o.import.image_height) != 2)
-           throw Error("--image-size takes WxH, e.g. 640x480");
+         if (!a->size.empty())
+           parse_size(a->size, "--image-size", 1, std::numeric_limits<int>::max(),
+                      o.import.image_width, o.import.image_height);
          const pipeline::ImportSummary s = pipeline::run_import(o);
          std::printf(
              "imported %d frames (%d interpolated) of %s: fitted on frame %lld "

@@ -8,15 +8,6 @@
 #include "progress.h"
 
 namespace fapkit::cli {
-namespace {
-
-void parse_size(const std::string& s, int& width_px, int& height_px) {
-  char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &width_px, &x, &height_px) != 3 || x != 'x')
-    throw Error("--size must be WIDTHxHEIGHT, each 16..8192 (got '" + s + "')");
-}
-
-}  // namespace
 
 void take_stream_inputs(std::vector<std::string>& inputs, std::string& fap, const std::string& anim,
                         const std::string& output, const std::string& output_dir) {
@@ -91,7 +82,7 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          if (a->size.empty())
            o.width_px = o.height_px = 0;  // the photo's, or 512 x 512
          else
-           parse_size(a->size, o.width_px, o.height_px);
+           parse_size(a->size, "--size", 16, 8192, o.width_px, o.height_px);
          if (a->camera != "ortho" && a->camera != "persp")
            throw Error("--camera must be ortho or persp");
          o.perspective = a->camera == "persp";

@@ -3,7 +3,6 @@
 // "fapkit <verb>: error: <file>: …" that names the file or option at fault, echo no
 // terminal escape, and leave nothing behind — no new file, no changed input.
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,9 +11,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "fapkit/face/model_io.h"
 #include "fapkit/player/image_io.h"
@@ -94,13 +92,16 @@ class Hostile : public ::testing::Test {
     fs::copy_file(test::source_dir() / "samples/fap/smile.fap", b / "smile.fap");
     auto ok = [&](const std::string& args) {
       const test::CliResult r = run_in(b, args);
-      return r.exit_code == 0 ? std::string() : "making the inputs, `fapkit " + args + "`: " + r.output;
+      return r.exit_code == 0 ? std::string()
+                              : "making the inputs, `fapkit " + args + "`: " + r.output;
     };
-    if (auto e = ok("play --fap smile.fap --size 320x240 --no-antialias -o frames"); !e.empty()) return e;
+    if (auto e = ok("play --fap smile.fap --size 320x240 --no-antialias -o frames"); !e.empty())
+      return e;
     fs::copy_file(b / "frames/frame_00000.png", b / "photo.png");
     put(b / "clicks.json",
         R"({"3.5": [130, 100], "3.6": [190, 100], "9.15": [160, 135], "2.1": [160, 200]})");
-    if (auto e = ok("fit --image photo.png --points clicks.json -o fitted.json"); !e.empty()) return e;
+    if (auto e = ok("fit --image photo.png --points clicks.json -o fitted.json"); !e.empty())
+      return e;
     const FaceModel& m = builtin_face();
     const Landmarks68 l = test::truth_landmarks(test::frontal_pixels(m, 50), m);
     std::string lm = "frame", of = "frame, face_id, timestamp, confidence, success";
@@ -184,7 +185,8 @@ TEST_F(Hostile, OutputsThatAreInputsAreRefused) {
   refused("import --openface of.csv -o ./of.csv", "./of.csv", "would overwrite of.csv");
   refused("convert --from-au au.csv au.csv", "au.csv", "would overwrite");
   refused("convert smile.fap ./smile.fap", "./smile.fap", "would overwrite");
-  refused("import --landmarks lm.csv --fitted o.json -o o.json", "o.json", "--fitted would overwrite");
+  refused("import --landmarks lm.csv --fitted o.json -o o.json", "o.json",
+          "--fitted would overwrite");
   refused("encode --track track.json -o track.json", "track.json", "would overwrite");
   // Caught by the output plan, which knows what the run read: the photo as --overlay.
   refused("fit --image photo.png --points clicks.json --overlay ./photo.png -o f.json",
@@ -207,11 +209,13 @@ TEST_F(Hostile, ConvertIntoTheInputsFolderKeepsTheInputs) {
 TEST_F(Hostile, FrameNumbersThatWouldCrashOrExplodeAreRefusedAtOnce) {
   const std::string lm = slurp(dir_ / "lm.csv");
   std::string rows = lm.substr(0, lm.find('\n') + 1);
-  const std::string row1 = lm.substr(lm.find('\n') + 1, lm.find('\n', lm.find('\n') + 1) - lm.find('\n'));
+  const std::string row1 =
+      lm.substr(lm.find('\n') + 1, lm.find('\n', lm.find('\n') + 1) - lm.find('\n'));
   put(dir_ / "int64.csv", rows + "-9223372036854775808" + row1.substr(row1.find(',')) +
                               "9223372036854775807" + row1.substr(row1.find(',')));
   refused("import --landmarks int64.csv -o t.json", "int64.csv:2", "whole number within ±2^53");
-  put(dir_ / "far.csv", rows + "0" + row1.substr(row1.find(',')) + "200000" + row1.substr(row1.find(',')));
+  put(dir_ / "far.csv",
+      rows + "0" + row1.substr(row1.find(',')) + "200000" + row1.substr(row1.find(',')));
   refused("import --landmarks far.csv -o t.json", "far.csv", "frames to interpolate");
   put(dir_ / "huge.csv", replace_frame_cell(lm, 1, std::string(1 << 20, '9')));
   refused("import --landmarks huge.csv -o t.json", "huge.csv:2", "expected a number");
@@ -268,11 +272,19 @@ TEST_F(Hostile, NumbersThatWouldWriteInfOrNanAreRefused) {
 
 TEST_F(Hostile, RatesAndSizesOutsideAFacesRangeAreRefused) {
   for (const char* fps : {"0", "-5", "nan", "inf", "1e6"})
-    refused("import --landmarks lm.csv -o t.json --fps " + std::string(fps), "--fps", "at least 0.01");
+    refused("import --landmarks lm.csv -o t.json --fps " + std::string(fps), "--fps",
+            "at least 0.01");
   refused("import --landmarks lm.csv -o t.json --image-size 100000x100000", "--image-size",
           "image too large");
   for (const char* fps : {"0", "-1", "nan", "1e-9"})
     refused("play --fap smile.fap -o o --fps " + std::string(fps), "--fps", "at least 0.01");
+  // "0x0" once played at the default size and "64x64junk" at 64x64.
+  for (const char* size : {"0x0", "64x64junk", "15x64", "64x9000", "64", "x64", "-64x64"})
+    refused("play --fap smile.fap -o o --size " + std::string(size), "--size",
+            "must be WIDTHxHEIGHT, each 16..8192");
+  for (const char* size : {"0x0", "640x480junk", "-640x480"})
+    refused("import --landmarks lm.csv -o t.json --image-size " + std::string(size), "--image-size",
+            "must be WIDTHxHEIGHT");
 }
 
 // --- a failed run leaves nothing -----------------------------------------------------
@@ -324,12 +336,13 @@ TEST_F(Hostile, MessagesQuoteWhatTheyEchoAndNameTheFile) {
 }
 
 TEST_F(Hostile, OptionsOutsideTheirRangeGetOneLineNotLibraryText) {
-  refused("track --video " + frames() + " --init fitted.json --method klt --window 0 -o t.json", "--window",
-          "at least 3");
-  refused("track --video " + frames() + " --init fitted.json --method klt --window 100000 -o t.json",
-          "--window", "at most 255");
-  refused("track --video " + frames() + " --init fitted.json --method klt --levels -1 -o t.json", "--levels",
-          "at least 0");
+  refused("track --video " + frames() + " --init fitted.json --method klt --window 0 -o t.json",
+          "--window", "at least 3");
+  refused(
+      "track --video " + frames() + " --init fitted.json --method klt --window 100000 -o t.json",
+      "--window", "at most 255");
+  refused("track --video " + frames() + " --init fitted.json --method klt --levels -1 -o t.json",
+          "--levels", "at least 0");
   refused("track --video " + frames() + " --init fitted.json --compare-landmarks 0 -o t.json",
           "--compare-landmarks", "at least 1");
   refused("track --video " + frames() + " --init fitted.json --anchor --anchor-every -1 -o t.json",
