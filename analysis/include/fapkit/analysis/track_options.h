@@ -46,8 +46,15 @@ struct TrackOptions {
   // `landmark_noise` × inter-ocular distance (the detector's noise) loses weight as
   // 1 / (1 + (r / noise)²), so a bad detection cannot pull the face off, and a bad
   // appearance fit cannot leave the landmarks. 0: landmarks only when anchoring.
+  // The noise is measured along the track (each detection against where the appearance
+  // alone puts the face; fapkit/vision/src/track.cpp) and never taken below
+  // `landmark_noise`. dlib measures 0.02 on the three real clips of
+  // scripts/fetch-real-media.sh; a floor of 0.03 beat 0.05 on every one of them, judged by
+  // dlib on the stream played back (resynth: cap13_edit2 0.01146 → 0.01135, cap12_edit
+  // 0.01122 → 0.01104, franck 0.01297 → 0.01282) and by face-api against the track (0.0273
+  // → 0.0272, 0.0275, 0.0285 unchanged); 0.02 was worse than both (cap12_edit 0.01117).
   double landmark_weight = 20;
-  double landmark_noise = 0.05;
+  double landmark_noise = 0.03;
   // Another tool's landmarks instead of dlib's (a 68-point track, fapkit/face/
   // landmark_track.h): the file's first frame number is the video's frame 0. Its frames
   // are anchored on and pulled to as dlib's detections would be; frames that are not
