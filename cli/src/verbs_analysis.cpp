@@ -103,7 +103,7 @@ void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
       std::printf("; landmarks refitted in the face's box on %d frames (%.1f ms each)", t.refits,
                   1000 * (t.anchor_seconds - t.detect_seconds) / t.refits);
     std::printf("; landmarks %.0f %% of the tracking time; their noise %.3f of the "
-                "inter-ocular distance (measured, at least --landmark-noise)\n",
+                "inter-ocular distance (as measured, and at least --landmark-noise)\n",
                 t.track_seconds > 0 ? 100 * t.anchor_seconds / t.track_seconds : 0.0,
                 t.landmark_noise);
   }

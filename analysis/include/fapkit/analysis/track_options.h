@@ -48,7 +48,7 @@ struct TrackOptions {
   // appearance fit cannot leave the landmarks. 0: landmarks only when anchoring.
   // The noise is measured along the track (each detection against where the appearance
   // alone puts the face; fapkit/vision/src/track.cpp) and never taken below
-  // `landmark_noise`. dlib measures 0.02 on the three real clips of
+  // `landmark_noise`. dlib measures 0.016–0.020 on the three real clips of
   // scripts/fetch-real-media.sh; a floor of 0.03 beat 0.05 on every one of them, judged by
   // dlib on the stream played back (resynth: cap13_edit2 0.01146 → 0.01135, cap12_edit
   // 0.01122 → 0.01104, franck 0.01297 → 0.01282) and by face-api against the track (0.0273
