@@ -290,6 +290,75 @@ Vertices HeadMesh::shape(const Vertices& control) const {
   return out;
 }
 
+namespace {
+
+// The distance of `corner` from the line through the two nose wings.
+double from_wings_line(const Eigen::Vector3d& corner, const Eigen::Vector3d& wing_a,
+                       const Eigen::Vector3d& wing_b) {
+  const Eigen::Vector3d along = (wing_b - wing_a).normalized(), d = corner - wing_a;
+  return (d - d.dot(along) * along).norm();
+}
+
+// The bands of HeadMesh::nasolabial on the neutral face, seen from the front: from the
+// nose wing, 0.1 of the mouth's width out and 0.02 up, to 0.2 out of the lip corner and
+// 0.12 below it, 0.05 wide (Gaussian), fading over the band's first and last 15 %.
+std::vector<HeadMesh::Fold> nasolabial_folds(const FaceModel& model, const HeadMesh& h) {
+  const auto vertex = [&](const char* fdp) {
+    const auto it = model.fdp.find(fdp);
+    return it == model.fdp.end() || it->second.empty() ? -1 : it->second[0];
+  };
+  const int wings[2] = {vertex("9.1"), vertex("9.2")}, corners[2] = {vertex("8.3"), vertex("8.4")};
+  if (std::min({wings[0], wings[1], corners[0], corners[1]}) < 0) return {};
+  const Vertices& x = model.vertices;
+  const double mw = (x.row(corners[0]) - x.row(corners[1])).norm();
+  if (!(mw > 0)) return {};
+  std::vector<bool> skin(h.face_vertices, false);
+  for (std::size_t t = 0; t < h.triangles.size(); ++t)
+    if (h.parts[t] == HeadPart::Skin)
+      for (int v : h.triangles[t])
+        if (v < h.face_vertices) skin[v] = true;
+  const double mid_x = 0.5 * (x(corners[0], 0) + x(corners[1], 0));
+  std::vector<HeadMesh::Fold> folds;
+  for (int side = 0; side < 2; ++side) {
+    HeadMesh::Fold f;
+    f.wing = wings[side], f.corner = corners[side];
+    f.rest = from_wings_line(x.row(f.corner), x.row(wings[0]), x.row(wings[1]));
+    const double out = x(f.corner, 0) > mid_x ? 1 : -1;
+    const Eigen::Vector2d a(x(f.wing, 0) + out * 0.1 * mw, x(f.wing, 1) + 0.02 * mw);
+    const Eigen::Vector2d b(x(f.corner, 0) + out * 0.2 * mw, x(f.corner, 1) - 0.12 * mw);
+    const double width = 0.05 * mw;
+    f.weight.assign(h.face_vertices, 0.f);
+    for (int v = 0; v < h.face_vertices; ++v) {
+      if (!skin[v]) continue;
+      const Eigen::Vector2d p = h.neutral.row(v).head<2>().transpose();
+      const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      const double d = (p - (a + t * (b - a))).norm() / width;
+      f.weight[v] = static_cast<float>(std::min(1.0, std::min(t, 1 - t) / 0.15) * std::exp(-d * d));
+    }
+    folds.push_back(std::move(f));
+  }
+  return folds;
+}
+
+}  // namespace
+
+std::vector<float> HeadMesh::nasolabial_depth(const Vertices& control) const {
+  constexpr double kFrom = 0.06, kFull = 0.14;
+  std::vector<float> out(face_vertices, 0.f);
+  if (nasolabial.size() != 2) return out;
+  const Eigen::Vector3d wing_a = control.row(nasolabial[0].wing),
+                        wing_b = control.row(nasolabial[1].wing);
+  for (const Fold& f : nasolabial) {
+    if (!(f.rest > 0)) continue;
+    const double shorter = 1 - from_wings_line(control.row(f.corner), wing_a, wing_b) / f.rest;
+    const double x = std::clamp((shorter - kFrom) / (kFull - kFrom), 0.0, 1.0);
+    const float depth = static_cast<float>(x * x * (3 - 2 * x));
+    if (depth > 0)
+      for (int v = 0; v < face_vertices; ++v) out[v] = std::min(1.f, out[v] + depth * f.weight[v]);
+  }
+  return out;
+}
+
 HeadMesh build_head(const FaceModel& model, const HeadOptions& o) {
   Builder b(model);
   const Fapu fapu = model.fapu();
@@ -354,6 +423,7 @@ HeadMesh build_head(const FaceModel& model, const HeadOptions& o) {
   h.anchor_neutral.resize(static_cast<Eigen::Index>(h.anchors.size()), 3);
   for (std::size_t i = 0; i < h.anchors.size(); ++i)
     h.anchor_neutral.row(static_cast<Eigen::Index>(i)) = model.vertices.row(h.anchors[i]);
+  h.nasolabial = nasolabial_folds(model, h);
   return h;
 }
 

@@ -197,10 +197,15 @@ float Renderer::Impl::mouth_light(const Vertices& control) const {
 
 void Renderer::Impl::head_records(const Vertices& control) {
   constexpr float kFoldDepth = 0.45f, kPhotoFoldDepth = 0.2f, kFoldFrom = 0.02f, kFoldFull = 0.15f;
+  // The nasolabial folds (HeadMesh::nasolabial_depth), at full depth; on a photo, in the
+  // same proportion as the folds of compression.
+  constexpr float kNasolabial = 0.5f, kPhotoNasolabial = kNasolabial * kPhotoFoldDepth / kFoldDepth;
   const Vertices shape = head.shape(control);
   const float in_mouth = mouth_light(control);
   const Vertices normals = vertex_normals(shape, head.triangles);
   const std::vector<float> compressed = folds ? head.compression(shape) : std::vector<float>{};
+  const std::vector<float> nasolabial =
+      folds ? head.nasolabial_depth(control) : std::vector<float>{};
   for (int v = 0; v < head.vertex_count(); ++v) {
     VertexRecord r{};
     const bool photo = textured && v < head.face_vertices;
@@ -209,6 +214,8 @@ void Renderer::Impl::head_records(const Vertices& control) {
       const float x = std::clamp((compressed[v] - kFoldFrom) / (kFoldFull - kFoldFrom), 0.f, 1.f);
       shade = 1.f - (photo ? kPhotoFoldDepth : kFoldDepth) * x * x * (3 - 2 * x);
     }
+    if (v < static_cast<int>(nasolabial.size()))
+      shade *= 1.f - (photo ? kPhotoNasolabial : kNasolabial) * nasolabial[v];
     if (mouth_vertex[v]) shade *= in_mouth;
     for (int k = 0; k < 3; ++k) {
       r.pos[k] = static_cast<float>(shape(v, k));

@@ -195,6 +195,52 @@ TEST(Head, CompressionIsTheSkinsShortening) {
   for (const char* fdp : {"11.1", "4.1", "4.2", "2.1"}) EXPECT_LT(near(fdp), 0.01) << fdp;
 }
 
+// The nasolabial folds: none at rest, nor where the lip corners stay (brows, a shut jaw's
+// press, a head turn); the joy profile's smile deepens both, on the skin beside the
+// mouth corners and not on the lips; on both models.
+TEST(Head, NasolabialFoldsDeepenWithASmileOnly) {
+  for (const FaceModel& m : builtin_and_candide()) {
+    SCOPED_TRACE(m.name);
+    const HeadMesh h = build_head(m);
+    ASSERT_EQ(h.nasolabial.size(), 2u);
+    const FaceAnimator a(m);
+    auto max_of = [](const std::vector<float>& c) { return *std::max_element(c.begin(), c.end()); };
+    EXPECT_EQ(max_of(h.nasolabial_depth(m.vertices)), 0.f);
+    EXPECT_EQ(max_of(h.nasolabial_depth(a.shape(frame({{31, -150}, {32, -150}, {33, -150}})))), 0.f)
+        << "brows";
+    EXPECT_EQ(max_of(h.nasolabial_depth(a.shape(frame({{48, 0.3e5f}, {49, 0.3e5f}})))), 0.f)
+        << "a head turn";
+    FapFrame joy;
+    for (const auto& [fap, v] : find_expression_profile("joy").faps)
+      joy.set(fap, static_cast<float>(v));
+    const std::vector<float> smile = h.nasolabial_depth(a.shape(joy));
+    ASSERT_EQ(static_cast<int>(smile.size()), h.face_vertices);
+    const Eigen::Vector3d left = *m.fdp_position("8.3"), right = *m.fdp_position("8.4");
+    const double mw = (left - right).norm();
+    float left_fold = 0, right_fold = 0;
+    for (int v = 0; v < h.face_vertices; ++v) {
+      const Eigen::Vector3d p = h.neutral.row(v).transpose();
+      if ((p - left).norm() < 0.4 * mw && p.x() > left.x())
+        left_fold = std::max(left_fold, smile[v]);
+      if ((p - right).norm() < 0.4 * mw && p.x() < right.x())
+        right_fold = std::max(right_fold, smile[v]);
+    }
+    EXPECT_GT(left_fold, 0.5f);
+    EXPECT_GT(right_fold, 0.5f);
+    for (std::size_t t = 0; t < h.triangles.size(); ++t)
+      if (h.parts[t] == HeadPart::Lip)
+        for (int v : h.triangles[t])
+          if (v < h.face_vertices && smile[v] > 0) {
+            bool on_skin = false;  // a vertex the lips share with the skin may darken
+            for (std::size_t u = 0; u < h.triangles.size() && !on_skin; ++u)
+              on_skin = h.parts[u] == HeadPart::Skin &&
+                        std::find(h.triangles[u].begin(), h.triangles[u].end(), v) !=
+                            h.triangles[u].end();
+            EXPECT_TRUE(on_skin) << "lip vertex " << v << " darkened by " << smile[v];
+          }
+  }
+}
+
 // The eyeballs sit behind the lids on both models: every control vertex over an eyeball is
 // on or before its surface, so no sclera shows through the skin beside the eye (Candide-3's
 // outer corners lie 0.11 behind its inner ones).

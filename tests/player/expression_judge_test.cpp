@@ -15,6 +15,7 @@
 #include "fapkit/face/animate.h"
 #include "fapkit/face/expression_profiles.h"
 #include "fapkit/face/model_io.h"
+#include "fapkit/fap/fap_io.h"
 #include "fapkit/player/face_judge.h"
 #include "fapkit/player/renderer.h"
 #include "shared_data.h"
@@ -24,34 +25,40 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Each profile at 80, 90 and 100 % of its apex (the apex frames of a played stream), on
-// the full head at 512², as `fapkit play` draws it, judged; the verdict per expression.
-std::map<std::string, ExpressionVerdict> judge_profiles(const FaceModel& model) {
+// Frames on the full head at 512², as `fapkit play` draws them, judged; the verdict per
+// expression over the frames given for it.
+std::map<std::string, ExpressionVerdict> judge_frames(
+    const FaceModel& model, const std::vector<std::pair<std::string, FapFrame>>& frames) {
   const fs::path dir = fs::temp_directory_path() / ("fapkit_judge_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const FaceAnimator animator(model);
   Renderer renderer(model, RenderOptions{});
   std::vector<fs::path> images;
-  std::vector<std::string> expression_of;
+  for (const auto& [expression, f] : frames) {
+    images.push_back(dir / (expression + "_" + std::to_string(images.size()) + ".png"));
+    EXPECT_TRUE(cv::imwrite(images.back().string(), renderer.render(animator.shape(f))));
+  }
+  const std::vector<FaceJudgement> judged = judge_faces(images);
+  fs::remove_all(dir);
+  EXPECT_EQ(judged.size(), images.size());
+  std::map<std::string, std::vector<FaceJudgement>> apex;
+  for (std::size_t k = 0; k < std::min(images.size(), judged.size()); ++k)
+    apex[frames[k].first].push_back(judged[k]);
+  std::map<std::string, ExpressionVerdict> out;
+  for (const auto& [expression, j] : apex) out[expression] = expression_verdict(expression, j);
+  return out;
+}
+
+// Each profile at 80, 90 and 100 % of its apex (the apex frames of a played stream).
+std::map<std::string, ExpressionVerdict> judge_profiles(const FaceModel& model) {
+  std::vector<std::pair<std::string, FapFrame>> frames;
   for (const ExpressionProfile& e : expression_profiles())
     for (double w : {0.8, 0.9, 1.0}) {
       FapFrame f;
       for (const auto& [fap, v] : e.faps) f.set(fap, static_cast<float>(w * v));
-      images.push_back(dir / (e.name + "_" + std::to_string(static_cast<int>(w * 100)) + ".png"));
-      EXPECT_TRUE(cv::imwrite(images.back().string(), renderer.render(animator.shape(f))));
-      expression_of.push_back(e.name);
+      frames.emplace_back(e.name, f);
     }
-  const std::vector<FaceJudgement> judged = judge_faces(images);
-  fs::remove_all(dir);
-  EXPECT_EQ(judged.size(), images.size());
-  std::map<std::string, ExpressionVerdict> out;
-  for (const ExpressionProfile& e : expression_profiles()) {
-    std::vector<FaceJudgement> apex;
-    for (std::size_t k = 0; k < std::min(images.size(), judged.size()); ++k)
-      if (expression_of[k] == e.name) apex.push_back(judged[k]);
-    out[e.name] = expression_verdict(e.name, apex);
-  }
-  return out;
+  return judge_frames(model, frames);
 }
 
 std::string readings(const ExpressionVerdict& v) {
@@ -85,6 +92,32 @@ TEST(ExpressionJudge, FiveProfilesOfSixReadOnCandide3) {
     std::printf("note: %s on Candide-3 reads as %s:%s\n", name.c_str(), v.read.c_str(),
                 readings(v).c_str());
     if (name != "disgust") EXPECT_EQ(v.read, v.expected) << name << " reads as" << readings(v);
+  }
+}
+
+// Other projects' streams (../shared/samples/fap), their apex frames (apex_frames) on the
+// built-in head. Xface's joy reads happy at 0.6 or more since the nasolabial folds (0.38
+// before; measured here 0.84), VREng's anger angry (0.60) and S100_fear fearful (0.97).
+// Xface's anger, a shouted line with the mouth wide and the corners stretched, reads
+// fearful (0.74, angry 0.16): printed, not asserted.
+TEST(ExpressionJudge, OtherProjectsStreamsReadOnTheHead) {
+  if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
+  const fs::path samples = test::shared_dir() / "samples" / "fap";
+  if (!fs::exists(samples)) GTEST_SKIP() << "needs " << samples << " (../shared/samples)";
+  const std::pair<const char*, const char*> streams[] = {{"xface/joy.fap", "joy"},
+                                                         {"xface/anger.fap", "anger"},
+                                                         {"vreng/anger.fap", "anger"},
+                                                         {"vreng/S100_fear.fap", "fear"}};
+  for (const auto& [path, expression] : streams) {
+    const FapStream s = read_fap_file(samples / path);
+    std::vector<std::pair<std::string, FapFrame>> frames;
+    for (int f : apex_frames(s)) frames.emplace_back(expression, s.frames[f]);
+    const ExpressionVerdict v = judge_frames(builtin_face(), frames).at(expression);
+    std::printf("note: %s reads as %s:%s\n", path, v.read.c_str(), readings(v).c_str());
+    EXPECT_EQ(v.found, static_cast<int>(frames.size())) << path << ": no face in some frames";
+    if (std::string(path) == "xface/anger.fap") continue;
+    EXPECT_EQ(v.read, v.expected) << path << " reads as" << readings(v);
+    if (std::string(path) == "xface/joy.fap") EXPECT_GE(v.p_expected, 0.6) << readings(v);
   }
 }
 

@@ -107,6 +107,20 @@ struct HeadMesh {
   // against the nasolabial line or a frown gathers the brows. The player darkens it: the
   // folds and wrinkles compressed skin makes.
   std::vector<float> compression(const Vertices& head_shape) const;
+
+  // The nasolabial folds, one per side: a band of skin from beside the nose wing (FDP 9.1,
+  // 9.2) down and out past the lip corner (8.3, 8.4), which deepens as the corner rises
+  // towards the nose (a smile's zygomatic pull, a raised upper lip), measured as the
+  // corner's distance from the line through both nose wings, shorter than at rest.
+  struct Fold {
+    int wing = -1, corner = -1;  // control vertices
+    double rest = 0;             // the corner's distance from the wings' line, neutral
+    std::vector<float> weight;   // per face vertex, 0..1: how much of the band it is
+  };
+  std::vector<Fold> nasolabial;  // empty when the model lacks the four FDP points
+  // Per face vertex, how deep the folds are on a control shape (any head pose), 0..1:
+  // nothing until the corner has come 6 % closer to the wings' line, full at 14 %.
+  std::vector<float> nasolabial_depth(const Vertices& control) const;
 };
 
 HeadMesh build_head(const FaceModel& model, const HeadOptions& options = {});
