@@ -42,7 +42,7 @@ void check_image_size(std::int64_t width, std::int64_t height, std::string_view 
     exceeded("image too large", std::to_string(width) + "x" + std::to_string(height),
              std::to_string(g_limits.image_side) + " pixels per side", "--max-image-size", file,
              line);
-  if (width * height > g_limits.image_pixels)
+  if (width > g_limits.image_pixels / height)  // width × height could overflow
     exceeded("image too large", std::to_string(width) + "x" + std::to_string(height),
              std::to_string(g_limits.image_pixels) + " pixels", "--max-image-pixels", file, line);
 }

@@ -7,11 +7,11 @@
 #include <set>
 
 #include "csv.h"
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
 #include "fapkit/base/text.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 namespace {
@@ -164,8 +164,8 @@ LandmarkTrack read_openface_csv(std::string_view text, std::string_view source, 
       f.points = p;
     }
     if (l.pose[0] >= 0 && l.pose[1] >= 0 && l.pose[2] >= 0)
-      f.head = Eigen::Vector3d(lines.angle(l.pose[0]), -lines.angle(l.pose[1]),
-                               -lines.angle(l.pose[2]));
+      f.head =
+          Eigen::Vector3d(lines.angle(l.pose[0]), -lines.angle(l.pose[1]), -lines.angle(l.pose[2]));
     if (l.gaze[0] >= 0 && l.gaze[1] >= 0)
       f.gaze = Eigen::Vector2d(lines.angle(l.gaze[0]), lines.angle(l.gaze[1]));
     for (std::size_t k = 0; k < l.au.size(); ++k)
@@ -229,8 +229,15 @@ LandmarkTrack read_landmarks_json(std::string_view text, std::string_view source
                     src);
       const auto p = read_points<2>(e["points"], entry + ": point", src);
       LandmarkFrame f;
-      f.number = e.value("frame", static_cast<std::int64_t>(i));
-      f.confidence = e.value("confidence", 1.0);
+      f.number = e.contains("frame") ? read_whole(e["frame"], entry + ": frame", src)
+                                     : static_cast<std::int64_t>(i);
+      if (e.contains("confidence")) {
+        const auto& c = e["confidence"];
+        f.confidence = c.is_number() ? c.get<double>() : NAN;
+        if (!(f.confidence >= 0 && f.confidence <= 1))
+          throw Error(entry + ": confidence: expected a number within 0..1, found " + c.dump(),
+                      src);
+      }
       Landmarks68 l;
       for (int k = 0; k < 68; ++k) l[k] = p.row(k).transpose();
       f.points = l;

@@ -591,6 +591,19 @@ TEST_F(CliTest, AbsurdSizesAreRefused) {
                        fitted.string() + " -o " + (dir_ / "o.json").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "o.json"));
+  // A size that is not whole was truncated (400.5 played as 400), 1e30 cast past an int.
+  for (const char* size : {"[400.5,300]", "[1e30,300]", "[400]", "\"400x300\""}) {
+    const auto face = write("g.json", std::string(R"({"format":"fapkit.fitted","version":1,)") +
+                                          R"("image_size":)" + size + R"(,"positions":[]})");
+    r = test::run_fapkit(
+        "--max-image-size 9000000000000000000 --max-image-pixels "
+        "9000000000000000000 apply --fap " +
+        (dir_ / "b.fap").string() + " --face " + face.string() + " -o " +
+        (dir_ / "o.json").string());
+    EXPECT_EQ(r.exit_code, 2) << size << ": " << r.output;
+    EXPECT_NE(r.output.find("image_size"), std::string::npos) << size << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "o.json"));
+  }
 }
 
 // A video cut in half (no index atom): FFmpeg's own complaint must not add a line.

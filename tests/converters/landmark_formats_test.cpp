@@ -161,5 +161,31 @@ TEST(LandmarkFiles, JsonAndCsvRoundTripAndRejectBadInput) {
             "d.csv:2: expected 137 columns as the header has, found 3");
 }
 
+// A JSON frame number is read whole or refused, as the CSV's are (csv::Lines::whole):
+// 1.5 was frame 1, 2⁶³ wrapped to −2⁶³, "7" a type error; a confidence outside 0..1 was kept.
+TEST(LandmarkFiles, JsonFrameNumbersAndConfidencesAreCheckedNotCast) {
+  std::string points = "[";
+  for (int i = 0; i < 68; ++i) points += (i ? ",[" : "[") + std::to_string(i) + ",1]";
+  points += "]";
+  auto entry = [&](const std::string& fields) {
+    return "[{" + fields + "\"points\": " + points + "}]";
+  };
+  EXPECT_EQ(read_landmarks_json(entry("\"frame\": 12, "), "a.json").frames[0].number, 12);
+  EXPECT_EQ(read_landmarks_json(entry("\"frame\": -3.0, "), "a.json").frames[0].number, -3);
+  EXPECT_EQ(read_landmarks_json(entry(""), "a.json").frames[0].number, 0);
+  EXPECT_DOUBLE_EQ(
+      read_landmarks_json(entry("\"confidence\": 0.25, "), "a.json").frames[0].confidence, 0.25);
+  EXPECT_EQ(message_of([&] { read_landmarks_json(entry("\"frame\": 1.5, "), "b.json"); }),
+            "b.json: entry 0: frame: expected a whole number within ±2^53, found 1.5");
+  EXPECT_EQ(
+      message_of([&] { read_landmarks_json(entry("\"frame\": 9223372036854775808, "), "c.json"); }),
+      "c.json: entry 0: frame: expected a whole number within ±2^53, found "
+      "9223372036854775808");
+  EXPECT_EQ(message_of([&] { read_landmarks_json(entry("\"frame\": \"7\", "), "d.json"); }),
+            "d.json: entry 0: frame: expected a whole number within ±2^53, found \"7\"");
+  EXPECT_EQ(message_of([&] { read_landmarks_json(entry("\"confidence\": 3, "), "e.json"); }),
+            "e.json: entry 0: confidence: expected a number within 0..1, found 3");
+}
+
 }  // namespace
 }  // namespace fapkit

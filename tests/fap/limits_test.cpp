@@ -11,8 +11,8 @@
 
 #include "error_message.h"
 #include "fapkit/base/error.h"
-#include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/ops.h"
 #include "scoped_limits.h"
 
@@ -52,6 +52,17 @@ TEST(Limits, MessagesNameFileSizeLimitAndOption) {
             "--max-image-size)");
   EXPECT_EQ(message_of([] { check_image_size(0, 10, "p.png"); }),
             "p.png: image size 0x10 is not positive");
+  {
+    Limits huge = l;  // sides within the limit, their product past what an int64 holds
+    huge.image_side = std::int64_t{1} << 40;
+    huge.image_pixels = std::int64_t{1} << 60;
+    const test::ScopedLimits wide(huge);
+    EXPECT_EQ(
+        message_of([] { check_image_size(std::int64_t{1} << 35, std::int64_t{1} << 35, "q"); }),
+        "q: image too large (34359738368x34359738368; the limit is 1152921504606846976 "
+        "pixels, raise it with --max-image-pixels)");
+    EXPECT_NO_THROW(check_image_size(std::int64_t{1} << 30, std::int64_t{1} << 30, "q"));
+  }
   EXPECT_EQ(message_of([] { check_file_bytes(4, "f"); }),
             "f: file too large (4 bytes; the limit is 3 bytes, raise it with --max-file-size)");
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -26,12 +27,33 @@ inline nlohmann::ordered_json json_document(std::string_view format) {
 // small and diff well, far below any error the method makes.
 inline double json_rounded(double v) { return std::round(v * 1000) / 1000; }
 
+// A whole number within ±2⁵³ (a frame number, a size): 2.5, 1e30 or "7" is an error naming
+// `what`, not a cast that truncates or overflows.
+inline std::int64_t read_whole(const nlohmann::json& v, std::string_view what,
+                               const std::string& source) {
+  constexpr double kLimit = 9007199254740992.0;  // 2⁵³: every whole double below is exact
+  const double d = v.is_number() ? v.get<double>() : NAN;
+  if (!(std::abs(d) <= kLimit) || d != std::floor(d))
+    throw Error(std::string(what) + ": expected a whole number within ±2^53, found " + v.dump(),
+                source);
+  return v.is_number_unsigned()  ? static_cast<std::int64_t>(v.get<std::uint64_t>())
+         : v.is_number_integer() ? v.get<std::int64_t>()
+                                 : static_cast<std::int64_t>(d);
+}
+
 // "image_size": [width, height] in pixels, within the limits (fapkit/base/limits.h).
 inline void read_image_size(const nlohmann::json& size, int& width, int& height,
                             const std::string& source) {
-  width = size.at(0).get<int>();
-  height = size.at(1).get<int>();
-  check_image_size(width, height, source);
+  if (!size.is_array() || size.size() != 2)
+    throw Error("image_size: expected [width, height], found " + size.dump(), source);
+  const std::int64_t w = read_whole(size[0], "image_size", source),
+                     h = read_whole(size[1], "image_size", source);
+  check_image_size(w, h, source);
+  if (w > 2147483647 || h > 2147483647)  // --max-image-size set beyond what an int holds
+    throw Error("image_size: expected at most 2147483647 pixels per side, found " + size.dump(),
+                source);
+  width = static_cast<int>(w);
+  height = static_cast<int>(h);
 }
 
 // "model" ("builtin" when absent), "image" ("" when absent) and "image_size": the model a
