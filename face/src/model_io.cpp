@@ -108,12 +108,14 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
         m.vertices = read_points<3>(vs, "vertex", src);
         for (const auto& t : j.at("triangles")) {
           if (t.size() != 3) throw Error("a triangle needs 3 vertex indices", src);
-          m.triangles.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<int>()});
+          m.triangles.push_back({read_index(t[0], "triangle", src),
+                                 read_index(t[1], "triangle", src),
+                                 read_index(t[2], "triangle", src)});
         }
         if (j.contains("uvs"))
           for (const auto& uv : j["uvs"]) {
             if (uv.size() != 2) throw Error("a UV needs 2 coordinates", src);
-            m.uvs.emplace_back(uv[0].get<double>(), uv[1].get<double>());
+            m.uvs.emplace_back(read_finite(uv[0], "uv", src), read_finite(uv[1], "uv", src));
           }
         if (j.contains("regions"))
           for (const auto& r : j["regions"]) {
@@ -125,17 +127,21 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
         if (j.contains("fdp"))
           for (const auto& [name, list] : j["fdp"].items()) {
             if (!find_fdp(name)) throw Error("unknown FDP point '" + name + "'", src);
-            m.fdp[name] = list.get<std::vector<int>>();
+            m.fdp[name] = read_indices(list, "fdp " + name, src);
           }
         if (j.contains("fdp_extra"))
           for (const auto& [name, p] : j["fdp_extra"].items()) {
             if (p.size() != 3) throw Error("fdp_extra " + name + " needs 3 coordinates", src);
-            m.fdp_extra[name] = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+            m.fdp_extra[name] = {read_finite(p[0], "fdp_extra", src),
+                                 read_finite(p[1], "fdp_extra", src),
+                                 read_finite(p[2], "fdp_extra", src)};
           }
-        if (j.contains("mouth_loop")) m.mouth_loop = j["mouth_loop"].get<std::vector<int>>();
+        if (j.contains("mouth_loop"))
+          m.mouth_loop = read_indices(j["mouth_loop"], "mouth_loop", src);
         if (j.contains("eye_loops"))
-          m.eye_loops = j["eye_loops"].get<std::vector<std::vector<int>>>();
-        if (j.contains("anchors")) m.anchors = j["anchors"].get<std::vector<int>>();
+          for (const auto& loop : j["eye_loops"])
+            m.eye_loops.push_back(read_indices(loop, "eye_loops", src));
+        if (j.contains("anchors")) m.anchors = read_indices(j["anchors"], "anchors", src);
         auto fap_key = [&](const std::string& key) {
           int fap = 0;
           auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), fap);
@@ -148,7 +154,8 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
             const int fap = fap_key(key);
             for (const auto& d : list) {
               if (d.size() != 2) throw Error("a driver is [vertex, weight]", src);
-              m.drives[fap].push_back({d[0].get<int>(), d[1].get<double>() * fap_direction(fap)});
+              m.drives[fap].push_back({read_index(d[0], "driver", src),
+                                       read_finite(d[1], "driver", src) * fap_direction(fap)});
             }
           }
         if (j.contains("units")) {
@@ -158,12 +165,15 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
             for (const auto& d : list) {
               if (d.size() != 4) throw Error("a unit entry is [vertex, dx, dy, dz]", src);
               m.drives[fap].push_back(
-                  {d[0].get<int>(), {d[1].get<double>(), d[2].get<double>(), d[3].get<double>()}});
+                  {read_index(d[0], "unit", src),
+                   {read_finite(d[1], "unit", src), read_finite(d[2], "unit", src),
+                    read_finite(d[3], "unit", src)}});
             }
           }
         }
         if (j.value("units_are_drivers", false)) m.has_animation_units = false;
-        m.eyeball_radius = j.value("eyeball_radius", 0.0);
+        if (j.contains("eyeball_radius"))
+          m.eyeball_radius = read_finite(j["eyeball_radius"], "eyeball_radius", src);
       });
   derive_loops(model);
   model.validate(std::string(source));

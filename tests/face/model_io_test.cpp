@@ -110,6 +110,22 @@ TEST(FaceJson, BadInputNamesTheProblem) {
       message(
           R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0]],"triangles":[],"fdp":{"99.1":[0]}})"),
       "m.json: unknown FDP point '99.1'");
+  // Indices and numbers are read whole and finite, not cast: a triangle [0, 1, 2.5] was
+  // [0, 1, 2] and 1e30 a float-to-int overflow.
+  const std::string three =
+      R"({"format":"fapkit.face","version":1,"vertices":[[0,0,0],[1,0,0],[0,1,0]],)";
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,2.5]]})"),
+            "m.json: triangle: expected a whole number within ±2^53, found 2.5");
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,1e30]]})"),
+            "m.json: triangle: expected a whole number within ±2^53, found 1e+30");
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,4294967298]]})"),
+            "m.json: triangle: expected an index 0..2147483647, found 4294967298");
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,2]],"fdp":{"2.1":["0"]}})"),
+            "m.json: fdp 2.1: expected a whole number within ±2^53, found \"0\"");
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,2]],"drivers":{"3":[[0,1e300]]}})"),
+            "m.json: driver: expected a finite number, found 1e+300");
+  EXPECT_EQ(message(three + R"("triangles":[[0,1,2]],"anchors":[-1]})"),
+            "m.json: anchors: expected an index 0..2147483647, found -1");
 }
 
 // scripts/fuzz.sh's head target: the built-in model with its triangle 90 made [0, 0, 73]

@@ -319,11 +319,16 @@ TEST_F(ImportRun, HostileFramesOutputsAndRatesAreRefused) {
   pipeline::ImportOptions io;
   io.source = pipeline::LandmarkSource::Landmarks;
   io.output = (dir_ / "hostile.track.json").string();
-  for (const auto& [name, numbers] : std::vector<std::pair<std::string, std::vector<std::int64_t>>>{
-           {"extremes.json", {INT64_MIN, INT64_MAX}}, {"gap.json", {0, 200000}}}) {
+  // Frame numbers past ±2⁵³ are refused as they are read (read_whole), as in a CSV; those
+  // within it that leave too much to interpolate, by the import.
+  for (const auto& [name, numbers, says] :
+       std::vector<std::tuple<std::string, std::vector<std::int64_t>, std::string>>{
+           {"extremes.json", {INT64_MIN, INT64_MAX}, ": entry 0: frame: expected a whole number"},
+           {"wide.json", {-(std::int64_t{1} << 53), std::int64_t{1} << 53}, ": frame numbers "},
+           {"gap.json", {0, 200000}, ": frame numbers "}}) {
     io.input = file(name, numbers);
     const std::string m = test::message_of([&] { pipeline::run_import(io); });
-    EXPECT_EQ(m.rfind(io.input + ": frame numbers ", 0), 0u) << m;
+    EXPECT_EQ(m.rfind(io.input + says, 0), 0u) << m;
     EXPECT_FALSE(fs::exists(io.output));
   }
   io.input = file("ok.json", {0, 1, 2});

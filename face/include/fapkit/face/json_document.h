@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
@@ -39,6 +40,34 @@ inline std::int64_t read_whole(const nlohmann::json& v, std::string_view what,
   return v.is_number_unsigned()  ? static_cast<std::int64_t>(v.get<std::uint64_t>())
          : v.is_number_integer() ? v.get<std::int64_t>()
                                  : static_cast<std::int64_t>(d);
+}
+
+// A vertex index, 0..2³¹−1, read whole (read_whole): 1.5 or 1e30 is an error naming `what`.
+inline int read_index(const nlohmann::json& v, std::string_view what, const std::string& source) {
+  const std::int64_t i = read_whole(v, what, source);
+  if (i < 0 || i > 2147483647)
+    throw Error(std::string(what) + ": expected an index 0..2147483647, found " + v.dump(), source);
+  return static_cast<int>(i);
+}
+
+// [i, j, …] of read_index.
+inline std::vector<int> read_indices(const nlohmann::json& list, std::string_view what,
+                                     const std::string& source) {
+  if (!list.is_array())
+    throw Error(std::string(what) + ": expected a list of indices, found " + list.dump(), source);
+  std::vector<int> out;
+  out.reserve(list.size());
+  for (const auto& v : list) out.push_back(read_index(v, what, source));
+  return out;
+}
+
+// A finite number (|v| ≤ 1e7, as read_points): a weight, a UV, a radius.
+inline double read_finite(const nlohmann::json& v, std::string_view what,
+                          const std::string& source) {
+  const double d = v.is_number() ? v.get<double>() : NAN;
+  if (!(std::abs(d) <= 1e7))
+    throw Error(std::string(what) + ": expected a finite number, found " + v.dump(), source);
+  return d;
 }
 
 // "image_size": [width, height] in pixels, within the limits (fapkit/base/limits.h).
