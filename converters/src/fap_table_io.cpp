@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "csv.h"
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
-#include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
 #include "fapkit/base/text.h"
+#include "fapkit/face/json_document.h"
+#include "fapkit/fap/fap_io.h"
 
 namespace fapkit {
 namespace {
@@ -151,16 +151,29 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
         check_frames(static_cast<std::int64_t>(j.at("frames").size()), src);
         for (const auto& jf : j.at("frames")) {
           FapFrame f;
-          f.number = jf.value("number", static_cast<std::int64_t>(s.frames.size()));
+          const std::string frame = "frame " + std::to_string(s.frames.size());
+          f.number = jf.contains("number") ? read_whole(jf["number"], frame + ": number", src)
+                                           : static_cast<std::int64_t>(s.frames.size());
+          // The FAP 1 and 2 fields: integers within ±1e9, as the .fap reader takes them.
+          auto field = [&](const char* group, const char* name) {
+            const auto& g = jf[group];
+            if (!g.is_object() || !g.contains(name)) return 0;
+            const std::int64_t v = read_whole(g[name], frame + ": " + name, src);
+            if (std::abs(v) > 1'000'000'000)
+              throw Error(frame + ": " + name + ": expected an integer within ±1e9, found " +
+                              g[name].dump(),
+                          src);
+            return static_cast<int>(v);
+          };
           if (jf.contains("viseme")) {
             f.mask.set(0);
             for (int i = 0; i < 4; ++i)
-              *viseme_field(f.viseme, i) = jf["viseme"].value(kVisemeFields[i], 0);
+              *viseme_field(f.viseme, i) = field("viseme", kVisemeFields[i]);
           }
           if (jf.contains("expression")) {
             f.mask.set(1);
             for (int i = 0; i < 6; ++i)
-              *expression_field(f.expression, i) = jf["expression"].value(kExpressionFields[i], 0);
+              *expression_field(f.expression, i) = field("expression", kExpressionFields[i]);
           }
           if (jf.contains("faps")) {
             for (const auto& [name, value] : jf["faps"].items()) {
@@ -169,8 +182,11 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
                 throw Error(
                     "frame " + std::to_string(s.frames.size()) + ": unknown FAP '" + name + "'",
                     src);
-              const double v = value.get<double>();
-              if (!std::isfinite(v)) throw Error("FAP value is not finite", src);
+              const double v = value.is_number() ? value.get<double>() : NAN;
+              if (!(std::abs(v) <= 1e9))  // as the .fap reader; a float holds it
+                throw Error(frame + ": FAP '" + name + "': expected a number within ±1e9, found " +
+                                value.dump(),
+                            src);
               f.set(info->number, static_cast<float>(v));
             }
           }

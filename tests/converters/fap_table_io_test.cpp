@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "error_message.h"
 #include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
 #include "shared_data.h"
@@ -57,7 +58,33 @@ TEST(FapJson, RejectsOtherDocuments) {
   EXPECT_THROW(read_fap_json("{\"format\": \"other\"}"), Error);
   EXPECT_THROW(read_fap_json("not json"), Error);
   EXPECT_THROW(read_fap_json(R"({"format":"fapkit.fap","frames":[{"faps":{"nope":1}}]})"), Error);
-  EXPECT_THROW(read_fap_json(R"({"format":"fapkit.fap","frames":[{"faps":{"open_jaw":"x"}}]})"), Error);
+  EXPECT_THROW(read_fap_json(R"({"format":"fapkit.fap","frames":[{"faps":{"open_jaw":"x"}}]})"),
+               Error);
+}
+
+// Numbers are read as the .fap reader reads them, not cast: a frame number 2.5 was 2, a
+// viseme field 1e30 a float-to-int overflow, a FAP value 1e300 an infinite float.
+TEST(FapJson, NumbersAreCheckedNotCast) {
+  auto message = [](const std::string& frame) {
+    return test::message_of(
+        [&] { read_fap_json(R"({"format":"fapkit.fap","frames":[)" + frame + "]}", "s.json"); });
+  };
+  EXPECT_EQ(message(R"({"number":2.5})"),
+            "s.json: frame 0: number: expected a whole number within ±2^53, found 2.5");
+  EXPECT_EQ(message(R"({"viseme":{"viseme_blend":1e30}})"),
+            "s.json: frame 0: viseme_blend: expected a whole number within ±2^53, found 1e+30");
+  EXPECT_EQ(
+      message(R"({"expression":{"expression_select1":4e9}})"),
+      "s.json: frame 0: expression_select1: expected an integer within ±1e9, found 4000000000.0");
+  EXPECT_EQ(message(R"({"faps":{"open_jaw":1e300}})"),
+            "s.json: frame 0: FAP 'open_jaw': expected a number within ±1e9, found 1e+300");
+  const FapStream ok = read_fap_json(
+      R"({"format":"fapkit.fap","frames":[{"number":40,"expression":{"expression_select1":3},"faps":{"open_jaw":-120}}]})",
+      "s.json");
+  ASSERT_EQ(ok.frames.size(), 1u);
+  EXPECT_EQ(ok.frames[0].number, 40);
+  EXPECT_EQ(ok.frames[0].expression.select1, 3);
+  EXPECT_FLOAT_EQ(ok.frames[0].get(3), -120.f);
 }
 
 TEST(FapJson, RealSampleThroughAllFormats) {
