@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
 #include "fapkit/base/text.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 
@@ -234,14 +234,15 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
     if (path_.size() == 3 && top() == "frames") end_frame();
     if (path_.size() == 2 && top() == "image_size") {
       if (numbers_.size() != 2) throw Error("\"image_size\" is [width, height]", src_);
-      m_.image_width = static_cast<int>(numbers_[0]);
-      m_.image_height = static_cast<int>(numbers_[1]);
-      check_image_size(m_.image_width, m_.image_height, src_);
+      const std::vector<int> size = to_ints(numbers_, "image_size");
+      check_image_size(size[0], size[1], src_);
+      m_.image_width = size[0];
+      m_.image_height = size[1];
     }
     if (path_.size() == 2 && (top() == "anchored" || top() == "interpolated"))
-      (top() == "anchored" ? m_.anchored : m_.interpolated) = to_ints(numbers_);
+      (top() == "anchored" ? m_.anchored : m_.interpolated) = to_ints(numbers_, top());
     if (path_.size() == 2 && top() == "depth") m_.depth = numbers_;
-    if (path_.size() == 2 && top() == "measured") m_.measured = to_ints(numbers_);
+    if (path_.size() == 2 && top() == "measured") m_.measured = to_ints(numbers_, "measured");
     if (path_.size() == 4 && in_frame_member("lost")) has_lost_ = true;
     path_.pop_back();
     key_.pop_back();
@@ -266,8 +267,8 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
         m_.fps = v;
         if (!(v > 0) || v > 1e4) throw Error("fps must be within 0..10000", src_);
       } else if (k != "version") {
-        return wrong(k == "frames" || k == "image_size" || k == "anchored" ||
-                             k == "interpolated" || k == "measured" || k == "depth"
+        return wrong(k == "frames" || k == "image_size" || k == "anchored" || k == "interpolated" ||
+                             k == "measured" || k == "depth"
                          ? "an array"
                          : "a string");
       }
@@ -358,8 +359,20 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
     return path_.size() >= 4 && top() == "frames" && key_[2] == k;
   }
   std::string frame() const { return "frame " + std::to_string(m_.frames.size()); }
-  static std::vector<int> to_ints(const std::vector<double>& v) {
-    return std::vector<int>(v.begin(), v.end());
+  // Frame and vertex numbers, a size: whole and within an int, or an error naming `key`
+  // (2.5 was 2, 1e30 a float-to-int overflow).
+  std::vector<int> to_ints(const std::vector<double>& v, const std::string& key) const {
+    std::vector<int> out;
+    out.reserve(v.size());
+    for (double x : v) {
+      if (!(x == std::floor(x)) || !(std::abs(x) <= 2147483647.0)) {
+        std::string found;
+        append_number(found, x);
+        throw Error("\"" + key + "\": expected whole numbers within ±2^31, found " + found, src_);
+      }
+      out.push_back(static_cast<int>(x));
+    }
+    return out;
   }
 
   std::string src_;

@@ -542,6 +542,11 @@ TEST(TrackFile, StreamingReaderNamesWhatIsWrongAndSkipsWhatItDoesNotKnow) {
             "t.json: fps must be within 0..10000");
   EXPECT_EQ(message(R"({"format":"fapkit.track","model":3,"frames":[]})"),
             "t.json: unexpected JSON content at \"model\": expected a string");
+  // Sizes and frame numbers are whole or refused: [640.5, 480] was 640, 1e30 an overflow.
+  EXPECT_EQ(message(R"({"format":"fapkit.track","image_size":[640.5,480],"frames":[]})"),
+            "t.json: \"image_size\": expected whole numbers within ±2^31, found 640.5");
+  EXPECT_EQ(message(R"({"format":"fapkit.track","anchored":[0,1e30],"frames":[]})"),
+            "t.json: \"anchored\": expected whole numbers within ±2^31, found 1e+30");
   const DynamicModel m = read_dynamic_model(
       R"({"format":"fapkit.track","version":1,"model":"builtin","tool":{"a":[1,{"b":2}]},)"
       R"("image_size":[64,48],"fps":30,"frames":[{"positions":[[1.5,2],[3,4]],"lost":[0,1],)"
