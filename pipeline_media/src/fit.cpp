@@ -5,6 +5,7 @@
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/output_plan.h"
+#include "fapkit/base/text.h"
 #include "fapkit/player/image_io.h"
 #include "fapkit/player/sinks.h"
 #include "fapkit/vision/fit.h"
@@ -41,12 +42,15 @@ std::vector<Correspondence> find_correspondences(const FitOptions& o, const cv::
     std::vector<Correspondence> clicks = read_correspondences(read_file(o.points), o.points);
     for (const Correspondence& c : clicks)
       if (!(c.pixel.x() >= 0 && c.pixel.x() <= photo.cols && c.pixel.y() >= 0 &&
-            c.pixel.y() <= photo.rows))
-        throw Error("'" + (c.fdp.empty() ? std::to_string(c.vertex) : c.fdp) + "' at (" +
-                        std::to_string(c.pixel.x()).substr(0, 12) + ", " +
-                        std::to_string(c.pixel.y()).substr(0, 12) + ") is outside the " +
-                        std::to_string(photo.cols) + "x" + std::to_string(photo.rows) + " photo",
+            c.pixel.y() <= photo.rows)) {
+        std::string at = "'" + (c.fdp.empty() ? std::to_string(c.vertex) : c.fdp) + "' at (";
+        append_number(at, c.pixel.x());  // 1e+30, not a cut "100000000000"
+        at += ", ";
+        append_number(at, c.pixel.y());
+        throw Error(at + ") is outside the " + std::to_string(photo.cols) + "x" +
+                        std::to_string(photo.rows) + " photo",
                     o.points);
+      }
     return clicks;
   }
   if (photo.cols < 32 || photo.rows < 32)

@@ -254,7 +254,8 @@ TEST_F(Hostile, NumbersThatWouldWriteInfOrNanAreRefused) {
   put_json(dir_ / "t2.json", track);
   refused("encode --track t2.json -o o.fap", "t2.json", "not a pixel position");
   put(dir_ / "c.json", R"({"2.1": [1e308, 200], "3.5": [130, 100], "3.6": [190, 100]})");
-  refused("fit --image photo.png --points c.json -o f.json", "c.json", "outside the 320x240 photo");
+  refused("fit --image photo.png --points c.json -o f.json", "c.json",
+          "'2.1' at (1e+308, 200) is outside the 320x240 photo");  // the number as typed
   std::string fap = slurp(dir_ / "smile.fap");
   const std::size_t h = fap.find("\n2.1 ") + 1;
   const std::size_t end = fap.find('\n', h);
