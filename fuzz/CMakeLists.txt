@@ -5,7 +5,10 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 function(fapkit_fuzzer name source)
   add_executable(${name} ${source})
-  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  # Undefined behaviour (a float cast past an int, an overflow) stops the run: a finding,
+  # not a line in the log the fuzzer goes past.
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined
+                                         -fno-sanitize-recover=undefined)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE fapkit::vision fapkit::converters)
   target_compile_definitions(${name} PRIVATE ${ARGN})
