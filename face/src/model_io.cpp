@@ -95,6 +95,39 @@ void derive_loops(FaceModel& m) {
 
 namespace {
 
+// "drivers" ({"3": [[vertex, weight], …]}) and "units" ({"3": [[vertex, dx, dy, dz], …]}):
+// what each FAP moves.
+void read_drivers(const nlohmann::json& j, FaceModel& m, const std::string& src) {
+  auto fap_key = [&](const std::string& key) {
+    int fap = 0;
+    auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), fap);
+    if (ec != std::errc() || end != key.data() + key.size() || fap < 3 || fap > kNumFaps)
+      throw Error("drivers/units key '" + key + "' is not a FAP number 3..68", src);
+    return fap;
+  };
+  if (j.contains("drivers"))
+    for (const auto& [key, list] : j["drivers"].items()) {
+      const int fap = fap_key(key);
+      for (const auto& d : list) {
+        if (d.size() != 2) throw Error("a driver is [vertex, weight]", src);
+        m.drives[fap].push_back({read_index(d[0], "driver", src),
+                                 read_finite(d[1], "driver", src) * fap_direction(fap)});
+      }
+    }
+  if (j.contains("units")) {
+    m.has_animation_units = true;
+    for (const auto& [key, list] : j["units"].items()) {
+      const int fap = fap_key(key);
+      for (const auto& d : list) {
+        if (d.size() != 4) throw Error("a unit entry is [vertex, dx, dy, dz]", src);
+        m.drives[fap].push_back({read_index(d[0], "unit", src),
+                                 {read_finite(d[1], "unit", src), read_finite(d[2], "unit", src),
+                                  read_finite(d[3], "unit", src)}});
+      }
+    }
+  }
+}
+
 // `limited`: false for fapkit's own embedded model, which the user's limits do not cover.
 FaceModel parse_face_json(std::string_view text, std::string_view source, bool limited) {
   FaceModel model = read_json_document<FaceModel>(
@@ -142,35 +175,7 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
           for (const auto& loop : j["eye_loops"])
             m.eye_loops.push_back(read_indices(loop, "eye_loops", src));
         if (j.contains("anchors")) m.anchors = read_indices(j["anchors"], "anchors", src);
-        auto fap_key = [&](const std::string& key) {
-          int fap = 0;
-          auto [end, ec] = std::from_chars(key.data(), key.data() + key.size(), fap);
-          if (ec != std::errc() || end != key.data() + key.size() || fap < 3 || fap > kNumFaps)
-            throw Error("drivers/units key '" + key + "' is not a FAP number 3..68", src);
-          return fap;
-        };
-        if (j.contains("drivers"))
-          for (const auto& [key, list] : j["drivers"].items()) {
-            const int fap = fap_key(key);
-            for (const auto& d : list) {
-              if (d.size() != 2) throw Error("a driver is [vertex, weight]", src);
-              m.drives[fap].push_back({read_index(d[0], "driver", src),
-                                       read_finite(d[1], "driver", src) * fap_direction(fap)});
-            }
-          }
-        if (j.contains("units")) {
-          m.has_animation_units = true;
-          for (const auto& [key, list] : j["units"].items()) {
-            const int fap = fap_key(key);
-            for (const auto& d : list) {
-              if (d.size() != 4) throw Error("a unit entry is [vertex, dx, dy, dz]", src);
-              m.drives[fap].push_back(
-                  {read_index(d[0], "unit", src),
-                   {read_finite(d[1], "unit", src), read_finite(d[2], "unit", src),
-                    read_finite(d[3], "unit", src)}});
-            }
-          }
-        }
+        read_drivers(j, m, src);
         if (j.value("units_are_drivers", false)) m.has_animation_units = false;
         if (j.contains("eyeball_radius"))
           m.eyeball_radius = read_finite(j["eyeball_radius"], "eyeball_radius", src);
