@@ -179,9 +179,7 @@ FapStream read_fap_json(std::string_view text, std::string_view source) {
             for (const auto& [name, value] : jf["faps"].items()) {
               const FapInfo* info = find_fap(name);
               if (!info || info->number < 3)
-                throw Error(
-                    "frame " + std::to_string(s.frames.size()) + ": unknown FAP '" + name + "'",
-                    src);
+                throw Error(frame + ": unknown FAP '" + name + "'", src);
               const double v = value.is_number() ? value.get<double>() : NAN;
               if (!(std::abs(v) <= 1e9))  // as the .fap reader; a float holds it
                 throw Error(frame + ": FAP '" + name + "': expected a number within ±1e9, found " +
