@@ -254,8 +254,10 @@ DynamicModel track_from_landmarks(const LandmarkTrack& track, const FaceModel& m
   DynamicModel m;
   m.model = model_spec;
   m.fps = track.fps;
-  m.image_width = o.image_width;
-  m.image_height = o.image_height;
+  // The size given, else the file's (fapkit landmarks writes it), else a guess.
+  const bool given = o.image_width > 0 && o.image_height > 0;
+  m.image_width = given ? o.image_width : track.image_width;
+  m.image_height = given ? o.image_height : track.image_height;
   if (m.image_width <= 0 || m.image_height <= 0)
     image_size_from(points, m.image_width, m.image_height);
   else

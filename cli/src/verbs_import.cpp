@@ -37,7 +37,8 @@ void add_import(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--fps", a->o.fps, "frame rate (default: OpenFace's timestamps, else 25)")
       ->check(within(0.01, 1000));
   cmd->add_option("--image-size", a->size,
-                  "WxH of the video (default: the landmarks' extent and a margin)");
+                  "WxH of the video (default: the landmark file's, which fapkit landmarks writes; "
+                  "else the landmarks' extent and a margin)");
   cmd->add_flag(
       "--keep-head-motion", a->o.import.keep_head_motion,
       "keep the head's translation, scale and roll in the positions (default: taken "

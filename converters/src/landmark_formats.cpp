@@ -210,14 +210,36 @@ LandmarkTrack read_landmarks_csv(std::string_view text, std::string_view source)
   return track;
 }
 
+namespace {
+
+// The fapkit.landmarks object's fields around its frames: "fps" and "image_size".
+void read_landmarks_header(const nlohmann::json& j, LandmarkTrack& track, const std::string& src) {
+  if (j.contains("format") && j["format"] != "fapkit.landmarks")
+    throw Error("expected format \"fapkit.landmarks\", found " + j["format"].dump(), src);
+  if (j.contains("fps")) {
+    track.fps = read_finite(j["fps"], "fps", src);
+    if (!(track.fps >= 0.01 && track.fps <= 1000))
+      throw Error("fps: expected a frame rate within 0.01..1000, found " + j["fps"].dump(), src);
+  }
+  if (j.contains("image_size"))
+    read_image_size(j["image_size"], track.image_width, track.image_height, src);
+}
+
+}  // namespace
+
 LandmarkTrack read_landmarks_json(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
-  if (!j.is_array() || j.empty())
-    throw Error("expected a JSON array [{\"frame\": n, \"points\": [[x, y] × 68]}, …]", src);
-  check_frames(static_cast<std::int64_t>(j.size()), src);
+  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
+  if (doc.is_discarded()) throw Error("not valid JSON", src);
   LandmarkTrack track;
+  if (doc.is_object() && doc.contains("frames")) read_landmarks_header(doc, track, src);
+  const nlohmann::json& j = doc.is_object() && doc.contains("frames") ? doc["frames"] : doc;
+  if (!j.is_array() || j.empty())
+    throw Error(
+        "expected {\"format\": \"fapkit.landmarks\", \"frames\": [{\"frame\": n, \"points\": "
+        "[[x, y] × 68]}, …]} or the array of frames alone",
+        src);
+  check_frames(static_cast<std::int64_t>(j.size()), src);
   try {
     for (std::size_t i = 0; i < j.size(); ++i) {
       const std::string entry = "entry " + std::to_string(i);
@@ -256,7 +278,14 @@ LandmarkTrack read_landmarks_file(const std::filesystem::path& path) {
 }
 
 std::string write_landmarks_json(const LandmarkTrack& track) {
-  std::string out = "[";
+  nlohmann::ordered_json head = json_document("fapkit.landmarks");
+  head["fps"] = track.fps;
+  if (track.image_width > 0 && track.image_height > 0)
+    head["image_size"] = {track.image_width, track.image_height};
+  std::string out = head.dump();
+  out.pop_back();  // the frames, one a line, inside the object
+  out += ",\"frames\":[";
+  const std::size_t first = out.size();
   for (const LandmarkFrame& f : track.frames) {
     if (!f.points) continue;
     nlohmann::ordered_json j;
@@ -264,9 +293,9 @@ std::string write_landmarks_json(const LandmarkTrack& track) {
     auto& ps = j["points"] = nlohmann::ordered_json::array();
     for (const Eigen::Vector2d& p : *f.points)
       ps.push_back({json_rounded(p.x()), json_rounded(p.y())});
-    out += (out.size() > 1 ? ",\n " : "\n ") + j.dump();
+    out += (out.size() > first ? ",\n " : "\n ") + j.dump();
   }
-  return out + "\n]\n";
+  return out + "\n]}\n";
 }
 
 std::string write_openface_csv(const LandmarkTrack& track, bool full) {

@@ -2,11 +2,11 @@
 
 #include <chrono>
 
-#include "fapkit/vision/landmarks.h"
-#include "fapkit/vision/track.h"
-#include "fapkit/converters/landmark_formats.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/converters/landmark_formats.h"
+#include "fapkit/vision/landmarks.h"
+#include "fapkit/vision/track.h"
 
 namespace fapkit::pipeline {
 
@@ -31,6 +31,7 @@ LandmarksSummary run_landmarks(const LandmarksOptions& o, const Progress& progre
       points = detector.fit_in(frame, *box);
     }
     ++s.frames;
+    if (f == 0) track.image_width = frame.cols, track.image_height = frame.rows;
     if (points) {
       LandmarkFrame lf;
       lf.number = f;

@@ -371,6 +371,14 @@ TEST_F(Hostile, ALandmarkTrackGivenToTrackIsCheckedFirst) {
   refused("track --video " + frames() +
               " --init fitted.json --method klt --landmarks none.json -o t.json",
           "--landmarks", "model-based");
+  // Landmarks found on another video: its size is in the file, and it is not this one's.
+  std::string points;
+  for (int i = 0; i < 68; ++i) points += (i ? ",[" : "[") + std::to_string(10 + i) + ",20]";
+  put(dir_ / "other.json", R"({"format": "fapkit.landmarks", "version": 1, "fps": 25, )"
+                           R"("image_size": [123, 45], "frames": [{"frame": 0, "points": [)" +
+                               points + "]}]}");
+  refused("track --video " + frames() + " --init fitted.json --landmarks other.json -o t.json",
+          frames(), "the landmarks were found on a 123x45 one");
 }
 
 TEST_F(Hostile, AnExpressionProfileFileIsCheckedBeforeSynthWrites) {

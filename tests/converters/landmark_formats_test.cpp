@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "error_message.h"
+#include "fapkit/base/limits.h"
 
 namespace fapkit {
 namespace {
@@ -137,10 +138,16 @@ TEST(LandmarkFiles, JsonAndCsvRoundTripAndRejectBadInput) {
     lf.points = p;
     t.frames.push_back(lf);
   }
+  t.fps = 29.97;
+  t.image_width = 640;
+  t.image_height = 360;
   const LandmarkTrack j = read_landmarks_json(write_landmarks_json(t), "l.json");
   ASSERT_EQ(j.frames.size(), 2u);
   EXPECT_EQ(j.frames[1].number, 2);
   EXPECT_EQ(*j.frames[1].points, *t.frames[1].points);
+  EXPECT_DOUBLE_EQ(j.fps, 29.97);  // the video's rate and size travel with its landmarks
+  EXPECT_EQ(j.image_width, 640);
+  EXPECT_EQ(j.image_height, 360);
   std::string csv = "frame";
   for (int i = 0; i < 68; ++i) csv += ",x" + std::to_string(i) + ",y" + std::to_string(i);
   std::string row = "\n7";
@@ -151,7 +158,8 @@ TEST(LandmarkFiles, JsonAndCsvRoundTripAndRejectBadInput) {
   EXPECT_EQ((*c.frames[0].points)[67], Eigen::Vector2d(67, 134));
 
   EXPECT_EQ(message_of([] { read_landmarks_json("{}", "a.json"); }),
-            "a.json: expected a JSON array [{\"frame\": n, \"points\": [[x, y] × 68]}, …]");
+            "a.json: expected {\"format\": \"fapkit.landmarks\", \"frames\": [{\"frame\": n, "
+            "\"points\": [[x, y] × 68]}, …]} or the array of frames alone");
   EXPECT_EQ(
       message_of([] { read_landmarks_json("[{\"frame\": 0, \"points\": [[1, 2]]}]", "b.json"); }),
       "b.json: entry 0: expected 68 points, found 1");
@@ -159,6 +167,34 @@ TEST(LandmarkFiles, JsonAndCsvRoundTripAndRejectBadInput) {
             "c.csv:1: expected the header row 'frame,x0,y0,x1,y1,…,x67,y67'");
   EXPECT_EQ(message_of([&] { read_landmarks_csv(csv + "\n1,2,3\n", "d.csv"); }),
             "d.csv:2: expected 137 columns as the header has, found 3");
+}
+
+// The array of frames alone (what fapkit wrote before the file carried the video's rate and
+// size, and what other tools write) is read, with 25 fps and no size; the object's own
+// fields are checked.
+TEST(LandmarkFiles, JsonWithoutTheHeaderAndBadHeaders) {
+  std::string points = "[";
+  for (int i = 0; i < 68; ++i) points += (i ? ",[" : "[") + std::to_string(i) + ",1]";
+  const std::string frames = "[{\"frame\": 4, \"points\": " + points + "]}]";
+  const LandmarkTrack bare = read_landmarks_json(frames, "a.json");
+  ASSERT_EQ(bare.frames.size(), 1u);
+  EXPECT_EQ(bare.frames[0].number, 4);
+  EXPECT_DOUBLE_EQ(bare.fps, 25);
+  EXPECT_EQ(bare.image_width, 0);
+  auto with = [&](const std::string& fields) {
+    return "{" + fields + "\"frames\": " + frames + "}";
+  };
+  EXPECT_EQ(read_landmarks_json(with("\"image_size\": [400, 300], "), "b.json").image_height, 300);
+  EXPECT_EQ(
+      message_of([&] { read_landmarks_json(with("\"image_size\": [400.5, 300], "), "c.json"); }),
+      "c.json: image_size: expected a whole number within ±2^53, found 400.5");
+  EXPECT_EQ(message_of([&] { read_landmarks_json(with("\"image_size\": [0, 300], "), "d.json"); }),
+            message_of([] { check_image_size(0, 300, "d.json"); }));
+  EXPECT_EQ(message_of([&] { read_landmarks_json(with("\"fps\": 0, "), "e.json"); }),
+            "e.json: fps: expected a frame rate within 0.01..1000, found 0");
+  EXPECT_EQ(
+      message_of([&] { read_landmarks_json(with("\"format\": \"fapkit.track\", "), "f.json"); }),
+      "f.json: expected format \"fapkit.landmarks\", found \"fapkit.track\"");
 }
 
 // A JSON frame number is read whole or refused, as the CSV's are (csv::Lines::whole):

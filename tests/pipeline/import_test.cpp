@@ -375,9 +375,19 @@ TEST_F(ImportRun, DlibLandmarksOfAVideoImportAndEncode) {
   io.input = lo.output;
   io.source = pipeline::LandmarkSource::Landmarks;
   io.output = (dir_ / "surprise.track.json").string();
+  io.fitted = (dir_ / "surprise.fitted.json").string();
   const pipeline::ImportSummary s = pipeline::run_import(io);
   EXPECT_EQ(s.report.frames, ls.frames);
-  const FapStream faps = encode_dynamic_model(read_dynamic_model_file(io.output), builtin_face());
+  // The video's size comes with the landmarks: the track and the fitted face are the
+  // video's, so resynth and track take that face (a guess from the landmarks' extent was
+  // not: 427×390 for a 400×300 clip).
+  const DynamicModel m = read_dynamic_model_file(io.output);
+  EXPECT_EQ(m.image_width, so.width_px);
+  EXPECT_EQ(m.image_height, so.height_px);
+  const FittedFace fitted = read_fitted_face_file(io.fitted);
+  EXPECT_EQ(fitted.image_width, so.width_px);
+  EXPECT_EQ(fitted.image_height, so.height_px);
+  const FapStream faps = encode_dynamic_model(m, builtin_face());
   double jaw = 0;
   for (const FapFrame& f : faps.frames) jaw = std::max<double>(jaw, f.get(3));
   // The prototype opens the jaw by 450; dlib on a synthetic face sees a good part of it.

@@ -425,6 +425,12 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   cv::Mat frame, prev_grey;
   if (!frames.next(frame)) throw Error("the video has no frames", frames.input());
   check_fitted_on(frame, init, frames.input());
+  if (o.landmarks && o.landmarks->image_width > 0 &&
+      (o.landmarks->image_width != frame.cols || o.landmarks->image_height != frame.rows))
+    throw Error("the video is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                    ", the landmarks were found on a " + std::to_string(o.landmarks->image_width) +
+                    "x" + std::to_string(o.landmarks->image_height) + " one",
+                frames.input());
   cv::cvtColor(frame, prev_grey, cv::COLOR_BGR2GRAY);
   Points2 pos = init.positions.leftCols(2);
   out.frames.push_back(pos);

@@ -29,7 +29,8 @@ namespace fapkit {
 
 struct LandmarkImportOptions {
   double min_confidence = kMinLandmarkConfidence;  // below: interpolated
-  // The video's size in pixels; 0: the landmarks' extent with a margin.
+  // The video's size in pixels; 0: the landmark file's (fapkit landmarks writes it),
+  // else the landmarks' extent with a margin.
   int image_width = 0, image_height = 0;
   bool keep_head_motion = false;  // true: skip step 2 (positions stay in the image)
 };

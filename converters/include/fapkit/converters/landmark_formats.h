@@ -13,8 +13,10 @@
 //     head = (Rx, −Ry, −Rz),   gaze = (gaze_angle_x, gaze_angle_y).
 //
 // 68-point CSV: a header `frame,x0,y0,x1,y1,…,x67,y67`, one row per frame.
-// 68-point JSON: [{"frame": n, "points": [[x, y] × 68]}, …] (what `fapkit landmarks`
-// writes; frames without a face are left out).
+// 68-point JSON, what `fapkit landmarks` writes: {"format": "fapkit.landmarks", "version": 1,
+// "fps": 25, "image_size": [width, height], "frames": [{"frame": n, "points": [[x, y] × 68]},
+// …]}, frames without a face left out. The array of frames alone is read too (fapkit
+// before 2026-12-24 wrote that), with no fps or size: 25 and unknown.
 #pragma once
 
 #include <filesystem>

@@ -67,6 +67,9 @@ inline bool is_confident(const LandmarkFrame& f, double min_confidence = kMinLan
 
 struct LandmarkTrack {
   double fps = 25;
+  // The video's size in pixels when the file says it (`fapkit landmarks` writes it);
+  // 0 × 0 when it does not (OpenFace's CSV, a 68-point CSV).
+  int image_width = 0, image_height = 0;
   std::vector<LandmarkFrame> frames;
 };
 
