@@ -43,6 +43,10 @@ LandmarksSummary run_landmarks(const LandmarksOptions& o, const Progress& progre
     if (progress) progress(s.frames, frames.count());
   }
   if (s.frames == 0) throw Error("no frames", o.video);
+  // A file of no frames is one no reader takes (import, track --landmarks): say so instead.
+  if (s.found == 0)
+    throw Error("dlib found no face in any of the " + std::to_string(s.frames) + " frames",
+                o.video);
   s.warnings = frames.warnings();
   write_file_atomic(o.output, write_landmarks_json(track));
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

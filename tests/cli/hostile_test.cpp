@@ -401,6 +401,22 @@ TEST_F(Hostile, TheFileSizeLimitHoldsForVideosToo) {
   refused("--max-file-size 10000 landmarks --video v.avi -o l.json", "v.avi", "--max-file-size");
 }
 
+// A folder's frames are one video: a frame of another size is named, not resized or read
+// as a jump of the face. A video without a face writes no landmark file none can read.
+TEST_F(Hostile, FramesOfTwoSizesAndVideosWithoutAFaceAreRefused) {
+  fs::create_directories(dir_ / "mixed");
+  fs::copy_file(dir_ / "photo.png", dir_ / "mixed" / "a.png");
+  put(dir_ / "mixed" / "b.png", png(80, 64));
+  for (const char* verb :
+       {"landmarks --video mixed -o l.json", "track --video mixed --init fitted.json -o t.json"})
+    refused(verb, "mixed/b.png", "the frame is 80x64, the folder's first (a.png) 320x240");
+  fs::create_directories(dir_ / "blank");
+  put(dir_ / "blank" / "a.png", png(64, 64));
+  put(dir_ / "blank" / "b.png", png(64, 64));
+  refused("landmarks --video blank -o l.json", "blank",
+          "dlib found no face in any of the 2 frames");
+}
+
 TEST_F(Hostile, ATruncatedVideoIsReportedByLandmarks) {
   const std::string v = slurp(dir_ / "v.avi");
   put(dir_ / "cut.avi", v.substr(0, v.size() / 3));

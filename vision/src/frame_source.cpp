@@ -16,7 +16,6 @@ namespace fs = std::filesystem;
 
 namespace fapkit {
 
-
 struct FrameSource::Impl {
   std::string input;
   std::vector<std::string> warnings;
@@ -25,6 +24,7 @@ struct FrameSource::Impl {
   std::size_t next = 0;
   int index = -1;
   bool ended = false;  // the end came before the frame count the header declares
+  cv::Size size;       // the first frame's: every frame has it
 };
 
 FrameSource::FrameSource(const std::string& input) : impl_(std::make_unique<Impl>()) {
@@ -101,6 +101,13 @@ bool FrameSource::next(cv::Mat& frame) {
     frame = read_image(s.files[s.next]);
     ++s.next;
     ++s.index;
+    if (s.index == 0) s.size = frame.size();
+    if (frame.size() != s.size)
+      throw Error("the frame is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                      ", the folder's first (" + s.files[0].filename().string() + ") " +
+                      std::to_string(s.size.width) + "x" + std::to_string(s.size.height) +
+                      ": a video's frames have one size",
+                  s.files[s.next - 1].string());
     return true;
   }
   if (!s.video.read(frame) || frame.empty()) {
