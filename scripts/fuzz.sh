@@ -31,7 +31,7 @@ if [ ! -d "$seeds" ]; then
   $fapkit model export --model builtin "$seeds/builtin.json" >/dev/null
   $fapkit convert samples/fap/smile.fap "$seeds/smile.csv" >/dev/null
   $fapkit convert samples/fap/smile.fap "$seeds/smile.json" >/dev/null
-  printf '{"2.1": [160, 200], "3.5": [130, 120], "3.6": [190, 120], "8.3": [135, 170]}\n' >"$seeds/clicks.json"
+  printf '{"2.1": [160, 200], "3.5": [190, 120], "3.6": [130, 120], "8.3": [185, 170]}\n' >"$seeds/clicks.json"
   mkdir -p "$seeds/boundary"
   i=0
   for v in 25 0.01 1e3 nan -5 joy ../../x "p 01" 1e-300; do printf '%s' "$v" >"$seeds/boundary/$i"; i=$((i + 1)); done

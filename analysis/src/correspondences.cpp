@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,7 @@ namespace {
 // A click resolved to its vertices; the model point is their mean, (x, −y) so that it is
 // oriented like the photo (y down).
 struct Click {
+  std::string name;  // the FDP point, or "vertex N"
   std::vector<int> vertices;
   Eigen::Vector2d model_xy, pixel;
 };
@@ -48,6 +50,7 @@ std::vector<Click> resolve_clicks(const FaceModel& model,
   std::vector<Click> cs;
   for (const Correspondence& c : clicks) {
     Click k;
+    k.name = c.fdp.empty() ? "vertex " + std::to_string(c.vertex) : c.fdp;
     if (!c.fdp.empty()) {
       auto it = model.fdp.find(c.fdp);
       if (it == model.fdp.end())
@@ -80,6 +83,33 @@ double click_rms(const std::vector<Click>& cs, const Vertices& positions) {
   return std::sqrt(sq / static_cast<double>(cs.size()));
 }
 
+// A face's points keep their layout in any photo a face is fitted on: turned, tilted or
+// expressive, no point lies more than 0.6 of the eye separation from where a similarity of
+// all of them puts it (fit --auto's 68 landmarks on the 37 photos of
+// scripts/fetch-real-media.sh: at most 0.33, a jaw contour point). Clicks on a line, a mirrored
+// face (the model's left eye, 3.5, clicked on the person's right) or a swapped pair do, and the
+// deformation would have pulled the mesh through them: a torn face reported as fitted at 0 px.
+constexpr double kMaxLayoutOff = 0.6;  // × the eye separation
+void check_layout(const FaceModel& model, const std::vector<Click>& cs, const Similarity& sim) {
+  if (cs.size() < 3) return;  // two points fix a similarity exactly
+  const double es = sim.s * model.fapu().es0;
+  if (!(es > 0)) return;
+  const Click* worst = nullptr;
+  double off = 0;
+  for (const Click& c : cs) {
+    const double d = (c.pixel - sim(c.model_xy)).norm() / es;
+    if (d > off) off = d, worst = &c;
+  }
+  if (off > kMaxLayoutOff) {
+    char d[16];
+    std::snprintf(d, sizeof d, "%.2f", off);
+    throw Error("the point " + worst->name + " lies " + d +
+                " eye separations from where the others put it: the points do not keep a "
+                "face's layout (on a line? left and right swapped? 3.5 is the face's own left "
+                "eye, on the photo's right)");
+  }
+}
+
 }  // namespace
 
 FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& clicks,
@@ -93,6 +123,7 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
   const Similarity sim = fit_similarity(src, dst);
   if (!(sim.s > 0) || !std::isfinite(sim.s))
     throw Error("the correspondences do not determine a placement (all at one point?)");
+  check_layout(model, cs, sim);
 
   // Scale pre-processing: the whole model placed by the similarity.
   const int n = model.vertex_count();

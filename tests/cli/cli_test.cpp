@@ -528,7 +528,7 @@ TEST_F(CliTest, EveryVerbRejectsBadInputCleanly) {
       write("broken.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x0a\0\0\0\x0a"
                                       "\x08\x02\0\0\0\xde\xad\xbe\xef\0\0",
                                       35));
-  const auto clicks = write("clicks.json", R"({"2.1": [5, 8], "3.5": [3, 3], "3.6": [7, 3]})");
+  const auto clicks = write("clicks.json", R"({"2.1": [5, 8], "3.5": [7, 3], "3.6": [3, 3]})");
   std::string of_header = "frame, face_id, confidence, success";
   for (const char* axis : {"x_", "y_"})
     for (int i = 0; i < 68; ++i) of_header += ", " + std::string(axis) + std::to_string(i);
@@ -640,7 +640,7 @@ TEST_F(CliTest, TruncatedVideoIsReported) {
   const std::string bytes = read_file(video);
   const auto cut = write("cut.avi", bytes.substr(0, bytes.size() * 2 / 3));
   const auto clicks =
-      write("clicks.json", R"({"3.5": [140, 100], "3.6": [180, 100], "2.1": [160, 170]})");
+      write("clicks.json", R"({"3.5": [180, 100], "3.6": [140, 100], "2.1": [160, 170]})");
   const auto fitted = dir_ / "f.json";
   auto r = run_fapkit("fit --image " + video.string() + " --points " + clicks.string() + " -o " +
                       fitted.string());

@@ -99,7 +99,7 @@ class Hostile : public ::testing::Test {
       return e;
     fs::copy_file(b / "frames/frame_00000.png", b / "photo.png");
     put(b / "clicks.json",
-        R"({"3.5": [130, 100], "3.6": [190, 100], "9.15": [160, 135], "2.1": [160, 200]})");
+        R"({"3.5": [190, 100], "3.6": [130, 100], "9.15": [160, 135], "2.1": [160, 200]})");
     if (auto e = ok("fit --image photo.png --points clicks.json -o fitted.json"); !e.empty())
       return e;
     const FaceModel& m = builtin_face();
@@ -253,7 +253,7 @@ TEST_F(Hostile, NumbersThatWouldWriteInfOrNanAreRefused) {
   track["frames"][0]["positions"][0][0] = 1e300;
   put_json(dir_ / "t2.json", track);
   refused("encode --track t2.json -o o.fap", "t2.json", "not a pixel position");
-  put(dir_ / "c.json", R"({"2.1": [1e308, 200], "3.5": [130, 100], "3.6": [190, 100]})");
+  put(dir_ / "c.json", R"({"2.1": [1e308, 200], "3.5": [190, 100], "3.6": [130, 100]})");
   refused("fit --image photo.png --points c.json -o f.json", "c.json",
           "'2.1' at (1e+308, 200) is outside the 320x240 photo");  // the number as typed
   std::string fap = slurp(dir_ / "smile.fap");
@@ -322,7 +322,7 @@ TEST_F(Hostile, MessagesQuoteWhatTheyEchoAndNameTheFile) {
   coord.replace(c, coord.find(',', c) - c, "1e308");
   put(dir_ / "coord.csv", coord);
   refused("import --landmarks coord.csv -o t.json", "coord.csv:2", "a pixel coordinate");
-  put(dir_ / "c.json", R"({"999999": [160, 200], "3.5": [130, 100], "3.6": [190, 100]})");
+  put(dir_ / "c.json", R"({"999999": [160, 200], "3.5": [190, 100], "3.6": [130, 100]})");
   refused("fit --image photo.png --points c.json -o f.json", "c.json", "vertex 999999");
   put(dir_ / "one.png", png(1, 1));
   refused("fit --image one.png --auto -o f.json", "one.png", "");

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "fapkit/face/model_io.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/model_io.h"
 
 namespace fapkit {
 namespace {
@@ -61,6 +61,34 @@ TEST(Fit, DeformationLandsClicksAndMovesNeighboursSmoothly) {
           .norm();
   EXPECT_GT(moved_near, 0.5);
   EXPECT_LT(moved_far, moved_near);
+}
+
+// Clicks a face cannot have are refused, naming the point furthest from the layout, instead
+// of a torn mesh reported fitted at 0 px: a mirrored face, the eyes swapped under a right
+// mouth, eyes, nose and chin on a line. A point off by 0.3 of the eye separation fits.
+TEST(Fit, ClicksThatDoNotKeepAFacesLayoutAreRefused) {
+  const FaceModel& m = builtin_face();
+  const double es = 100 * m.fapu().es0;  // pixels, at place()'s scale
+  auto layout_error = [&](const std::vector<Correspondence>& c) {
+    try {
+      fit_face(m, c, 640, 480);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  auto mirrored = clicks_for(m, {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4"});
+  for (Correspondence& c : mirrored) c.pixel.x() = 640 - c.pixel.x();
+  EXPECT_NE(layout_error(mirrored).find("do not keep a face's layout"), std::string::npos);
+  auto swapped = clicks_for(m, {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4"});
+  std::swap(swapped[0].pixel, swapped[1].pixel);
+  EXPECT_NE(layout_error(swapped).find("3.5 is the face's own left eye"), std::string::npos);
+  auto line = clicks_for(m, {"3.5", "3.6", "9.15", "2.1"});
+  for (std::size_t i = 0; i < line.size(); ++i) line[i].pixel = {200 + 0.5 * es * i, 100};
+  EXPECT_NE(layout_error(line).find("lies "), std::string::npos);
+  auto off = clicks_for(m, {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4"});
+  off[3].pixel.y() += 0.3 * es;  // the chin lower, a longer face
+  EXPECT_EQ(layout_error(off), "");
 }
 
 TEST(Fit, ReadsCorrespondencesByFdpOrVertex) {
