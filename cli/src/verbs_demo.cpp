@@ -18,18 +18,22 @@ void print_demo(const pipeline::DemoOptions& o, const pipeline::DemoSummary& s) 
     std::printf("%-10s %17.1f%% %8d %17.1f%% %8d\n", r.expression.c_str(), 100 * r.error_model,
                 r.flipped_model, 100 * r.error_klt, r.flipped_klt);
   const std::string guard = o.guard_model.filename().string();
-  if (!s.guard_round_trip.empty())
-    std::printf("guard (%s, tracked with the built-in model; truth encoded with %s):\n",
-                guard.c_str(), guard.c_str());
+  if (!s.guard_round_trip.empty()) {
+    std::printf("guard: a population of %s, tracked with the built-in model (model-based)\n",
+                guard.c_str());
+    std::printf("%-9s %18s %8s %18s %8s\n", "guard", "error (tracked)", "flipped",
+                "error (its truth)", "flipped");
+  }
   for (const pipeline::GuardRoundTrip& r : s.guard_round_trip)
     std::printf("%-10s %17.1f%% %8d %17.1f%% %8d\n", r.expression.c_str(), 100 * r.error_tracked,
                 r.flipped_tracked, 100 * r.error_truth, r.flipped_truth);
   if (s.real_video)
-    std::printf("real video %s: %d frames at %.0f frames/s; played on the face %.4f, a still face "
-                "%.4f: ratio %.2f (%d compared)\n",
-                s.real_video->video.filename().string().c_str(), s.real_video->frames,
-                s.real_video->track_fps, s.real_video->median, s.real_video->still_median,
-                s.real_video->ratio, s.real_video->compared);
+    std::printf(
+        "real video %s: %d frames at %.0f frames/s; played on the face %.4f, a still face "
+        "%.4f: ratio %.2f (%d compared)\n",
+        s.real_video->video.filename().string().c_str(), s.real_video->frames,
+        s.real_video->track_fps, s.real_video->median, s.real_video->still_median,
+        s.real_video->ratio, s.real_video->compared);
   if (!s.verdicts.empty())
     std::printf("%-10s %-9s %22s %22s\n", "classifier", "expected", "built-in head reads",
                 "target reads");
@@ -73,7 +77,8 @@ void add_demo_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--real-video", o->real_video,
                   "also run fit --auto, track --anchor, encode and resynth on this face video "
                   "(scripts/fetch-real-media.sh) and report it");
-  verbs.push_back({cmd, [o] {
+  verbs.push_back({cmd,
+                   [o] {
                      std::unique_ptr<ProgressBar> bar;
                      std::string current;
                      const auto progress = [&](const std::string& stage, int done, int total) {

@@ -78,6 +78,7 @@ void add_export_verbs(CLI::App& app, std::vector<Verb>& verbs) {
          o.all_targets = a->targets == "all";
          o.arkit_targets = a->targets == "arkit";
          const pipeline::ExportSummary s = pipeline::run_export(o);
+         for (const std::string& n : s.notes) std::fprintf(stderr, "export: note: %s\n", n.c_str());
          if (!o.output_dir.empty()) return print_exports(o, s);
          const GltfSummary& g = s.gltf;
          std::printf(

@@ -1,4 +1,3 @@
-#include "fapkit/base/output_plan.h"
 #include "fapkit/pipeline/export.h"
 
 #include <chrono>
@@ -6,24 +5,26 @@
 #include <optional>
 
 #include "fapkit/analysis/synthesis.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/output_plan.h"
+#include "fapkit/base/parallel.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/animate.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/parallel.h"
 #include "fapkit/pipeline/inputs.h"
 
 namespace fapkit::pipeline {
 namespace {
 
 // An animation (apply, clone): the fitted face's neutral shape, one target per frame.
-MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf) {
+MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf,
+                                std::vector<std::string>& notes) {
   const Animation an = read_animation_file(o.anim);
   if (an.frames.empty()) throw Error("the animation has no frames", o.anim);
   const FittedFace f = animation_face(an);
   const FaceModel m = f.as_model(load_face_model(an.model, o.model.fdp_map));
-  if (gltf.texture.empty() && std::filesystem::exists(f.image)) gltf.texture = f.image;
+  if (gltf.texture.empty()) gltf.texture = fitted_photo(f, o.anim, notes);
   std::vector<Vertices> shapes_y_up;
   for (const Vertices& v : an.frames) shapes_y_up.push_back(pixels_to_up(v));
   const MorphAnimation a = frame_morph_animation(m, shapes_y_up, an.fps);
@@ -31,10 +32,10 @@ MorphAnimation animation_morphs(const ExportOptions& o, GltfOptions& gltf) {
 }
 
 // The model, or a fitted face's (with its photo as the texture unless one is given).
-FaceModel export_model(const ExportOptions& o, GltfOptions& gltf) {
+FaceModel export_model(const ExportOptions& o, GltfOptions& gltf, std::vector<std::string>& notes) {
   if (o.face.empty()) return o.model.load();
   const FittedFace f = read_fitted_face_file(o.face);
-  if (gltf.texture.empty() && std::filesystem::exists(f.image)) gltf.texture = f.image;
+  if (gltf.texture.empty()) gltf.texture = fitted_photo(f, o.face, notes);
   return f.as_model(load_face_model(f.model, o.model.fdp_map));
 }
 
@@ -71,7 +72,7 @@ void export_many(const ExportOptions& o, ExportSummary& summary) {
   const std::vector<std::string> outputs = outputs_in(o.output_dir, inputs, o.to);
   make_output_folder(o.output_dir);
   GltfOptions gltf = o.gltf;
-  const FaceModel m = export_model(o, gltf);
+  const FaceModel m = export_model(o, gltf, summary.notes);
   const FaceAnimator animator(m);
   const std::optional<GltfHead> head = export_head(o, gltf, m);
   summary.files.resize(inputs.size());
@@ -103,10 +104,10 @@ ExportSummary run_export(const ExportOptions& o, const Progress&) {
     export_many(o, s);
   } else if (!o.anim.empty()) {
     GltfOptions gltf = o.gltf;
-    s.gltf = write_gltf(o.output, animation_morphs(o, gltf), gltf);
+    s.gltf = write_gltf(o.output, animation_morphs(o, gltf, s.notes), gltf);
   } else {
     GltfOptions gltf = o.gltf;
-    const FaceModel m = export_model(o, gltf);
+    const FaceModel m = export_model(o, gltf, s.notes);
     const std::optional<GltfHead> head = export_head(o, gltf, m);
     s.gltf =
         write_gltf(o.output, fap_morphs(o, head ? &*head : nullptr, FaceAnimator(m), o.fap), gltf);

@@ -25,7 +25,8 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& args,
       std::string ext = e.path().extension().string();  // SMILE.FAP is a .fap too
       std::transform(ext.begin(), ext.end(), ext.begin(),
                      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      if (e.is_regular_file() && std::find(extensions.begin(), extensions.end(), ext) != extensions.end())
+      if (e.is_regular_file() &&
+          std::find(extensions.begin(), extensions.end(), ext) != extensions.end())
         inside.push_back(e.path().string());
     }
     if (inside.empty()) {
@@ -63,6 +64,16 @@ void refuse_overwriting(const std::string& output, const std::vector<std::string
     if (ec || out != fs::weakly_canonical(in, e2) || e2) continue;
     throw Error(what + " would overwrite " + in, output);
   }
+}
+
+std::string fitted_photo(const FittedFace& face, const std::string& face_file,
+                         std::vector<std::string>& notes) {
+  if (face.image.empty()) return "";
+  std::error_code ec;
+  if (fs::is_regular_file(face.image, ec)) return face.image;
+  notes.push_back(face_file + ": its photo " + face.image +
+                  " is not there: drawn without it (--texture PHOTO gives one)");
+  return "";
 }
 
 }  // namespace fapkit::pipeline

@@ -82,7 +82,7 @@ Scene face_scene(const PlayOptions& o) {
   sc.image_width = face.image_width;
   sc.image_height = face.image_height;
   sc.uv = face.photo_uvs();
-  sc.photo = face.image;
+  sc.photo = fitted_photo(face, o.anim.empty() ? o.face : o.anim, sc.notes);
   for (const Vertices& f : anim.frames) sc.shapes.push_back(pixels_to_up(f));
   if (!o.anim.empty() && o.fps > 0 && o.fps != anim.fps) {
     char note[96];
@@ -114,8 +114,7 @@ void dress(Renderer& renderer, const PlayOptions& o, const Scene& sc) {
   cv::Mat background, texture;
   if (!o.background.empty() && o.background[0] != '#') background = read_image(o.background);
   if (!o.texture.empty()) texture = read_image(o.texture);
-  if (texture.empty() && !sc.photo.empty() && std::filesystem::exists(sc.photo))
-    texture = read_image(sc.photo);
+  if (texture.empty() && !sc.photo.empty()) texture = read_image(sc.photo);
   if (background.empty() && o.background.empty() && !sc.photo.empty() && !texture.empty())
     background = background_without_face(texture, sc.uv, sc.model.triangles);  // its photo
   if (!background.empty()) renderer.set_background(background);

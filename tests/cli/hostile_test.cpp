@@ -353,6 +353,25 @@ TEST_F(Hostile, OptionsOutsideTheirRangeGetOneLineNotLibraryText) {
   EXPECT_LT(r.output.size(), 200u) << r.output;
 }
 
+// A fitted face whose photo has gone (moved to another machine, deleted) plays and exports
+// on the head's own skin, and says so, instead of silently leaving the photo out.
+TEST_F(Hostile, AFittedFaceWhosePhotoIsGoneSaysSo) {
+  nlohmann::json f = json_of(dir_ / "fitted.json");
+  f["image"] = (dir_ / "gone.png").string();
+  put_json(dir_ / "moved.json", f);
+  const std::string note = "moved.json: its photo " + (dir_ / "gone.png").string() +
+                           " is not there: drawn without it (--texture PHOTO gives one)";
+  for (const char* args : {"play --fap smile.fap --face moved.json --size 64x64 -o p",
+                           "export --face moved.json -o m.glb"}) {
+    const test::CliResult r = run_in(dir_, args);
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(note), std::string::npos) << args << "\n" << r.output;
+  }
+  const test::CliResult r =
+      run_in(dir_, "play --fap smile.fap --face fitted.json --size 64x64 -o q");
+  EXPECT_EQ(r.output.find("is not there"), std::string::npos) << r.output;
+}
+
 TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
   nlohmann::json f = json_of(dir_ / "fitted.json");
   for (auto& p : f["positions"]) p[0] = p[0].get<double>() + 5000;  // the centre leaves the photo

@@ -10,14 +10,14 @@
 namespace fapkit::pipeline {
 
 struct ExportOptions {
-  std::string fap;            // a stream: morph targets + a weight animation
-  std::string anim;           // or an animation (apply, clone): one target per frame
-  ModelSpec model;            // without `face` or `anim`
-  std::string face;           // a fitted face: its neutral shape and photo
-  bool all_targets = false;   // every FAP direction, not only the stream's
-  bool arkit_targets = false; // the 52 ARKit shapes as targets instead of the FAP directions
-  bool control_mesh = false;  // the model's control mesh instead of the full head
-                              // (the head is exported when there is no photo texture)
+  std::string fap;             // a stream: morph targets + a weight animation
+  std::string anim;            // or an animation (apply, clone): one target per frame
+  ModelSpec model;             // without `face` or `anim`
+  std::string face;            // a fitted face: its neutral shape and photo
+  bool all_targets = false;    // every FAP direction, not only the stream's
+  bool arkit_targets = false;  // the 52 ARKit shapes as targets instead of the FAP directions
+  bool control_mesh = false;   // the model's control mesh instead of the full head
+                               // (the head is exported when there is no photo texture)
   bool values_x20 = false;
   GltfOptions gltf;    // gltf.texture empty: the fitted face's photo, if any
   std::string output;  // .glb or .gltf
@@ -38,6 +38,7 @@ struct ExportSummary {
   std::vector<ExportedFile> files;  // with output_dir, in the input order
   int failed = 0;
   double seconds = 0;
+  std::vector<std::string> notes;  // what the user should know (a fitted face's photo gone)
 };
 ExportSummary run_export(const ExportOptions& options, const Progress& progress = {});
 

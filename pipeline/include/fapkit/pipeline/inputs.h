@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "fapkit/analysis/fitted_face.h"
+
 namespace fapkit::pipeline {
 
 // The files named, a folder standing for its files with one of `extensions` (sorted by
@@ -22,5 +24,11 @@ std::vector<std::string> outputs_in(const std::string& dir, const std::vector<st
 // in the message ("the output", "--fitted").
 void refuse_overwriting(const std::string& output, const std::vector<std::string>& inputs,
                         const std::string& what = "the output");
+
+// The photo `face` was fitted on, when it is still where fit found it; otherwise "" and a
+// note in `notes` saying the face is drawn without it (a fitted face moved to another
+// machine, its photo deleted), instead of a silently untextured face.
+std::string fitted_photo(const FittedFace& face, const std::string& face_file,
+                         std::vector<std::string>& notes);
 
 }  // namespace fapkit::pipeline
