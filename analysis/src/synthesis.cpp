@@ -3,11 +3,11 @@
 #include <cmath>
 
 #include "fapkit/analysis/statistics.h"
-#include "fapkit/face/animate.h"
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/animate.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 
@@ -83,8 +83,10 @@ Animation clone_expression(const DynamicModel& source, const FaceModel& base,
   if (source.frames.empty()) throw Error("the source dynamic model has no frames");
   check_matches(target, base, target.origin());
   if (source.node_count() != base.vertex_count())
-    throw Error("the source has " + std::to_string(source.node_count()) + " nodes, model '" +
-                base.name + "' has " + std::to_string(base.vertex_count()));
+    throw Error("tracked with model '" + source.model + "' (" +
+                std::to_string(source.node_count()) + " nodes), the target is fitted with '" +
+                base.name + "' (" + std::to_string(base.vertex_count()) +
+                "): fit the target with the source's model (fapkit fit --model)");
   const Points2 src0 = flip_y(source.frames[0]);
   Points2 tgt0(target.positions.rows(), 2);
   tgt0.col(0) = target.positions.col(0);

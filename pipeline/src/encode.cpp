@@ -3,11 +3,12 @@
 #include <cstdio>
 
 #include "fapkit/analysis/synthesis.h"
-#include "fapkit/fap/human_range.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
+#include "fapkit/fap/human_range.h"
 #include "fapkit/pipeline/fap_files.h"
 #include "fapkit/pipeline/inputs.h"
 
@@ -49,8 +50,10 @@ AnimationSummary run_apply(const ApplyOptions& o, const Progress&) {
 
 AnimationSummary run_clone(const CloneOptions& o, const Progress&) {
   const FittedFace target = read_fitted_face_file(o.face);
-  Animation a =
-      clone_expression(read_dynamic_model_file(o.source), load_face_model(target.model), target);
+  const DynamicModel source = read_dynamic_model_file(o.source);
+  Animation a = naming(o.source, [&] {  // what does not match is the source's model
+    return clone_expression(source, load_face_model(target.model), target);
+  });
   a.face = o.face;
   write_file_atomic(o.output, write_animation(a));
   return {a.frames.size()};

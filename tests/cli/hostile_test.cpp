@@ -372,6 +372,20 @@ TEST_F(Hostile, AFittedFaceWhosePhotoIsGoneSaysSo) {
   EXPECT_EQ(r.output.find("is not there"), std::string::npos) << r.output;
 }
 
+// A track cloned onto a face fitted with another model: the source is named, with both
+// models and what to do.
+TEST_F(Hostile, CloneOntoAFaceOfAnotherModelNamesBoth) {
+  const fs::path candide = test::shared_dir() / "models/candide3.wfm";
+  if (!fs::exists(candide))
+    GTEST_SKIP() << candide << " is absent (../shared/models holds Candide-3), so skipped";
+  ASSERT_EQ(run_in(dir_, "fit --image photo.png --points clicks.json --model " + candide.string() +
+                             " -o candide.json")
+                .exit_code,
+            0);
+  refused("clone --source track.json --face candide.json -o c.json", "track.json",
+          "tracked with model 'builtin' (143 nodes), the target is fitted with 'candide3' (113)");
+}
+
 TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
   nlohmann::json f = json_of(dir_ / "fitted.json");
   for (auto& p : f["positions"]) p[0] = p[0].get<double>() + 5000;  // the centre leaves the photo
