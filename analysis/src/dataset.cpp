@@ -1,11 +1,12 @@
 #include "fapkit/analysis/dataset.h"
 
+#include <map>
 #include <nlohmann/json.hpp>
 
-#include "fapkit/face/json_document.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/json_document.h"
 
 namespace fs = std::filesystem;
 
@@ -24,6 +25,7 @@ Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_v
         d.prototypes = j.value("prototypes", "");
         if (j.contains("image_size"))
           read_image_size(j["image_size"], d.image_width, d.image_height, src);
+        std::map<std::string, std::string> ids, tracks;  // → the item that has it
         for (const auto& it : j.at("items")) {
           DatasetItem i;
           i.id = it.value("id", "");
@@ -39,6 +41,14 @@ Dataset parse_dataset(std::string_view text, const fs::path& root, std::string_v
           i.truth = it.value("truth", "");
           i.fitted_truth = it.value("fitted_truth", "");
           i.track = it.value("track", "");
+          // A sequence listed twice would count twice in its class's median.
+          const std::string name = "item '" + i.id + "'";
+          if (!i.id.empty() && !ids.emplace(i.id, name).second)
+            throw Error(name + " is listed twice: a sequence would count twice", src);
+          if (!i.track.empty() && !tracks.emplace(i.track, name).second)
+            throw Error(name + " has the track of " + tracks[i.track] + " (" + i.track +
+                            "): a sequence would count twice",
+                        src);
           d.items.push_back(i);
         }
       });

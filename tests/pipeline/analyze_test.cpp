@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "error_message.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/synth.h"
 #include "shared_data.h"
 #include "strict_fap_reader.h"
@@ -134,11 +134,13 @@ TEST(AnalyzeRun, ACandidePopulationFromTruthGivesBackThePrototypes) {
 TEST(AnalyzeRun, LabelsThatWouldLeaveTheOutputFolderAreRefused) {
   const fs::path dir = fs::temp_directory_path() / ("fapkit_labels_" + std::to_string(::getpid()));
   fs::create_directories(dir / "m");
-  for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
-           {"expression", "../../escaped"}, {"person", "a/b"}, {"id", ".hidden"},
-           {"expression", "joy\x1B[2J"}}) {
-    nlohmann::json item = {{"id", "s1"}, {"person", "ann"}, {"expression", "joy"},
-                           {"track", "t.json"}};
+  for (const auto& [key, label] :
+       std::vector<std::pair<std::string, std::string>>{{"expression", "../../escaped"},
+                                                        {"person", "a/b"},
+                                                        {"id", ".hidden"},
+                                                        {"expression", "joy\x1B[2J"}}) {
+    nlohmann::json item = {
+        {"id", "s1"}, {"person", "ann"}, {"expression", "joy"}, {"track", "t.json"}};
     item[key] = label;
     const nlohmann::json manifest = {
         {"format", "fapkit.dataset"}, {"version", 1}, {"fps", 25}, {"items", {item}}};
@@ -150,6 +152,32 @@ TEST(AnalyzeRun, LabelsThatWouldLeaveTheOutputFolderAreRefused) {
     EXPECT_NE(m.find("cannot name a file"), std::string::npos) << m;
     EXPECT_EQ(m.rfind((dir / "m" / "manifest.json").string(), 0), 0u) << m;
     EXPECT_FALSE(fs::exists(dir / "escaped.fap"));
+    EXPECT_FALSE(fs::exists(o.out));
+  }
+  fs::remove_all(dir);
+}
+
+// A sequence listed twice, by its id or by its track, would count twice in its class's
+// median: refused, naming both.
+TEST(AnalyzeRun, ASequenceListedTwiceIsRefused) {
+  const fs::path dir = fs::temp_directory_path() / ("fapkit_twice_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto item = [](const char* id, const char* track) {
+    return nlohmann::json{{"id", id}, {"person", "ann"}, {"expression", "joy"}, {"track", track}};
+  };
+  for (const auto& [second, says] : std::vector<std::pair<nlohmann::json, std::string>>{
+           {item("s1", "u.json"), "item 's1' is listed twice"},
+           {item("s2", "t.json"), "item 's2' has the track of item 's1' (t.json)"}}) {
+    const nlohmann::json manifest = {{"format", "fapkit.dataset"},
+                                     {"version", 1},
+                                     {"fps", 25},
+                                     {"items", {item("s1", "t.json"), second}}};
+    write_file_atomic(dir / "manifest.json", manifest.dump());
+    pipeline::AnalyzeOptions o;
+    o.manifest = dir / "manifest.json";
+    o.out = dir / "out";
+    const std::string m = test::message_of([&] { pipeline::run_analyze(o); });
+    EXPECT_NE(m.find(says), std::string::npos) << m;
     EXPECT_FALSE(fs::exists(o.out));
   }
   fs::remove_all(dir);
