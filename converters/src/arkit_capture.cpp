@@ -52,7 +52,8 @@ void check_shapes(const std::vector<bool>& given, ArkitCapture& c, const std::st
   for (std::size_t k = 0; k < kShapes; ++k) {
     if (given[k]) continue;
     const std::string name(arkit_shapes()[k].name);
-    if (static_cast<int>(k) != kTongueOut) throw Error("no column for the blendshape '" + name + "'", source, line);
+    if (static_cast<int>(k) != kTongueOut)
+      throw Error("no column for the blendshape '" + name + "'", source, line);
     c.missing.push_back(name);
   }
 }
@@ -86,8 +87,8 @@ bool parse_timecode(std::string_view s, double& seconds, double& frames) {
 struct LiveLinkColumns {
   std::vector<int> shape = std::vector<int>(kShapes, -1);
   int timecode = -1, count = -1;
-  int head[3] = {-1, -1, -1};       // HeadPitch, HeadYaw, HeadRoll
-  int eye[4] = {-1, -1, -1, -1};    // Left/RightEyeYaw, Left/RightEyePitch
+  int head[3] = {-1, -1, -1};     // HeadPitch, HeadYaw, HeadRoll
+  int eye[4] = {-1, -1, -1, -1};  // Left/RightEyeYaw, Left/RightEyePitch
   bool has_head() const { return head[0] >= 0 && head[1] >= 0 && head[2] >= 0; }
   bool has_eyes() const { return eye[0] >= 0 && eye[1] >= 0 && eye[2] >= 0 && eye[3] >= 0; }
 };
@@ -117,7 +118,8 @@ void read_live_link_values(const csv::Lines& lines, const LiveLinkColumns& col, 
   // A row where the capture lost the face: BlendShapeCount 0 and nothing after it.
   if (col.count >= 0 && static_cast<std::size_t>(col.count) < cells.size() &&
       cells[static_cast<std::size_t>(col.count)] == "0" &&
-      std::all_of(cells.begin() + col.count + 1, cells.end(), [](std::string_view v) { return v.empty(); })) {
+      std::all_of(cells.begin() + col.count + 1, cells.end(),
+                  [](std::string_view v) { return v.empty(); })) {
     s.face = false;
     s.weights = no_weights();
     return;
@@ -125,9 +127,11 @@ void read_live_link_values(const csv::Lines& lines, const LiveLinkColumns& col, 
   lines.expect_header_width();
   read_weights(lines, col.shape, s.weights);
   auto angle = [&](int c) { return lines.angle(static_cast<std::size_t>(c)); };
-  if (col.has_head()) s.head = Eigen::Vector3d(angle(col.head[0]), -angle(col.head[1]), angle(col.head[2]));
+  if (col.has_head())
+    s.head = Eigen::Vector3d(angle(col.head[0]), -angle(col.head[1]), angle(col.head[2]));
   if (col.has_eyes())
-    s.eyes = Eigen::Vector4d(-angle(col.eye[0]), -angle(col.eye[1]), angle(col.eye[2]), angle(col.eye[3]));
+    s.eyes = Eigen::Vector4d(-angle(col.eye[0]), -angle(col.eye[1]), angle(col.eye[2]),
+                             angle(col.eye[3]));
 }
 
 // Times from the timecodes (whole seconds, frames): the frame base is the smallest common
@@ -149,8 +153,11 @@ void time_live_link(ArkitCapture& c, const std::vector<std::pair<double, double>
     if (d > 0) steps.push_back(d);
   }
   if (steps.empty()) return;
-  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-  c.fps = base / steps[steps.size() / 2];
+  // The lower median: of two steps, a take's own and a gap (a take stopped and started
+  // again), the take's; a gap as the step made 2.6e-5 fps of a 10-hour one.
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>((steps.size() - 1) / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  c.fps = base / *mid;
 }
 
 ArkitCapture read_live_link(csv::Lines& lines) {
@@ -221,10 +228,14 @@ ArkitCapture read_mediapipe_csv(csv::Lines& lines) {
 const nlohmann::json* categories(const nlohmann::json& frame) {
   const nlohmann::json* f = &frame;
   if (f->is_object()) {
-    if (f->contains("faceBlendshapes")) f = &(*f)["faceBlendshapes"];
-    else if (f->contains("people")) f = &(*f)["people"];
-    else if (f->contains("categories")) return &(*f)["categories"];
-    else throw std::runtime_error("expected \"faceBlendshapes\", \"people\" or \"categories\"");
+    if (f->contains("faceBlendshapes"))
+      f = &(*f)["faceBlendshapes"];
+    else if (f->contains("people"))
+      f = &(*f)["people"];
+    else if (f->contains("categories"))
+      return &(*f)["categories"];
+    else
+      throw std::runtime_error("expected \"faceBlendshapes\", \"people\" or \"categories\"");
     if (!f->is_array()) throw std::runtime_error("expected a list of faces");
     if (f->empty()) return nullptr;
     f = &(*f)[0];
@@ -243,7 +254,8 @@ ArkitCapture read_mediapipe_json(std::string_view text, const std::string& src) 
   const bool one = j.is_object() || (j.is_array() && !j.empty() && j[0].is_object() &&
                                      (j[0].contains("categoryName") || j[0].contains("name")));
   std::vector<const nlohmann::json*> frames;
-  if (one) frames.push_back(&j);
+  if (one)
+    frames.push_back(&j);
   else if (j.is_array())
     for (const auto& f : j) frames.push_back(&f);
   if (frames.empty()) throw Error("no frames", src);
@@ -271,7 +283,8 @@ ArkitCapture read_mediapipe_json(std::string_view text, const std::string& src) 
       s.weights.fill(0);
       for (const auto& cat : *cats) {
         if (!cat.is_object()) throw std::runtime_error("expected {\"categoryName\", \"score\"}");
-        const auto name_it = cat.contains("categoryName") ? cat.find("categoryName") : cat.find("name");
+        const auto name_it =
+            cat.contains("categoryName") ? cat.find("categoryName") : cat.find("name");
         if (name_it == cat.end() || !name_it->is_string() || !cat.contains("score") ||
             !cat["score"].is_number())
           throw std::runtime_error("expected {\"categoryName\": name, \"score\": number}");
@@ -315,9 +328,10 @@ ArkitCapture read_arkit_capture(std::string_view text, std::string_view source) 
     if (lower(cell) == "timecode" || lower(cell) == "blendshapecount") return read_live_link(lines);
   for (std::string_view cell : lines.cells())
     if (arkit_shape_index(cell) >= 0) return read_mediapipe_csv(lines);
-  throw Error("not a blendshape capture: expected a header with Timecode (Live Link Face) or "
-              "the ARKit shape names (MediaPipe)",
-              src, lines.line_number());
+  throw Error(
+      "not a blendshape capture: expected a header with Timecode (Live Link Face) or "
+      "the ARKit shape names (MediaPipe)",
+      src, lines.line_number());
 }
 
 namespace {
@@ -371,8 +385,10 @@ Timeline place_rows(const ArkitCapture& c, double rate, bool timed, const std::s
     r = static_cast<std::int64_t>(i);
     if (c.samples[i].face) continue;
     ++t.lost;
-    if (!t.lost_spans.empty() && t.lost_spans.back().second + 1 == step[i]) t.lost_spans.back().second = step[i];
-    else t.lost_spans.emplace_back(step[i], step[i]);
+    if (!t.lost_spans.empty() && t.lost_spans.back().second + 1 == step[i])
+      t.lost_spans.back().second = step[i];
+    else
+      t.lost_spans.emplace_back(step[i], step[i]);
   }
   for (std::int64_t n = 0; n < t.steps; ++n) {
     const std::int64_t r = t.row[static_cast<std::size_t>(n)];
@@ -385,7 +401,8 @@ Timeline place_rows(const ArkitCapture& c, double rate, bool timed, const std::s
 
 // The FAP frame at capture time `t` (in steps): linear between the measured steps around
 // it, held at the ends. `k` walks forwards with t.
-FapFrame frame_at(const ArkitCapture& c, const Timeline& tl, double t, std::size_t& k, int& bounded) {
+FapFrame frame_at(const ArkitCapture& c, const Timeline& tl, double t, std::size_t& k,
+                  int& bounded) {
   while (k < tl.measured.size() && static_cast<double>(tl.measured[k]) < t - 1e-9) ++k;
   auto at = [&](std::size_t m) -> const ArkitSample& {
     return c.samples[static_cast<std::size_t>(tl.row[static_cast<std::size_t>(tl.measured[m])])];
@@ -393,7 +410,8 @@ FapFrame frame_at(const ArkitCapture& c, const Timeline& tl, double t, std::size
   const ArkitSample* a = &at(std::min(k, tl.measured.size() - 1));
   const ArkitSample* b = a;
   double w = 0;
-  if (k > 0 && k < tl.measured.size() && std::abs(static_cast<double>(tl.measured[k]) - t) >= 1e-9) {
+  if (k > 0 && k < tl.measured.size() &&
+      std::abs(static_cast<double>(tl.measured[k]) - t) >= 1e-9) {
     a = &at(k - 1);
     w = (t - static_cast<double>(tl.measured[k - 1])) /
         static_cast<double>(tl.measured[k] - tl.measured[k - 1]);
@@ -434,26 +452,33 @@ std::vector<std::string> import_notes(const ArkitCapture& c, const Timeline& t, 
     std::string spans;
     for (std::size_t i = 0; i < t.lost_spans.size() && i < 5; ++i) {
       spans += (i ? ", " : "") + std::to_string(t.lost_spans[i].first);
-      if (t.lost_spans[i].second != t.lost_spans[i].first) spans += "-" + std::to_string(t.lost_spans[i].second);
+      if (t.lost_spans[i].second != t.lost_spans[i].first)
+        spans += "-" + std::to_string(t.lost_spans[i].second);
     }
     if (t.lost_spans.size() > 5) spans += ", ...";
-    notes.push_back(plural(t.lost, "row") + " without the face, interpolated (capture frames " + spans + ")");
+    notes.push_back(plural(t.lost, "row") + " without the face, interpolated (capture frames " +
+                    spans + ")");
   }
   if (t.duplicates)
-    notes.push_back(plural(t.duplicates, "row") + " on a time step another row had (duplicated timecodes), dropped");
+    notes.push_back(plural(t.duplicates, "row") +
+                    " on a time step another row had (duplicated timecodes), dropped");
   if (t.filled)
-    notes.push_back(plural(t.filled, "time step") + " no row had (dropped timecodes), interpolated");
+    notes.push_back(plural(t.filled, "time step") +
+                    " no row had (dropped timecodes), interpolated");
   if (bounded)
-    notes.push_back(plural(bounded, "FAP value") + " bounded by a face's range (shapes that add up past it)");
+    notes.push_back(plural(bounded, "FAP value") +
+                    " bounded by a face's range (shapes that add up past it)");
   if (!c.missing.empty()) {
     std::string names;
     for (const std::string& m : c.missing) names += (names.empty() ? "" : ", ") + m;
     notes.push_back("not in the file, left at 0: " + names);
   }
-  const ArkitSample& first = c.samples[static_cast<std::size_t>(t.row[static_cast<std::size_t>(t.measured.front())])];
-  notes.push_back(std::string("head rotation (FAPs 48-50): ") +
-                  (first.head ? "from the capture's angles" : "none in the file") + "; gaze (FAPs 23-26): " +
-                  (first.eyes ? "from the eye angles" : "from the eyeLook shapes"));
+  const ArkitSample& first =
+      c.samples[static_cast<std::size_t>(t.row[static_cast<std::size_t>(t.measured.front())])];
+  notes.push_back(
+      std::string("head rotation (FAPs 48-50): ") +
+      (first.head ? "from the capture's angles" : "none in the file") +
+      "; gaze (FAPs 23-26): " + (first.eyes ? "from the eye angles" : "from the eyeLook shapes"));
   return notes;
 }
 
@@ -470,7 +495,9 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
   if (!(rate > 0)) rate = fps;
   if (!(fps <= 1000) || !(rate <= 1e4)) throw Error("the frame rate must be within 0..1000", src);
   const Timeline t = place_rows(c, rate, timed, src);
-  const auto frames = static_cast<std::int64_t>(std::floor(static_cast<double>(t.steps - 1) / rate * fps + 1e-6)) + 1;
+  const auto frames =
+      static_cast<std::int64_t>(std::floor(static_cast<double>(t.steps - 1) / rate * fps + 1e-6)) +
+      1;
   check_frames(frames, src);
   ArkitImport out;
   out.stream.fps = fps;

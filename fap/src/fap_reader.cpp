@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "fapkit/base/error.h"
-#include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/fap/fap_io.h"
 
 namespace fapkit {
 namespace {
@@ -195,7 +195,7 @@ class Reader {
     double fps = 0, frames = 0;
     const std::string_view fps_token = tokens_[tokens_.size() - 2];
     const std::string_view count_token = tokens_.back();
-    if (!parse_number(fps_token, fps) || !(fps >= 0.01) || fps > 1e6)  // 1 frame in 100 s …
+    if (!parse_number(fps_token, fps) || !(fps >= kMinFapFps) || fps > kMaxFapFps)
       fail("expected a frame rate within 0.01..1e6 as the header's second-to-last field, found '" +
            std::string(fps_token) + "'");
     if (!parse_number(count_token, frames) || frames < 0 || frames != std::floor(frames) ||

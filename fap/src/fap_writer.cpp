@@ -4,14 +4,20 @@
 #include <ostream>
 
 #include "fapkit/base/error.h"
-#include "fapkit/fap/fap_io.h"
 #include "fapkit/base/file_io.h"
 #include "fapkit/base/text.h"
+#include "fapkit/fap/fap_io.h"
 
 namespace fapkit {
 namespace {
 
 std::string write_fap_named(const FapStream& s, std::string_view fallback_name) {
+  if (!(s.fps >= kMinFapFps && s.fps <= kMaxFapFps)) {
+    std::string fps;
+    append_number(fps, s.fps);
+    throw Error("the stream's frame rate " + fps +
+                " is outside 0.01..1e6: no reader would take it");
+  }
   std::string out;
   out.reserve(64 + s.frames.size() * (2 * kNumFaps + 8 + 5 * kNumFaps));
   out += "2.1 ";

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <set>
 
-#include "fapkit/converters/arkit_capture.h"
+#include "error_message.h"
 #include "fapkit/base/file_io.h"
+#include "fapkit/converters/arkit_capture.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/fap/tables.h"
-#include "error_message.h"
 #include "shared_data.h"
 
 namespace fapkit {
@@ -51,7 +51,8 @@ TEST(Arkit, FiftyTwoUniqueShapesInArkitsOrderEachWithinAFacesRange) {
 TEST(Arkit, WeightsToFapsKnownAnswers) {
   int bounded = 0;
   const FapFrame f = arkit_faps(
-      weights({{"jawOpen", 0.5f}, {"eyeBlinkLeft", 1}, {"mouthSmileLeft", 1}, {"browInnerUp", 0.25f}}),
+      weights(
+          {{"jawOpen", 0.5f}, {"eyeBlinkLeft", 1}, {"mouthSmileLeft", 1}, {"browInnerUp", 0.25f}}),
       &bounded);
   EXPECT_EQ(f.get(3), 500);
   EXPECT_EQ(f.get(19), 1024);
@@ -75,10 +76,10 @@ TEST(Arkit, FapsToWeightsKnownAnswers) {
     return arkit_weights(f)[static_cast<std::size_t>(index_of(name))];
   };
   FapFrame f;
-  f.set(3, 300);   // open_jaw: 0.3 of jawOpen's 1000
-  f.set(19, -200); // left upper lid raised: half of eyeWide's 400
+  f.set(3, 300);    // open_jaw: 0.3 of jawOpen's 1000
+  f.set(19, -200);  // left upper lid raised: half of eyeWide's 400
   f.set(60, -125);
-  f.set(13, -125);  // right corner down: half a frown
+  f.set(13, -125);          // right corner down: half a frown
   f.set(23, 0.4f * 57700);  // left eye 0.4 of the way out
   EXPECT_NEAR(w(f, "jawOpen"), 0.3f, 0.01f);
   EXPECT_NEAR(w(f, "eyeWideLeft"), 0.5f, 0.01f);
@@ -97,9 +98,9 @@ TEST(Arkit, FapsToWeightsKnownAnswers) {
 // eight FAPs, so there the FAPs come back, not always the same weights.
 TEST(Arkit, WeightsComeBackFromTheirFaps) {
   const std::set<std::string_view> corners = {
-      "mouthSmileLeft",    "mouthSmileRight",   "mouthFrownLeft",  "mouthFrownRight",
-      "mouthStretchLeft",  "mouthStretchRight", "mouthDimpleLeft", "mouthDimpleRight",
-      "mouthLeft",         "mouthRight"};
+      "mouthSmileLeft",   "mouthSmileRight",   "mouthFrownLeft",  "mouthFrownRight",
+      "mouthStretchLeft", "mouthStretchRight", "mouthDimpleLeft", "mouthDimpleRight",
+      "mouthLeft",        "mouthRight"};
   std::vector<ArkitWeights> cases;
   for (std::size_t k = 0; k < 52; ++k)
     for (float v : {0.3f, 0.8f}) {
@@ -107,17 +108,28 @@ TEST(Arkit, WeightsComeBackFromTheirFaps) {
       w[k] = v;
       cases.push_back(w);
     }
-  cases.push_back(weights({{"mouthSmileLeft", 0.8f}, {"mouthSmileRight", 0.8f},
-                           {"cheekSquintLeft", 0.5f}, {"cheekSquintRight", 0.5f},
-                           {"eyeSquintLeft", 0.4f}, {"eyeSquintRight", 0.4f}}));  // joy
-  cases.push_back(weights({{"browInnerUp", 0.9f}, {"browOuterUpLeft", 0.7f},
-                           {"browOuterUpRight", 0.7f}, {"eyeWideLeft", 0.6f},
-                           {"eyeWideRight", 0.6f}, {"jawOpen", 0.7f}}));  // surprise
-  cases.push_back(weights({{"browDownLeft", 0.8f}, {"browDownRight", 0.8f},
-                           {"noseSneerLeft", 0.6f}, {"noseSneerRight", 0.6f},
-                           {"mouthUpperUpLeft", 0.5f}, {"mouthUpperUpRight", 0.5f}}));  // disgust
-  cases.push_back(weights({{"browInnerUp", 0.6f}, {"mouthFrownLeft", 0.7f},
-                           {"mouthFrownRight", 0.7f}, {"mouthShrugLower", 0.4f}}));  // sadness
+  cases.push_back(weights({{"mouthSmileLeft", 0.8f},
+                           {"mouthSmileRight", 0.8f},
+                           {"cheekSquintLeft", 0.5f},
+                           {"cheekSquintRight", 0.5f},
+                           {"eyeSquintLeft", 0.4f},
+                           {"eyeSquintRight", 0.4f}}));  // joy
+  cases.push_back(weights({{"browInnerUp", 0.9f},
+                           {"browOuterUpLeft", 0.7f},
+                           {"browOuterUpRight", 0.7f},
+                           {"eyeWideLeft", 0.6f},
+                           {"eyeWideRight", 0.6f},
+                           {"jawOpen", 0.7f}}));  // surprise
+  cases.push_back(weights({{"browDownLeft", 0.8f},
+                           {"browDownRight", 0.8f},
+                           {"noseSneerLeft", 0.6f},
+                           {"noseSneerRight", 0.6f},
+                           {"mouthUpperUpLeft", 0.5f},
+                           {"mouthUpperUpRight", 0.5f}}));  // disgust
+  cases.push_back(weights({{"browInnerUp", 0.6f},
+                           {"mouthFrownLeft", 0.7f},
+                           {"mouthFrownRight", 0.7f},
+                           {"mouthShrugLower", 0.4f}}));  // sadness
   Eigen::VectorXd warm;
   for (std::size_t c = 0; c < cases.size(); ++c) {
     const FapFrame faps = arkit_faps(cases[c]);
@@ -128,7 +140,8 @@ TEST(Arkit, WeightsComeBackFromTheirFaps) {
     const FapFrame again = arkit_faps(out);
     for (int fap = 3; fap <= kNumFaps; ++fap)
       if (faps.has(fap))
-        EXPECT_NEAR(again.get(fap), faps.get(fap), std::max(30.0, 0.01 * std::abs(faps.get(fap)))) << "case " << c << " FAP " << fap;
+        EXPECT_NEAR(again.get(fap), faps.get(fap), std::max(30.0, 0.01 * std::abs(faps.get(fap))))
+            << "case " << c << " FAP " << fap;
   }
 }
 
@@ -167,7 +180,8 @@ std::string live_link_row(const std::string& timecode, const ArkitWeights& w, do
   }
   std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f", yaw, pitch, roll);
   r += buf;
-  std::snprintf(buf, sizeof buf, ",%.6f,%.6f,0,%.6f,%.6f,0\n", eye_yaw, eye_pitch, eye_yaw, eye_pitch);
+  std::snprintf(buf, sizeof buf, ",%.6f,%.6f,0,%.6f,%.6f,0\n", eye_yaw, eye_pitch, eye_yaw,
+                eye_pitch);
   return r + buf;
 }
 
@@ -181,8 +195,8 @@ TEST(ArkitCapture, LiveLinkTimingHeadAndEyesWithMpeg4Signs) {
   std::string text = live_link_header();
   for (int i = 0; i < 40; ++i) {
     const double t = i / 39.0;
-    text += live_link_row(timecode(2 * i), weights({{"jawOpen", static_cast<float>(t)}}),
-                          0.3 * t, -0.2 * t, 0.1 * t, 0.25 * t, 0.15 * t);
+    text += live_link_row(timecode(2 * i), weights({{"jawOpen", static_cast<float>(t)}}), 0.3 * t,
+                          -0.2 * t, 0.1 * t, 0.25 * t, 0.15 * t);
   }
   const ArkitImport im = faps_from_arkit(read_arkit_capture(text, "take.csv"), 0, "take.csv");
   EXPECT_DOUBLE_EQ(im.stream.fps, 30);
@@ -194,28 +208,32 @@ TEST(ArkitCapture, LiveLinkTimingHeadAndEyesWithMpeg4Signs) {
   EXPECT_EQ(last.get(50), 10000);   // HeadRoll
   EXPECT_EQ(last.get(23), -25000);  // LeftEyeYaw +0.25 (to the face's right)
   EXPECT_EQ(last.get(24), -25000);
-  EXPECT_EQ(last.get(25), 15000);   // LeftEyePitch + is down in both
+  EXPECT_EQ(last.get(25), 15000);  // LeftEyePitch + is down in both
   EXPECT_EQ(last.get(26), 15000);
   EXPECT_EQ(im.stream.frames[20].get(49), std::lround(-0.3 * 20 / 39.0 * 1e5));
 }
 
 TEST(ArkitCapture, LostRowsAndDroppedOrDuplicatedTimecodesAreRepairedAndReported) {
   std::string text = live_link_header();
-  auto row = [&](int f60, float jaw) { text += live_link_row(timecode(f60), weights({{"jawOpen", jaw}}), 0, 0, 0); };
+  auto row = [&](int f60, float jaw) {
+    text += live_link_row(timecode(f60), weights({{"jawOpen", jaw}}), 0, 0, 0);
+  };
   row(0, 0);
   row(2, 0.1f);
-  row(2, 0.9f);                    // the same timecode again: dropped
+  row(2, 0.9f);                     // the same timecode again: dropped
   text += timecode(4) + ",0\n";     // the capture lost the face
   text += timecode(6) + ",0,,,\n";  // … and here
   row(8, 0.4f);
-  row(12, 0.6f);                   // frame 10 missing: filled
+  row(12, 0.6f);  // frame 10 missing: filled
   const ArkitImport im = faps_from_arkit(read_arkit_capture(text, "t.csv"), 0, "t.csv");
   ASSERT_EQ(im.stream.frames.size(), 7u);
   const int expect[7] = {0, 100, 200, 300, 400, 500, 600};
   for (int i = 0; i < 7; ++i) EXPECT_EQ(im.stream.frames[i].get(3), expect[i]) << "frame " << i;
   std::string notes;
   for (const std::string& n : im.notes) notes += n + "\n";
-  EXPECT_NE(notes.find("2 rows without the face, interpolated (capture frames 2-3)"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("2 rows without the face, interpolated (capture frames 2-3)"),
+            std::string::npos)
+      << notes;
   EXPECT_NE(notes.find("1 row on a time step another row had"), std::string::npos) << notes;
   EXPECT_NE(notes.find("1 time step no row had"), std::string::npos) << notes;
 }
@@ -264,23 +282,26 @@ TEST(ArkitCapture, BadInputNamesFileLineAndColumn) {
   const std::string h = live_link_header();
   const std::string good = live_link_row(timecode(0), {}, 0, 0, 0);
   auto msg = [](const std::string& text) {
-    return test::message_of([&] { faps_from_arkit(read_arkit_capture(text, "x.csv"), 0, "x.csv"); });
+    return test::message_of(
+        [&] { faps_from_arkit(read_arkit_capture(text, "x.csv"), 0, "x.csv"); });
   };
   EXPECT_EQ(msg(""), "x.csv: empty file: no header, no rows");
   EXPECT_EQ(msg(h), "x.csv: no rows after the header");
   EXPECT_EQ(msg(h + good + timecode(2) + ",61,0.5\n").rfind("x.csv:3: ", 0), 0u);  // ragged
   std::string nan = good;
   nan.replace(nan.find(",0.000000"), 9, ",nan");
-  EXPECT_EQ(msg(h + good + nan), "x.csv:3: column 3 'EyeBlinkLeft': expected a number, found 'nan'");
+  EXPECT_EQ(msg(h + good + nan),
+            "x.csv:3: column 3 'EyeBlinkLeft': expected a number, found 'nan'");
   std::string word = good;
   word.replace(word.find(",0.000000"), 9, ",high");
   EXPECT_EQ(msg(h + word), "x.csv:2: column 3 'EyeBlinkLeft': expected a number, found 'high'");
   std::string missing = h;
   missing.replace(missing.find(",JawOpen"), 8, "");
   EXPECT_EQ(msg(missing + good), "x.csv:1: no column for the blendshape 'jawOpen'");
-  EXPECT_EQ(msg(h + live_link_row(timecode(4), {}, 0, 0, 0) + live_link_row(timecode(2), {}, 0, 0, 0))
-                .rfind("x.csv:3: the time goes back", 0),
-            0u);
+  EXPECT_EQ(
+      msg(h + live_link_row(timecode(4), {}, 0, 0, 0) + live_link_row(timecode(2), {}, 0, 0, 0))
+          .rfind("x.csv:3: the time goes back", 0),
+      0u);
   EXPECT_EQ(msg(h + "10:00:00,61\n"),
             "x.csv:2: column 1 'Timecode': expected a timecode hh:mm:ss:ff.fff, found '10:00:00'");
   EXPECT_EQ(msg("a,b\n1,2\n").rfind("x.csv:1: not a blendshape capture", 0), 0u);
@@ -302,13 +323,25 @@ TEST(ArkitCapture, RealTakeWithoutEyeAnglesKeepsItsGaze) {
   for (const ArkitSample& s : c.samples) {
     const auto n = static_cast<std::size_t>(std::llround((s.time_s - start) * 30));
     const ArkitWeights back = arkit_weights(im.stream.frames[n], warm);
-    for (const char* name : {"eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft", "eyeLookDownLeft",
-                             "eyeLookInRight", "eyeLookOutRight", "eyeLookUpRight", "eyeLookDownRight"}) {
+    for (const char* name :
+         {"eyeLookInLeft", "eyeLookOutLeft", "eyeLookUpLeft", "eyeLookDownLeft", "eyeLookInRight",
+          "eyeLookOutRight", "eyeLookUpRight", "eyeLookDownRight"}) {
       const auto k = static_cast<std::size_t>(arkit_shape_index(name));
       worst = std::max(worst, static_cast<double>(std::abs(back[k] - s.weights[k])));
     }
   }
   EXPECT_LT(worst, 0.05);  // every row (the duplicated one included), not only on average
+}
+
+// A take stopped and started again: of its two steps, one a take's (2 frames at 60) and
+// one a gap of 90, the rate is the take's. The upper median made it 60/90 fps.
+TEST(ArkitCapture, AGapDoesNotSetTheRate) {
+  const std::string text = live_link_header() + live_link_row(timecode(56), weights({}), 0, 0, 0) +
+                           live_link_row(timecode(58), weights({}), 0, 0, 0) +
+                           live_link_row(timecode(148), weights({}), 0, 0, 0);
+  const ArkitCapture c = read_arkit_capture(text, "gap.csv");
+  EXPECT_DOUBLE_EQ(c.fps, 30);
+  EXPECT_EQ(faps_from_arkit(c, 0, "gap.csv").stream.frames.size(), 47u);  // the gap filled
 }
 
 // The real Live Link Face take: every row read, the timecodes' own repairs reported, the
@@ -334,7 +367,7 @@ TEST(ArkitCapture, RealLiveLinkTakeRoundTrip) {
     if (!seen.insert(n).second) continue;  // the duplicated timecode's second row: dropped
     const FapFrame& f = im.stream.frames[n];
     for (int i = 0; i < 4; ++i) {
-      const double angle = (*s.eyes)(i) * 1e5;
+      const double angle = (*s.eyes)(i)*1e5;
       EXPECT_LE(std::abs(f.get(23 + i) - angle), std::max(1.0, 0.02 * std::abs(angle)))
           << "line " << s.line << " FAP " << 23 + i;
     }
@@ -352,10 +385,12 @@ TEST(ArkitCapture, RealLiveLinkTakeRoundTrip) {
     const auto& b = out[k];
     const double na = static_cast<double>(a.size());
     double ma = 0, mb = 0, mad = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / na, mb += b[i] / na, mad += std::abs(a[i] - b[i]) / na;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      ma += a[i] / na, mb += b[i] / na, mad += std::abs(a[i] - b[i]) / na;
     double sab = 0, saa = 0, sbb = 0;
     for (std::size_t i = 0; i < a.size(); ++i)
-      sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma), sbb += (b[i] - mb) * (b[i] - mb);
+      sab += (a[i] - ma) * (b[i] - mb), saa += (a[i] - ma) * (a[i] - ma),
+          sbb += (b[i] - mb) * (b[i] - mb);
     const double corr = sab / std::sqrt(saa * sbb);
     const std::string_view name = arkit_shapes()[k].name;
     EXPECT_GE(corr, 0.95) << name;

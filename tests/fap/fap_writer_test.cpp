@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -54,6 +55,17 @@ TEST(FapWriter, RoundTripsExactly) {
     const FapStream back = read_fap(write_fap(s));
     EXPECT_EQ(back, s) << "seed " << seed;
   }
+}
+
+// A rate the reader refuses is not written: the file would be one no reader takes.
+TEST(FapWriter, RefusesARateNoReaderTakes) {
+  FapStream s = random_stream(4, 2);
+  for (double fps : {2.5e-5, 0.0, -25.0, 2e6, std::nan("")}) {
+    s.fps = fps;
+    EXPECT_THROW(write_fap(s), Error) << fps;
+  }
+  s.fps = kMinFapFps;
+  EXPECT_DOUBLE_EQ(read_fap(write_fap(s)).fps, kMinFapFps);
 }
 
 TEST(FapWriter, KeepsAnExplicitZeroMasked) {

@@ -52,6 +52,10 @@ FapStream read_fap(std::istream& in, std::string_view source = "<stream>",
 FapStream read_fap_file(const std::filesystem::path& path, const FapReadOptions& options = {},
                         FapReadReport* report = nullptr);
 
+// The frame rates a .fap header may carry (the reader refuses others; the writer too,
+// rather than write a file no reader takes): one frame in 100 s to a million a second.
+inline constexpr double kMinFapFps = 0.01, kMaxFapFps = 1e6;
+
 // Writes standard 2.1 in the form the strictest players read (Greta's C++ player scans
 // the header with "%f %s %d %d" and every mask bit, frame number and value with "%d"):
 // header "2.1 <name> <fps> <frames>" with the name as one token (fap_header_name), then
