@@ -268,8 +268,11 @@ ArkitCapture read_mediapipe_json(std::string_view text, const std::string& src) 
     try {
       const nlohmann::json& f = *frames[i];
       if (f.is_object() && f.contains("timestampMs")) {
-        const double t = f["timestampMs"].get<double>() / 1000;
-        if (!(t >= 0 && t < 1e7)) throw std::runtime_error("timestampMs out of 0..1e10");
+        const nlohmann::json& ms = f["timestampMs"];
+        const double t = ms.is_number() ? ms.get<double>() / 1000 : NAN;
+        if (!(t >= 0 && t < 1e7))
+          throw std::runtime_error("timestampMs: expected milliseconds within 0..1e10, found " +
+                                   ms.dump());
         s.time_s = t;
       }
       const nlohmann::json* cats = categories(f);
@@ -344,8 +347,9 @@ double capture_rate(const ArkitCapture& c, bool timed) {
     if (c.samples[i].time_s > c.samples[i - 1].time_s)
       dt.push_back(c.samples[i].time_s - c.samples[i - 1].time_s);
   if (dt.empty()) return 0;
-  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
-  return 1 / dt[dt.size() / 2];
+  const auto mid = dt.begin() + static_cast<std::ptrdiff_t>((dt.size() - 1) / 2);  // lower median
+  std::nth_element(dt.begin(), mid, dt.end());
+  return 1 / *mid;
 }
 
 // The rows placed on the capture's timeline, one time step each, and what was repaired.
@@ -491,6 +495,13 @@ ArkitImport faps_from_arkit(const ArkitCapture& c, double fps, std::string_view 
   // Rows go on the capture's own timeline (its rate, else the one asked for, else 30),
   // are repaired there, and are resampled to `fps` after.
   double rate = capture_rate(c, timed);
+  if (rate > 0 && !(rate >= 1 && rate <= 1e4)) {  // two rows an hour apart, or a µs
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "the rows' times step by %.6g s: that is no capture's rate (1..10000 frames/s)",
+                  1 / rate);
+    throw Error(buf, src);
+  }
   if (!(fps > 0)) fps = rate > 0 ? rate : 30;
   if (!(rate > 0)) rate = fps;
   if (!(fps <= 1000) || !(rate <= 1e4)) throw Error("the frame rate must be within 0..1000", src);

@@ -278,6 +278,33 @@ TEST(ArkitCapture, MediaPipeJsonAndCsv) {
   EXPECT_EQ(m.stream.frames[1].get(31), 200);
 }
 
+// MediaPipe's times: a timestamp that is not a number is named, not a library's type error;
+// two frames hours apart are no capture's rate (they wrote a .fap at 1.1e-7 fps).
+TEST(ArkitCapture, MediaPipeTimesAreChecked) {
+  auto frame = [](const std::string& ms) {
+    std::string cats;
+    for (const ArkitShape& s : arkit_shapes())
+      cats += std::string(cats.empty() ? "" : ",") + "{\"categoryName\": \"" + std::string(s.name) +
+              "\", \"score\": 0.5}";
+    return "{\"timestampMs\": " + ms + ", \"categories\": [" + cats + "]}";
+  };
+  auto msg = [](const std::string& text) {
+    return test::message_of(
+        [&] { faps_from_arkit(read_arkit_capture(text, "mp.json"), 0, "mp.json"); });
+  };
+  EXPECT_EQ(msg("[" + frame("\"100\"") + "]"),
+            "mp.json: frame 0: timestampMs: expected milliseconds within 0..1e10, found \"100\"");
+  EXPECT_EQ(msg("[" + frame("0") + "," + frame("9e9") + "]"),
+            "mp.json: the rows' times step by 9e+06 s: that is no capture's rate (1..10000 "
+            "frames/s)");
+  EXPECT_EQ(faps_from_arkit(
+                read_arkit_capture("[" + frame("0") + "," + frame("40") + "," + frame("2040") + "]",
+                                   "mp.json"),
+                0, "mp.json")
+                .stream.fps,
+            25);  // a gap of 2 s does not set the rate
+}
+
 TEST(ArkitCapture, BadInputNamesFileLineAndColumn) {
   const std::string h = live_link_header();
   const std::string good = live_link_row(timecode(0), {}, 0, 0, 0);
