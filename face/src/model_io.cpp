@@ -152,7 +152,7 @@ FaceModel parse_face_json(std::string_view text, std::string_view source, bool l
           }
         if (j.contains("regions"))
           for (const auto& r : j["regions"]) {
-            const std::string s = r.get<std::string>();
+            const std::string s = r.is_string() ? r.get<std::string>() : r.dump();
             if (s != "eye" && s != "skin" && s != "lip")
               throw Error("unknown region '" + s + "' (expected skin, eye or lip)", src);
             m.regions.push_back(s == "eye" ? Region::Eye : s == "lip" ? Region::Lip : Region::Skin);

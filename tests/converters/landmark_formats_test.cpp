@@ -195,6 +195,10 @@ TEST(LandmarkFiles, JsonWithoutTheHeaderAndBadHeaders) {
   EXPECT_EQ(
       message_of([&] { read_landmarks_json(with("\"format\": \"fapkit.track\", "), "f.json"); }),
       "f.json: expected format \"fapkit.landmarks\", found \"fapkit.track\"");
+  std::string text = "[{\"points\": [[\"a\", 1]";
+  for (int i = 1; i < 68; ++i) text += ",[1,1]";
+  EXPECT_EQ(message_of([&] { read_landmarks_json(text + "]}]", "g.json"); }),
+            "g.json: entry 0: point 0: expected finite numbers, found [\"a\",1]");
 }
 
 // A JSON frame number is read whole or refused, as the CSV's are (csv::Lines::whole):

@@ -127,8 +127,9 @@ Eigen::Matrix<double, Eigen::Dynamic, Dims, Eigen::RowMajor> read_points(
     if (!rows[i].is_array() || rows[i].size() != Dims)
       throw Error(row() + (Dims == 2 ? " needs [x, y]" : " needs [x, y, z]"), source);
     for (int c = 0; c < Dims; ++c) {
-      const double v = rows[i][c].get<double>();
-      if (!std::isfinite(v) || std::abs(v) > 1e7) throw Error(row() + " is not finite", source);
+      const double v = rows[i][c].is_number() ? rows[i][c].get<double>() : NAN;
+      if (!(std::abs(v) <= 1e7))
+        throw Error(row() + ": expected finite numbers, found " + rows[i].dump(), source);
       p(static_cast<Eigen::Index>(i), c) = v;
     }
   }
