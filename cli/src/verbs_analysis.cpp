@@ -102,10 +102,10 @@ void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
     if (t.refits > 0)
       std::printf("; landmarks refitted in the face's box on %d frames (%.1f ms each)", t.refits,
                   1000 * (t.anchor_seconds - t.detect_seconds) / t.refits);
-    std::printf("; landmarks %.0f %% of the tracking time; their noise %.3f of the "
-                "inter-ocular distance (as measured, and at least --landmark-noise)\n",
-                t.track_seconds > 0 ? 100 * t.anchor_seconds / t.track_seconds : 0.0,
-                t.landmark_noise);
+    std::printf(
+        "; landmarks %.0f %% of the tracking time; their noise %.3f of the "
+        "inter-ocular distance (as measured, and at least --landmark-noise)\n",
+        t.track_seconds > 0 ? 100 * t.anchor_seconds / t.track_seconds : 0.0, t.landmark_noise);
   }
   if (s.compared) {
     const LandmarkAgreement& l = s.landmarks;
@@ -262,6 +262,8 @@ void add_resynth(CLI::App& app, std::vector<Verb>& verbs) {
   verbs.push_back({cmd, [o] {
                      ProgressBar bar("resynth");
                      const pipeline::ResynthSummary s = media_verbs().resynth(*o, std::ref(bar));
+                     for (const std::string& n : s.notes)
+                       std::fprintf(stderr, "resynth: note: %s\n", n.c_str());
                      std::printf(
                          "%d frames compared: a face in %d real frames, in %d of them played\n"
                          "played on the face: median %.4f of the inter-ocular distance (51 inner "

@@ -149,8 +149,10 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   const int sheet_step = std::max(o.every, total / kSheetPairs);
   std::vector<cv::Mat> pairs;
   std::vector<int> pair_numbers;
+  int real_frames = 1;  // read so far
   for (int f = 0; f < static_cast<int>(anim.frames.size()); ++f) {
     if (f > 0 && !video.next(real)) break;
+    real_frames = f + 1;
     if (f == 0) still = detector.detect(renderer.render(pixels_to_up(anim.frames[0])));
     if (f % o.every != 0) continue;
     ++s.frames;
@@ -176,6 +178,13 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   }
   if (!still)
     throw Error("dlib finds no face on the stream's first frame played on the face", o.fap);
+  // A stream made from another video, or cut: say what was compared.
+  const int streamed = static_cast<int>(anim.frames.size());
+  const int in_video = real_frames < streamed ? real_frames : std::max(video.count(), streamed);
+  if (in_video != streamed)
+    s.notes.push_back("the stream has " + std::to_string(streamed) + " frames (at the video's " +
+                      "rate), the video " + std::to_string(in_video) + ": compared the first " +
+                      std::to_string(std::min(in_video, streamed)));
   if (s.played.empty()) throw Error("dlib finds no face in any compared frame", o.video);
   summarise(s);
   write_outputs(o, s, total);

@@ -386,6 +386,25 @@ TEST_F(Hostile, CloneOntoAFaceOfAnotherModelNamesBoth) {
           "tracked with model 'builtin' (143 nodes), the target is fitted with 'candide3' (113)");
 }
 
+// resynth compares the frames both have; a stream of another length than the video (made
+// from another take, or cut) is said, with what was compared.
+TEST_F(Hostile, ResynthSaysWhenTheStreamAndTheVideoDiffer) {
+  fs::create_directories(dir_ / "cut");
+  for (const char* f : {"frame_00000.png", "frame_00001.png", "frame_00002.png"})
+    fs::copy_file(base() / "frames" / f, dir_ / "cut" / f);
+  const std::size_t played =
+      std::distance(fs::directory_iterator(base() / "frames"), fs::directory_iterator{});
+  test::CliResult r = run_in(dir_, "resynth --video cut --face fitted.json --fap smile.fap");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("resynth: note: the stream has " + std::to_string(played) +
+                          " frames (at the video's rate), the video 3: compared the first 3"),
+            std::string::npos)
+      << r.output;
+  r = run_in(dir_, "resynth --video " + frames() + " --face fitted.json --fap smile.fap --every 5");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("note:"), std::string::npos) << r.output;
+}
+
 TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
   nlohmann::json f = json_of(dir_ / "fitted.json");
   for (auto& p : f["positions"]) p[0] = p[0].get<double>() + 5000;  // the centre leaves the photo

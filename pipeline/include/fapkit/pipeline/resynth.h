@@ -45,6 +45,7 @@ struct ResynthSummary {
   std::vector<std::array<double, 4>> played_parts, still_parts;  // … by face part
   int bounded_faps = 0;  // (filled by callers that encode: the demo)
   double seconds = 0;
+  std::vector<std::string> notes;  // the stream and the video of different lengths
 };
 
 ResynthSummary run_resynth(const ResynthOptions& options, const Progress& progress = {});
