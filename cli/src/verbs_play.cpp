@@ -58,8 +58,9 @@ void add_play_verbs(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_flag("--units", flags.animation_units,
                 "use the model's own animation units (Candide-3) instead of the deformation");
   cmd->add_flag("--x20", flags.values_x20, "divide the .fap values by 20 (one 2.0 writer)");
-  cmd->add_option("--contact-sheet", flags.contact_sheet,
-                  "also write a contact sheet PNG of every k-th frame");
+  cmd->add_option(
+      "--contact-sheet", flags.contact_sheet,
+      "also write a contact sheet PNG of every k-th frame (on a --face: each cut to the face)");
   cmd->add_option("--every", flags.every,
                   "contact sheet: every k-th frame (default: 24 thumbnails in all)")
       ->check(within(1, 1e6));

@@ -182,6 +182,29 @@ PlaySummary play_many(const PlayOptions& o, const Progress& progress) {
   return summary;
 }
 
+// A fitted face's contact sheet shows the face, not the photo around it: each cell cut to a
+// square 1.5 × the face's extent over the stream (the control mesh's; the head's skull and
+// neck reach past it), about its centre, within the frame. A model's plays fill their
+// frame already: the whole frame.
+cv::Rect sheet_crop(const Scene& sc, const PlayOptions& o) {
+  if (sc.image_width <= 0 || sc.image_height <= 0 || sc.shapes.empty()) return {};
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+  for (const Vertices& v : sc.shapes)
+    for (Eigen::Index i = 0; i < v.rows(); ++i) {
+      const Eigen::Vector2d p(v(i, 0), -v(i, 1));  // up → pixels
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    }
+  const double k = static_cast<double>(o.width_px) / sc.image_width;
+  const Eigen::Vector2d c = k * (lo + hi) / 2;
+  const double side = std::min({1.5 * k * (hi - lo).maxCoeff(), static_cast<double>(o.width_px),
+                                static_cast<double>(o.height_px)});
+  if (!(side >= 16)) return {};
+  const int s = static_cast<int>(side);
+  const int x = std::clamp(static_cast<int>(std::lround(c.x() - side / 2)), 0, o.width_px - s);
+  const int y = std::clamp(static_cast<int>(std::lround(c.y() - side / 2)), 0, o.height_px - s);
+  return {x, y, s, s};
+}
+
 }  // namespace
 
 PlaySummary run_play(const PlayOptions& options, const Progress& progress) {
@@ -208,7 +231,12 @@ PlaySummary run_play(const PlayOptions& options, const Progress& progress) {
         o.every > 0 ? o.every : std::max(1, (n + kSheetThumbnails - 1) / kSheetThumbnails);
   auto sink = make_sink(o.output, sc.fps, {o.width_px, o.height_px});
   const fapkit::PlaySummary s = play_shapes(sc.shapes, renderer, *sink, po, progress);
-  if (!o.contact_sheet.empty()) write_image(o.contact_sheet, contact_sheet(s.kept, s.kept_numbers));
+  if (!o.contact_sheet.empty()) {
+    std::vector<cv::Mat> cells = s.kept;
+    if (const cv::Rect crop = sheet_crop(sc, o); crop.area() > 0)
+      for (cv::Mat& c : cells) c = c(crop);
+    write_image(o.contact_sheet, contact_sheet(cells, s.kept_numbers));
+  }
   return {s.frames, sc.fps, sink->description(), s.seconds, s.fps_achieved, sc.notes, {}};
 }
 

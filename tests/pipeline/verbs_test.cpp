@@ -12,10 +12,10 @@
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/dynamic_model.h"
 #include "fapkit/analysis/fitted_face.h"
+#include "fapkit/base/file_io.h"
 #include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
-#include "fapkit/base/file_io.h"
 #include "fapkit/pipeline/encode.h"
 #include "fapkit/pipeline/export.h"
 #include "fapkit/pipeline/fap_files.h"
@@ -128,12 +128,19 @@ TEST_F(PipelineVerbs, FitTrackEncodeApplyClonePlayExport) {
   pipeline::PlayOptions unsized = on_face;
   unsized.width_px = unsized.height_px = 0;
   unsized.output = (dir_ / "frames_photo_size").string();
+  unsized.contact_sheet = (dir_ / "sheet.png").string();
   pipeline::run_play(unsized);
+  // The sheet shows the face, cut square about it, not the whole photo: each cell 192 × 192
+  // under its 18-pixel label, 4 apart.
+  const cv::Mat sheet = cv::imread(unsized.contact_sheet);
+  ASSERT_FALSE(sheet.empty());
+  EXPECT_EQ((sheet.rows - 4) % (192 + 18 + 4), 0) << sheet.rows;
   const cv::Mat played = cv::imread((dir_ / "frames_photo_size" / "frame_00000.png").string());
   const FittedFace fitted = read_fitted_face_file(fit.output);
   EXPECT_EQ(played.cols, fitted.image_width);
   EXPECT_EQ(played.rows, fitted.image_height);
-  on_face.background = "#0000zz";  // not a colour: refused, not black
+  ASSERT_NE(fitted.image_width, fitted.image_height);  // so an uncut sheet's cells are not square
+  on_face.background = "#0000zz";                      // not a colour: refused, not black
   on_face.output = (dir_ / "frames_bad").string();
   EXPECT_THROW(pipeline::run_play(on_face), Error);
 
