@@ -28,4 +28,11 @@ endfunction()
 function(fapkit_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
     -Wno-sign-conversion)
+  # GCC 12 misfires at -O2 and above inside libraries' headers: -Wrestrict in libstdc++'s
+  # string concatenation (GCC bug 105329: "accessing 9223372036854775810 or more bytes" for
+  # `"text" + s`), -Wstringop-overread in Eigen's SSE stores (umeyama of 2 × 51 points,
+  # vision/src/landmarks.cpp: "reading 16 bytes from a region of size 8").
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-stringop-overread)
+  endif()
 endfunction()

@@ -41,6 +41,14 @@ fi
 if [ -f "$shared/models/candide3.wfm" ] && [ ! -f "$seeds/candide3.json" ] && [ -x build/dev/cli/fapkit ]; then
   build/dev/cli/fapkit model export --model "$shared/models/candide3.wfm" "$seeds/candide3.json" >/dev/null
 fi
+# dlib's landmarks of a demo sequence, as `fapkit landmarks` writes them, for the landmark
+# readers (without a seed the target found 145 edges in 580 k runs), and OpenFace's
+# action-unit columns, as `fapkit convert --to-au` writes them, for the OpenFace reader.
+if [ ! -f "$seeds/landmarks.json" ] && [ -x build/dev/cli/fapkit ]; then
+  build/dev/cli/fapkit landmarks --video "$seeds/demo/dataset/p00_anger/frames" \
+    -o "$seeds/landmarks.json" >/dev/null 2>&1 || true
+  build/dev/cli/fapkit convert --to-au samples/fap/smile.fap "$seeds/au.csv" >/dev/null 2>&1 || true
+fi
 seed_of() {
   case "$1" in
     fap_reader) echo samples/fap tests/fap/regressions "$shared/samples/fap" ;;
@@ -55,6 +63,8 @@ seed_of() {
     fap_csv) echo "$seeds/smile.csv" "$seeds/smile.json" ;;
     image_header) echo "$seeds"/demo/dataset/p00_anger/frames "$seeds"/demo/tracking_error.png ;;
     arkit) echo "$shared/samples/arkit" ;;
+    landmarks) echo "$seeds/landmarks.json" ;;
+    openface) echo "$seeds/au.csv" ;;
     boundary) echo "$seeds/boundary" ;;
   esac
 }

@@ -62,7 +62,7 @@ class VideoSink final : public FrameSink {
     cv::Mat first;
     const bool readable = check.isOpened() && check.read(first) && !first.empty();
     check.release();
-    if (frames_ > 0 && (!readable || count < 0.9 * frames_))
+    if (frames_ > 0 && (!readable || count < 0.9 * static_cast<double>(frames_)))
       throw Failure("the video was not written whole (" + std::to_string(static_cast<long>(count)) +
                         " of " + std::to_string(frames_) + " frames readable; disk full?)",
                     file_.string());
