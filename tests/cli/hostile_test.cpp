@@ -405,6 +405,14 @@ TEST_F(Hostile, ResynthSaysWhenTheStreamAndTheVideoDiffer) {
   EXPECT_EQ(r.output.find("note:"), std::string::npos) << r.output;
 }
 
+// A photo given to track (one frame) tracks, and says that nothing could move.
+TEST_F(Hostile, TrackOfAPhotoSaysItHasOneFrame) {
+  const test::CliResult r = run_in(dir_, "track --video photo.png --init fitted.json -o t.json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("photo.png: one frame only, so nothing moves"), std::string::npos)
+      << r.output;
+}
+
 TEST_F(Hostile, AFaceOffItsPhotoIsRefusedBeforeOpenCvSeesIt) {
   nlohmann::json f = json_of(dir_ / "fitted.json");
   for (auto& p : f["positions"]) p[0] = p[0].get<double>() + 5000;  // the centre leaves the photo

@@ -448,6 +448,10 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
   }
   sum.frames = static_cast<int>(out.frames.size());
   sum.warnings.insert(sum.warnings.begin(), frames.warnings().begin(), frames.warnings().end());
+  if (sum.frames == 1)
+    sum.warnings.push_back(frames.input() +
+                           ": one frame only, so nothing moves (a photo? track follows a face "
+                           "through a video or a folder of frames)");
   return out;
 }
 
