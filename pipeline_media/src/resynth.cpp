@@ -111,6 +111,16 @@ void summarise(ResynthSummary& s) {
   }
 }
 
+// A stream made from another video, or cut: say what was compared. `read`: the video's
+// frames read (all of them when it ended first), `declared`: its header's count (-1: none).
+void note_lengths(int streamed, int read, int declared, std::vector<std::string>& notes) {
+  const int in_video = read < streamed ? read : std::max(declared, streamed);
+  if (in_video != streamed)
+    notes.push_back("the stream has " + std::to_string(streamed) + " frames (at the video's " +
+                    "rate), the video " + std::to_string(in_video) + ": compared the first " +
+                    std::to_string(std::min(in_video, streamed)));
+}
+
 }  // namespace
 
 ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
@@ -178,13 +188,7 @@ ResynthSummary run_resynth(const ResynthOptions& o, const Progress& progress) {
   }
   if (!still)
     throw Error("dlib finds no face on the stream's first frame played on the face", o.fap);
-  // A stream made from another video, or cut: say what was compared.
-  const int streamed = static_cast<int>(anim.frames.size());
-  const int in_video = real_frames < streamed ? real_frames : std::max(video.count(), streamed);
-  if (in_video != streamed)
-    s.notes.push_back("the stream has " + std::to_string(streamed) + " frames (at the video's " +
-                      "rate), the video " + std::to_string(in_video) + ": compared the first " +
-                      std::to_string(std::min(in_video, streamed)));
+  note_lengths(static_cast<int>(anim.frames.size()), real_frames, video.count(), s.notes);
   if (s.played.empty()) throw Error("dlib finds no face in any compared frame", o.video);
   summarise(s);
   write_outputs(o, s, total);
