@@ -4,21 +4,21 @@
 #include <cstdint>
 #include <string_view>
 
-#include "fapkit/analysis/dynamic_model.h"
-#include "fapkit/vision/fit.h"
-#include "fapkit/analysis/fitted_face.h"
-#include "fapkit/player/image_io.h"
-#include "fapkit/analysis/synthesis.h"
 #include "fapkit/analysis/dataset.h"
+#include "fapkit/analysis/dynamic_model.h"
+#include "fapkit/analysis/fitted_face.h"
+#include "fapkit/analysis/synthesis.h"
+#include "fapkit/base/error.h"
+#include "fapkit/base/file_io.h"
+#include "fapkit/base/image_header.h"
+#include "fapkit/base/text.h"
 #include "fapkit/converters/arkit_capture.h"
 #include "fapkit/converters/fap_table_io.h"
 #include "fapkit/converters/landmark_formats.h"
 #include "fapkit/face/head.h"
 #include "fapkit/face/model_io.h"
-#include "fapkit/base/error.h"
-#include "fapkit/base/file_io.h"
-#include "fapkit/base/image_header.h"
-#include "fapkit/base/text.h"
+#include "fapkit/player/image_io.h"
+#include "fapkit/vision/fit.h"
 
 namespace {
 
@@ -26,10 +26,23 @@ namespace {
 // whole loader.
 constexpr std::string_view kMap = "fdp\tcandide3_vertex\n2.1\t0\n";
 
+// One reader's call on the text: its fapkit::Error ends that call, not the target's, so
+// a target's second reader sees the text too (one try round both fuzzed the JSON
+// landmark reader only on text the CSV reader took).
+template <class F>
+void reading(F&& read) {
+  try {
+    read();
+  } catch (const fapkit::Error&) {
+  }
+}
+
 void parse(std::string_view text) {
 #if defined(FAPKIT_FUZZ_WFM)
-  fapkit::read_candide(text, kMap, "fuzz.wfm", "map.tsv");
-  fapkit::read_candide("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n", text, "w.wfm", "fuzz.tsv");
+  reading([&] { fapkit::read_candide(text, kMap, "fuzz.wfm", "map.tsv"); });
+  reading([&] {
+    fapkit::read_candide("# VERTEX LIST:\n1\n0 0 0\n# FACE LIST:\n0\n", text, "w.wfm", "fuzz.tsv");
+  });
 #elif defined(FAPKIT_FUZZ_FACE_JSON)
   fapkit::read_face_json(text, "fuzz.json");
 #elif defined(FAPKIT_FUZZ_HEAD)
@@ -60,19 +73,19 @@ void parse(std::string_view text) {
   }
   fapkit::check_file_label(text, "label", "fuzz.json");
 #elif defined(FAPKIT_FUZZ_FAP_CSV)
-  fapkit::read_fap_csv(text, "fuzz.csv");
-  fapkit::read_fap_json(text, "fuzz.json");
+  reading([&] { fapkit::read_fap_csv(text, "fuzz.csv"); });
+  reading([&] { fapkit::read_fap_json(text, "fuzz.json"); });
 #elif defined(FAPKIT_FUZZ_OPENFACE)
-  fapkit::read_openface_csv(text, "fuzz.csv");
-  fapkit::read_openface_csv(text, "fuzz.csv", 1, false);
+  reading([&] { fapkit::read_openface_csv(text, "fuzz.csv"); });
+  reading([&] { fapkit::read_openface_csv(text, "fuzz.csv", 1, false); });
 #elif defined(FAPKIT_FUZZ_LANDMARKS)
-  fapkit::read_landmarks_csv(text, "fuzz.csv");
-  fapkit::read_landmarks_json(text, "fuzz.json");
+  reading([&] { fapkit::read_landmarks_csv(text, "fuzz.csv"); });
+  reading([&] { fapkit::read_landmarks_json(text, "fuzz.json"); });
 #elif defined(FAPKIT_FUZZ_ARKIT)
   // The capture readers and the import after them (timeline, repairs, resampling).
   const fapkit::ArkitCapture c = fapkit::read_arkit_capture(text, "fuzz.csv");
-  fapkit::faps_from_arkit(c, 0, "fuzz.csv");
-  fapkit::faps_from_arkit(c, 7.5, "fuzz.csv");
+  reading([&] { fapkit::faps_from_arkit(c, 0, "fuzz.csv"); });
+  reading([&] { fapkit::faps_from_arkit(c, 7.5, "fuzz.csv"); });
 #else
 #error "choose a FAPKIT_FUZZ_* target"
 #endif
