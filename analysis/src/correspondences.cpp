@@ -85,7 +85,7 @@ double click_rms(const std::vector<Click>& cs, const Vertices& positions) {
 
 // A face's points keep their layout in any photo a face is fitted on: turned, tilted or
 // expressive, no point lies more than 0.6 of the eye separation from where a similarity of
-// all of them puts it (fit --auto's 68 landmarks on the 37 photos of
+// all of them puts it (fit --auto's 39 landmark correspondences on the 37 photos of
 // scripts/fetch-real-media.sh: at most 0.33, a jaw contour point). Clicks on a line, a mirrored
 // face (the model's left eye, 3.5, clicked on the person's right) or a swapped pair do, and the
 // deformation would have pulled the mesh through them: a torn face reported as fitted at 0 px.

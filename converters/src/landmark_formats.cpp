@@ -232,8 +232,9 @@ LandmarkTrack read_landmarks_json(std::string_view text, std::string_view source
   const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
   if (doc.is_discarded()) throw Error("not valid JSON", src);
   LandmarkTrack track;
-  if (doc.is_object() && doc.contains("frames")) read_landmarks_header(doc, track, src);
-  const nlohmann::json& j = doc.is_object() && doc.contains("frames") ? doc["frames"] : doc;
+  const bool with_header = doc.is_object() && doc.contains("frames");
+  if (with_header) read_landmarks_header(doc, track, src);
+  const nlohmann::json& j = with_header ? doc["frames"] : doc;
   if (!j.is_array() || j.empty())
     throw Error(
         "expected {\"format\": \"fapkit.landmarks\", \"frames\": [{\"frame\": n, \"points\": "
