@@ -68,7 +68,8 @@ struct Lips {
     for (std::size_t t = 0; t < m.triangles.size(); ++t)
       if (!m.regions.empty() && m.regions[t] == Region::Lip) {
         std::array<Eigen::Vector2d, 3> tri;
-        for (int k = 0; k < 3; ++k) tri[k] = m.vertices.row(m.triangles[t][k]).head<2>().transpose();
+        for (int k = 0; k < 3; ++k)
+          tri[k] = m.vertices.row(m.triangles[t][k]).head<2>().transpose();
         add(tri);
       }
     if (tris.empty()) from_fdp_points(m);
@@ -110,7 +111,11 @@ struct Lips {
 };
 
 // How much brow covers (x, y): brows run through their inner, middle and outer FDP points,
-// tapering from 0.045 to 0.022 eye distances, with hair strokes across.
+// tapering from 0.11 to 0.04 eye distances (half widths; drawn solid to about 0.7 of them:
+// some 10 mm at the head on a 63 mm eye distance, 3.5 mm at the tail, as a brow is), cut
+// square at the head by the box 0.06 around the three points, with hair strokes across.
+// Thinner, 0.045 to 0.022, a lowered brow did not read: face-api took Xface's anger.fap,
+// brows down 70 ENS and drawn together, for fear (0.75) on the head's wide-open eyes.
 double brow_cover(const Eigen::Vector2d& p, const Eigen::Vector2d (&br)[3], double s) {
   const Eigen::Vector2d lo = br[0].cwiseMin(br[1]).cwiseMin(br[2]),
                         hi = br[0].cwiseMax(br[1]).cwiseMax(br[2]);
@@ -121,7 +126,7 @@ double brow_cover(const Eigen::Vector2d& p, const Eigen::Vector2d (&br)[3], doub
     const double d = segment_distance(p, br[k], br[k + 1], along);
     if (d < best) best = d, where = (k + along) / 2;
   }
-  const double half = (0.045 - 0.023 * where) * s;
+  const double half = (0.11 - 0.07 * where) * s;
   const double strokes = 0.85 + 0.15 * noise(60 * p.x() / s, 9 * p.y() / s);
   return 0.85 * strokes * (1 - smooth(0.35 * half, 1.1 * half, best));
 }
