@@ -457,6 +457,16 @@ TEST_F(Hostile, AnExpressionProfileFileIsCheckedBeforeSynthWrites) {
 
 // --- limits ------------------------------------------------------------------------
 
+// A video output whose folder is missing or cannot be written to is the user's to fix:
+// named, exit 2, before any frame is drawn. OpenCV only says that its writer failed.
+TEST_F(Hostile, AVideoThatCannotBeWrittenSaysWhy) {
+  refused("play --fap smile.fap --size 64x64 -o gone/v.mp4", "gone/v.mp4",
+          "the folder gone does not exist");
+  EXPECT_FALSE(fs::exists(dir_ / "gone"));
+  refused("play --fap smile.fap --size 64x64 -o /proc/v.mp4", "/proc/v.mp4",
+          "cannot open for writing");
+}
+
 TEST_F(Hostile, TheFileSizeLimitHoldsForVideosToo) {
   refused("--max-file-size 10000 landmarks --video v.avi -o l.json", "v.avi", "--max-file-size");
 }

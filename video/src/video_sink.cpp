@@ -30,6 +30,7 @@ class VideoSink final : public FrameSink {
       throw Error("unknown video format '" + ext + "' (expected .mp4, .avi or .mkv, or a folder)",
                   file_.string());
     }
+    check_writable(file_);
     tmp_ = temp_path_beside(file_);
     for (int fourcc : fourccs) {
       if (writer_.open(tmp_.string(), cv::CAP_FFMPEG, fourcc, fps, size)) {
@@ -39,8 +40,14 @@ class VideoSink final : public FrameSink {
         break;
       }
     }
-    if (codec_.empty())
+    if (codec_.empty()) {
+      // A folder the user may not write to (OpenCV says only that it failed) is the user's
+      // to fix; otherwise it is FFmpeg's.
+      write_file_here(tmp_, "", file_);
+      std::error_code ec;
+      fs::remove(tmp_, ec);
       throw Failure("OpenCV's FFmpeg backend cannot write this file", file_.string());
+    }
   }
   ~VideoSink() override {
     if (!closed_) {
