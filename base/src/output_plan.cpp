@@ -92,7 +92,12 @@ void make_output_folder(const fs::path& dir) {
   for (fs::path p = dir.parent_path(); !p.empty() && !fs::exists(p, ec); p = p.parent_path())
     first = p;
   fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw Failure("cannot create the output folder", dir.string());
+  // Like a file that cannot be opened for writing, a folder that cannot be made is the
+  // path's fault (read-only, not a folder on the way), not the machine's: Error, exit 2.
+  if (ec || !fs::is_directory(dir))
+    throw Error(
+        "cannot create the output folder" + (ec ? " (" + ec.message() + ")" : std::string{}),
+        dir.string());
   if (!active) return;
   std::lock_guard lock(active->mutex);
   active->made.push_back(first);

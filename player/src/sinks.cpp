@@ -43,8 +43,10 @@ class PngSink final : public FrameSink {
           folder_.string());
     fs::remove_all(tmp_, ec);
     make_output_folder(tmp_.parent_path());
-    if (!fs::create_directories(tmp_, ec) || ec)
-      throw Failure("cannot create the output folder", folder_.string());
+    if (!fs::create_directories(tmp_, ec) || ec)  // as make_output_folder: the path's fault
+      throw Error(
+          "cannot create the output folder" + (ec ? " (" + ec.message() + ")" : std::string{}),
+          folder_.string());
     const int n = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
     for (int i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
   }

@@ -458,13 +458,18 @@ TEST_F(Hostile, AnExpressionProfileFileIsCheckedBeforeSynthWrites) {
 // --- limits ------------------------------------------------------------------------
 
 // A video output whose folder is missing or cannot be written to is the user's to fix:
-// named, exit 2, before any frame is drawn. OpenCV only says that its writer failed.
-TEST_F(Hostile, AVideoThatCannotBeWrittenSaysWhy) {
+// named, exit 2, before any frame is drawn (OpenCV only said that its writer failed, and
+// the run exited 1). So is a frame folder that cannot be made.
+TEST_F(Hostile, AnOutputThatCannotBeWrittenSaysWhy) {
   refused("play --fap smile.fap --size 64x64 -o gone/v.mp4", "gone/v.mp4",
           "the folder gone does not exist");
   EXPECT_FALSE(fs::exists(dir_ / "gone"));
   refused("play --fap smile.fap --size 64x64 -o /proc/v.mp4", "/proc/v.mp4",
           "cannot open for writing");
+  refused("play --fap smile.fap --size 64x64 -o photo.png/frames", "photo.png",
+          "cannot create the output folder (Not a directory)");
+  refused("play --fap smile.fap --size 64x64 -o /proc/frames", "/proc/frames",
+          "cannot create the output folder");
 }
 
 TEST_F(Hostile, TheFileSizeLimitHoldsForVideosToo) {

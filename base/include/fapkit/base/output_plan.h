@@ -43,7 +43,7 @@ class OutputPlan {
 void move_into_place(const std::filesystem::path& tmp, const std::filesystem::path& final);
 
 // Creates `dir` and its missing parents. The active plan removes, on failure, the
-// folders this made. Throws fapkit::Failure when it cannot.
+// folders this made. Throws fapkit::Error when it cannot (a read-only place, a file on the way).
 void make_output_folder(const std::filesystem::path& dir);
 
 // A file the run reads: the active plan refuses to move an output onto it.
