@@ -421,7 +421,9 @@ RenderOptions target_camera(const DemoRun& run, const Target& t) {
   return ro;
 }
 
-// Plays `shapes` into DIR/E_frames/, DIR/E.mp4 and DIR/E_sheet.png, in one pass.
+// Plays `shapes` into DIR/E_frames/, DIR/E.mp4 and DIR/E_sheet.png, in one pass. Both
+// cameras centre the face: the sheet's cells are the frames' centred squares, so that the
+// target's 4:3 frames give the face, not the photo's sides, the thumbnail's width.
 void play_media(const std::vector<Vertices>& shapes, Renderer& renderer, const fs::path& dir,
                 const std::string& e, double fps, cv::Size size) {
   constexpr int kSheetThumbnails = 12, kSheetColumns = 6, kThumbnailWidthPx = 160;
@@ -432,8 +434,12 @@ void play_media(const std::vector<Vertices>& shapes, Renderer& renderer, const f
   sinks.push_back(make_video_sink(dir / (e + ".mp4"), fps, size));
   const auto sink = make_tee_sink(std::move(sinks));
   const fapkit::PlaySummary ps = play_shapes(shapes, renderer, *sink, po);
+  const int side = std::min(size.width, size.height);
+  const cv::Rect square((size.width - side) / 2, (size.height - side) / 2, side, side);
+  std::vector<cv::Mat> cells;
+  for (const cv::Mat& f : ps.kept) cells.push_back(f(square & cv::Rect({}, f.size())));
   write_image(dir / (e + "_sheet.png"),
-              contact_sheet(ps.kept, ps.kept_numbers, kSheetColumns, kThumbnailWidthPx));
+              contact_sheet(cells, ps.kept_numbers, kSheetColumns, kThumbnailWidthPx));
 }
 
 // 4–5. Apply and play each representative expression on the target, and on the built-in
