@@ -8,6 +8,7 @@
 
 #include "fapkit/base/error.h"
 #include "fapkit/face/deform.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 Similarity fit_similarity(const std::vector<Eigen::Vector2d>& src,
@@ -172,8 +173,7 @@ FittedFace fit_face(const FaceModel& model, const std::vector<Correspondence>& c
 
 std::vector<Correspondence> read_correspondences(std::string_view text, std::string_view source) {
   const std::string src(source);
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
+  nlohmann::json j = parse_json(text, src);
   if (j.is_object() && j.contains("points")) j = j["points"];
   if (!j.is_object()) throw Error("expected an object {\"8.3\": [x, y], \"12\": [x, y], …}", src);
   std::vector<Correspondence> out;

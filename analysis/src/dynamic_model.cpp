@@ -194,9 +194,11 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
     if (!known) skip_next_ = true;
     return true;
   }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
-    throw Error("not valid JSON", src_);
+  bool parse_error(std::size_t byte, const std::string&,
+                   const nlohmann::detail::exception& e) override {
+    throw Error("not valid JSON: " + json_words(e), src_, json_line(text, byte));
   }
+  std::string_view text;  // what is parsed: the parse error's line
 
  private:
   // Where the reader is: the open containers ('{' or '['), the key of each open object,
@@ -397,6 +399,7 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
 
 DynamicModel read_dynamic_model(std::string_view text, std::string_view source) {
   TrackReader reader{std::string(source)};
+  reader.text = text;
   nlohmann::json::sax_parse(text, &reader);
   return reader.finish();
 }

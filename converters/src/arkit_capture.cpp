@@ -9,6 +9,7 @@
 #include "csv.h"
 #include "fapkit/base/error.h"
 #include "fapkit/base/limits.h"
+#include "fapkit/face/json_document.h"
 
 namespace fapkit {
 namespace {
@@ -248,8 +249,7 @@ const nlohmann::json* categories(const nlohmann::json& frame) {
 ArkitCapture read_mediapipe_json(std::string_view text, const std::string& src) {
   ArkitCapture c;
   c.format = "MediaPipe JSON";
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
+  const nlohmann::json j = parse_json(text, src);
   // One frame (an object, or the categories themselves), or an array of frames.
   const bool one = j.is_object() || (j.is_array() && !j.empty() && j[0].is_object() &&
                                      (j[0].contains("categoryName") || j[0].contains("name")));

@@ -229,8 +229,7 @@ void read_landmarks_header(const nlohmann::json& j, LandmarkTrack& track, const 
 
 LandmarkTrack read_landmarks_json(std::string_view text, std::string_view source) {
   const std::string src(source);
-  const nlohmann::json doc = nlohmann::json::parse(text, nullptr, false);
-  if (doc.is_discarded()) throw Error("not valid JSON", src);
+  const nlohmann::json doc = parse_json(text, src);
   LandmarkTrack track;
   const bool with_header = doc.is_object() && doc.contains("frames");
   if (with_header) read_landmarks_header(doc, track, src);

@@ -6,9 +6,9 @@
 
 #include <map>
 
+#include "error_message.h"
 #include "fapkit/base/error.h"
 #include "fapkit/fap/human_range.h"
-#include "error_message.h"
 
 namespace fapkit {
 namespace {
@@ -95,12 +95,12 @@ TEST(ExpressionProfiles, BadFilesSayWhatIsWrong) {
             "slashes");
   EXPECT_EQ(error("{}"), "p.json: \"expressions\" must be a non-empty object of named profiles");
   EXPECT_EQ(test::message_of([] { read_expression_profiles("{", "p.json"); }),
-            "p.json: not valid JSON");
-  EXPECT_EQ(test::message_of([] {
-              read_expression_profiles(R"({"format": "fapkit.face"})", "p.json");
-            }),
-            "p.json: expected a JSON object with \"format\": \"fapkit.expressions\" (expression "
-            "profiles)");
+            "p.json:1: not valid JSON: syntax error while parsing object key - unexpected end of "
+            "input; expected string literal");
+  EXPECT_EQ(
+      test::message_of([] { read_expression_profiles(R"({"format": "fapkit.face"})", "p.json"); }),
+      "p.json: expected a JSON object with \"format\": \"fapkit.expressions\" (expression "
+      "profiles)");
 }
 
 }  // namespace

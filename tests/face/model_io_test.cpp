@@ -96,7 +96,15 @@ TEST(FaceJson, BadInputNamesTheProblem) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("{"), "m.json: not valid JSON");
+  EXPECT_EQ(message("{"),
+            "m.json:1: not valid JSON: syntax error while parsing object key - unexpected end of "
+            "input; expected string literal");
+  // The line of the fault, in a file of several.
+  EXPECT_EQ(message("{\n  \"format\": \"fapkit.face\",\n  \"name\" \"x\"\n}"),
+            "m.json:3: not valid JSON: syntax error while parsing object separator - unexpected "
+            "string literal; expected ':'");
+  EXPECT_EQ(message(R"({"format": 1e400})"),
+            "m.json: not valid JSON: number overflow parsing '1e400'");
   EXPECT_EQ(message(R"({"format":"x"})"),
             "m.json: expected a JSON object with \"format\": \"fapkit.face\"");
   EXPECT_EQ(

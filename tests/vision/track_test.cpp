@@ -523,7 +523,9 @@ TEST(TrackFile, StreamingReaderNamesWhatIsWrongAndSkipsWhatItDoesNotKnow) {
             "track)");
   EXPECT_EQ(message(R"({"format":"fapkit.track"})"),
             "t.json: expected \"frames\": [{\"positions\": …}, …]");
-  EXPECT_EQ(message(R"({"format":"fapkit.track","frames":[)"), "t.json: not valid JSON");
+  EXPECT_EQ(message("{\"format\":\"fapkit.track\",\n\"frames\":[\n"),
+            "t.json:3: not valid JSON: syntax error while parsing value - unexpected end of input; "
+            "expected '[', '{', or a literal");
   EXPECT_EQ(message(head + R"({"positions":[[1,2],[3]]}]})"),
             "t.json: frame 0: position 1 needs [x, y]");
   EXPECT_EQ(message(head + R"({"positions":[[1,2,3]]}]})"),

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -136,6 +137,37 @@ Eigen::Matrix<double, Eigen::Dynamic, Dims, Eigen::RowMajor> read_points(
   return p;
 }
 
+// nlohmann's words for JSON that does not parse, without its prefix
+// ("[json.exception.parse_error.101] parse error at line 5, column 19: "), made printable.
+inline std::string json_words(const std::exception& e) {
+  const std::string what = e.what();
+  std::size_t at = what.find("] ");
+  at = at == std::string::npos ? 0 : at + 2;
+  if (const std::size_t col = what.find(", column ", at); col != std::string::npos)
+    if (const std::size_t colon = what.find(": ", col); colon != std::string::npos) at = colon + 2;
+  return printable(what.substr(at), 200);
+}
+
+// The line of `text` that holds nlohmann's 1-based byte position `byte`.
+inline std::int64_t json_line(std::string_view text, std::size_t byte) {
+  const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
+  return 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n');
+}
+
+// `text` parsed as JSON. Text that does not parse is an Error naming `source`, the line and
+// what nlohmann expected:
+//   clicks.json:5: not valid JSON: syntax error while parsing object separator - unexpected
+//   string literal; expected '}'
+inline nlohmann::json parse_json(std::string_view text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error("not valid JSON: " + json_words(e), source, json_line(text, e.byte));
+  } catch (const nlohmann::json::exception& e) {  // a number past a double's range
+    throw Error("not valid JSON: " + json_words(e), source);
+  }
+}
+
 // Parses `text`, checks its "format", and returns a T filled by body(json, T&, source as a
 // string) (the source names the file in the body's own errors); nlohmann's exceptions
 // (missing keys, wrong types) become fapkit::Error naming `source`. `made_by` says
@@ -144,8 +176,7 @@ template <typename T, typename Body>
 T read_json_document(std::string_view text, std::string_view source, std::string_view format,
                      std::string_view made_by, Body&& body) {
   const std::string src(source);
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw Error("not valid JSON", src);
+  const nlohmann::json j = parse_json(text, src);
   if (!j.is_object() || !j.contains("format") || !j["format"].is_string() || j["format"] != format)
     throw Error("expected a JSON object with \"format\": \"" + std::string(format) + "\"" +
                     (made_by.empty() ? std::string() : " (" + std::string(made_by) + ")"),
