@@ -266,7 +266,7 @@ LandmarkTrack read_landmarks_json(std::string_view text, std::string_view source
       track.frames.push_back(f);
     }
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+    throw Error("unexpected JSON content: " + json_words(e), src);
   }
   return track;
 }

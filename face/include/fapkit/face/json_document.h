@@ -186,7 +186,7 @@ T read_json_document(std::string_view text, std::string_view source, std::string
     body(j, out, src);
     return out;
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("unexpected JSON content: ") + e.what(), src);
+    throw Error("unexpected JSON content: " + json_words(e), src);
   }
 }
 
