@@ -294,6 +294,10 @@ class TrackReader : public nlohmann::json_sax<nlohmann::json> {
       if (!std::isfinite(v) || std::abs(v) > 3.1416)
         throw Error(frame() + ": \"" + key_[2] + "\" angles are radians within ±π", src_);
       angles_[key_[2] == "gaze"].push_back(v);
+    } else if (d == 2 && top() == "frames") {
+      throw Error(frame() + ": expected an object {\"positions\": …}", src_);
+    } else if (d == 3 && top() == "frames") {
+      throw Error(frame() + ": \"" + key_[2] + "\" must be an array", src_);
     } else {
       return wrong(d == 4 && in_positions() ? "[x, y]" : "an array");
     }

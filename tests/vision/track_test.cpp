@@ -528,6 +528,10 @@ TEST(TrackFile, StreamingReaderNamesWhatIsWrongAndSkipsWhatItDoesNotKnow) {
             "expected '[', '{', or a literal");
   EXPECT_EQ(message(head + R"({"positions":[[1,2],[3]]}]})"),
             "t.json: frame 0: position 1 needs [x, y]");
+  EXPECT_EQ(message(R"({"format":"fapkit.track","frames":[1]})"),
+            "t.json: frame 0: expected an object {\"positions\": …}");
+  EXPECT_EQ(message(R"({"format":"fapkit.track","frames":[{"positions":5}]})"),
+            "t.json: frame 0: \"positions\" must be an array");
   EXPECT_EQ(message(head + R"({"positions":[[1,2,3]]}]})"),
             "t.json: frame 0: position 0 needs [x, y]");
   EXPECT_EQ(message(head + R"({"positions":[[1,null]]}]})"),
