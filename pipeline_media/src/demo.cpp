@@ -16,6 +16,7 @@
 #include "fapkit/base/parallel.h"
 #include "fapkit/converters/gltf.h"
 #include "fapkit/face/animate.h"
+#include "fapkit/face/landmark_track.h"
 #include "fapkit/face/model_io.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/pipeline/analyze.h"
@@ -43,16 +44,39 @@ using Clock = std::chrono::steady_clock;
 constexpr double kClickNoisePx = 1.0;
 constexpr const char* kClickPoints[] = {"3.5", "3.6", "9.15", "2.1", "8.3", "8.4", "4.1", "4.2"};
 
+// Which FDP points a sequence's neutral frame is fitted from, and their noise.
+struct ClickSpec {
+  std::vector<std::string> points;  // empty: the paper's few, kClickPoints
+  double noise_iod = 0;             // > 0: × the inter-ocular distance; else kClickNoisePx
+};
+
+// What the README's path fits a person's face from: the FDP points `fit --auto` places
+// from the 68 landmarks (those `m` has), at a landmark detector's noise
+// (TrackOptions::landmark_noise, 0.03 of the inter-ocular distance).
+ClickSpec auto_fit_clicks(const FaceModel& m) {
+  ClickSpec c;
+  for (const LandmarkFdp& e : landmark_fdp_map())
+    if (m.fdp.count(e.fdp)) c.points.push_back(e.fdp);
+  c.noise_iod = fapkit::TrackOptions{}.landmark_noise;
+  return c;
+}
+
+// Clicks on the FDP points `spec` names at their true places in `truth`, with noise.
 std::vector<Correspondence> noisy_clicks(const FaceModel& m, const Points2& truth,
-                                         std::mt19937& rng) {
-  std::normal_distribution<double> g(0, kClickNoisePx);
-  std::vector<Correspondence> out;
-  for (const char* n : kClickPoints) {
+                                         std::mt19937& rng, const ClickSpec& spec = {}) {
+  auto place = [&](const std::string& n) {
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
     for (int v : m.fdp.at(n)) p += truth.row(v).transpose();
-    p /= static_cast<double>(m.fdp.at(n).size());
-    out.push_back({n, -1, p + Eigen::Vector2d(g(rng), g(rng))});
-  }
+    return Eigen::Vector2d(p / static_cast<double>(m.fdp.at(n).size()));
+  };
+  std::vector<std::string> points = spec.points;
+  if (points.empty()) points.assign(std::begin(kClickPoints), std::end(kClickPoints));
+  const double noise =
+      spec.noise_iod > 0 ? spec.noise_iod * (place("3.5") - place("3.6")).norm() : kClickNoisePx;
+  std::normal_distribution<double> g(0, noise);
+  std::vector<Correspondence> out;
+  for (const std::string& n : points)
+    out.push_back({n, -1, place(n) + Eigen::Vector2d(g(rng), g(rng))});
   return out;
 }
 
@@ -82,12 +106,13 @@ struct DemoRun {
   }
 };
 
-// Fit a sequence's neutral frame from noisy clicks on its true FDP points (`truth_model`
-// names them; the fit is of `base`) and write it as <seq>/fitted.json.
+// Fit a sequence's neutral frame from noisy `clicks` on its true FDP points
+// (`truth_model` names them; the fit is of `base`) and write it as <seq>/fitted.json.
 FittedFace fit_sequence(const fs::path& seq, const DynamicModel& truth,
                         const FaceModel& truth_model, const FaceModel& base,
-                        const SynthOptions& population, std::mt19937& rng) {
-  FittedFace face = fit_face(base, noisy_clicks(truth_model, truth.frames[0], rng),
+                        const SynthOptions& population, std::mt19937& rng,
+                        const ClickSpec& clicks) {
+  FittedFace face = fit_face(base, noisy_clicks(truth_model, truth.frames[0], rng, clicks),
                              population.width_px, population.height_px);
   face.image = (seq / "frames" / "frame_00000.png").string();
   write_file_atomic(seq / "fitted.json", write_fitted_face(face));
@@ -107,19 +132,20 @@ DynamicModel track_sequence(const fs::path& seq, const DatasetItem& item, const 
   return tracked;
 }
 
-// Every sequence of `d` fitted from noisy clicks (fit_sequence), in order — the clicks'
-// noise is one random sequence — with its truth.
+// Every sequence of `d` fitted from noisy `clicks` (fit_sequence; by default the paper's
+// few), in order — the clicks' noise is one random sequence — with
+// its truth.
 struct Fits {
   std::vector<DynamicModel> truths;
   std::vector<FittedFace> faces;
 };
 Fits fit_all(const Dataset& d, const FaceModel& truth_model, const FaceModel& base,
-             const SynthOptions& population, std::mt19937& rng) {
+             const SynthOptions& population, std::mt19937& rng, const ClickSpec& clicks = {}) {
   Fits f;
   for (const DatasetItem& item : d.items) {
     f.truths.push_back(read_dynamic_model_file(d.root / item.id / "truth.json"));
-    f.faces.push_back(
-        fit_sequence(d.root / item.id, f.truths.back(), truth_model, base, population, rng));
+    f.faces.push_back(fit_sequence(d.root / item.id, f.truths.back(), truth_model, base, population,
+                                   rng, clicks));
   }
   return f;
 }
@@ -296,7 +322,11 @@ void guard_stage(DemoRun& run) {
   ao.out = run.o.out / "analysis_guard_truth";
   const AnalyzeSummary from_truth = run_analyze(ao);
   Dataset d = read_dataset(ao.manifest);
-  const Fits fits = fit_all(d, truth_model, base, so, rng);
+  // Fitted as the README's path fits a person (fit --auto: the landmarks' FDP points at a
+  // detector's noise), not from the paper's eight clicks: the built-in face's eyes are larger than
+  // Candide's, and placed by the pupils alone its lids lay 9 px below Candide's, on skin, and read
+  // its widened lids as closing (surprise's upper lids came back +170 of −360).
+  const Fits fits = fit_all(d, truth_model, base, so, rng, auto_fit_clicks(truth_model));
   for_each_sequence(run, "guard: fit + track", static_cast<int>(d.items.size()), [&](int i) {
     track_sequence(d.root / d.items[i].id, d.items[i], base, fits.faces[i], fapkit::TrackOptions{},
                    "track.json", nullptr);

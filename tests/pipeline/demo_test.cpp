@@ -35,7 +35,8 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   const char* media = std::getenv("FAPKIT_MEDIA");
   const fs::path clip = media ? fs::path(media) / "cap13_edit2.mp4" : fs::path();
   const bool real = media && fs::exists(clip);
-  if (!real) std::printf("note: no real-video stage: needs FAPKIT_MEDIA=DIR with cap13_edit2.mp4\n");
+  if (!real)
+    std::printf("note: no real-video stage: needs FAPKIT_MEDIA=DIR with cap13_edit2.mp4\n");
   pipeline::DemoOptions o;
   o.out = out;
   o.quick = true;
@@ -72,6 +73,12 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
       SCOPED_TRACE(r.expression);
       EXPECT_LE(r.error_truth, 0.15);
       EXPECT_EQ(r.flipped_truth, 0);
+      // Fitted as the README's path fits a person, the built-in face's lids sit on
+      // Candide's: fear's and surprise's widened lids come back widened. Measured: surprise
+      // 29.7 %, no FAP flipped; fitted from the paper's 8 clicks, 71.3 % and both upper lids
+      // closing, fear's too.
+      if (r.expression == "fear" || r.expression == "surprise") EXPECT_EQ(r.flipped_tracked, 0);
+      if (r.expression == "surprise") EXPECT_LE(r.error_tracked, 0.45);
     }
     EXPECT_TRUE(fs::exists(out / "analysis_guard" / "roundtrip.md"));
   }
@@ -164,7 +171,8 @@ namespace {
 // A run that fails part-way (here: the population's manifest cannot be written, after its
 // frames were) reports the file and leaves nothing of its own behind; what was there stays.
 TEST(Demo, AFailedRunLeavesNothingBehind) {
-  const fs::path out = fs::temp_directory_path() / ("fapkit_demo_fail_" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("fapkit_demo_fail_" + std::to_string(::getpid()));
   fs::remove_all(out);
   fs::create_directories(out / "dataset" / "manifest.json");  // a folder where a file goes
   std::ofstream(out / "mine.txt") << "the user's";
@@ -178,7 +186,8 @@ TEST(Demo, AFailedRunLeavesNothingBehind) {
     EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
   }
   std::vector<std::string> left;
-  for (const auto& p : fs::recursive_directory_iterator(out)) left.push_back(fs::relative(p.path(), out).string());
+  for (const auto& p : fs::recursive_directory_iterator(out))
+    left.push_back(fs::relative(p.path(), out).string());
   std::sort(left.begin(), left.end());
   EXPECT_EQ(left, (std::vector<std::string>{"dataset", "dataset/manifest.json", "mine.txt"}));
   fs::remove_all(out);
