@@ -133,8 +133,7 @@ DynamicModel track_sequence(const fs::path& seq, const DatasetItem& item, const 
 }
 
 // Every sequence of `d` fitted from noisy `clicks` (fit_sequence; by default the paper's
-// few), in order — the clicks' noise is one random sequence — with
-// its truth.
+// few), in order — the clicks' noise is one random sequence — with its truth.
 struct Fits {
   std::vector<DynamicModel> truths;
   std::vector<FittedFace> faces;
