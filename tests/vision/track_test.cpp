@@ -13,6 +13,7 @@
 #include "error_message.h"
 #include "fapkit/analysis/dataset.h"
 #include "fapkit/analysis/encode.h"
+#include "fapkit/analysis/head_pose.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/base/error.h"
 #include "fapkit/face/model_io.h"
@@ -650,6 +651,13 @@ TEST_F(LandmarkTest, DlibFindsTheSyntheticFaceAndAnchoringRecoversABadStart) {
   EXPECT_LT(e_anchored.back(), 1.1 * e_plain.back());
   EXPECT_GE(summary.reinitialised, 1);
   EXPECT_FALSE(anchored.anchored.empty());
+  // With landmarks in the objective the head is read from the tracked eye corners and
+  // nose, as `import` reads a tool's landmarks (not the tracker's own pose).
+  const std::vector<Eigen::Vector3d> from_nodes =
+      head_from_nodes(anchored.frames, off.positions, builtin_face());
+  ASSERT_EQ(anchored.head.size(), from_nodes.size());
+  for (std::size_t f = 0; f < from_nodes.size(); ++f)
+    EXPECT_LT((anchored.head[f] - from_nodes[f]).norm(), 1e-9) << "frame " << f;
   EXPECT_EQ(read_dynamic_model(write_dynamic_model(anchored, nullptr)).anchored, anchored.anchored);
 }
 

@@ -441,6 +441,17 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
 
   if (o.method == TrackMethod::Model) {
     track_model(frames, model, init, o, sum, progress, out, frame, prev_grey);
+    // With landmarks in the objective, the eye corners and the nose are where the detector
+    // puts them, and the head is read from them as `import` reads a tool's landmarks
+    // (fapkit/analysis/head_pose.h). The tracker's own pose is solved with the FAPs and
+    // trades against them: on cap12_edit's frames 562–590 it turns to 18° where the nose
+    // and eye corners say 5°, and nose-bend and one-sided lid and lip FAPs make up the
+    // rest. Read from the nodes, the stream played back on the person's face (resynth)
+    // goes from 0.01105 to 0.01084 there. Without landmarks the nodes are only as good as
+    // the appearance fit, and the tracker's pose does better (TrackHeadPose: 20 against 22).
+    if (!o.landmark_model.empty() || o.landmarks)
+      if (auto head = head_from_nodes(out.frames, init.positions, model); !head.empty())
+        out.head = std::move(head);
   } else {
     track_klt(frames, model, o, sum, progress, out, pos, prev_grey, index);
     // Points, not a pose: the head's rotation read from the eye corners and the nose.
