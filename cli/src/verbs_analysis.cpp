@@ -67,7 +67,7 @@ void add_fit(CLI::App& app, std::vector<Verb>& verbs) {
 struct TrackArgs {
   pipeline::TrackOptions o;
   std::string method = "model", landmark_model = kDefaultLandmarkModel;
-  bool anchor = false, no_deform = false;
+  bool anchor = false, no_deform = false, flat_surface = false;
 };
 
 void print_track(const TrackArgs& a, const pipeline::TrackOptions& o,
@@ -150,6 +150,10 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
   cmd->add_option("--levels", flags.tracker.levels, "KLT pyramid levels")
       ->check(within(0, 8))
       ->capture_default_str();
+  cmd->add_flag("--flat-surface", a->flat_surface,
+                "model-based: the face is the flat triangles between the vertices, for frames "
+                "drawn from the control mesh as it is (fapkit synth, play --control-mesh); "
+                "default: the smooth surface play draws");
   cmd->add_option("--overlay", flags.overlay,
                   "the tracked wireframe on the video (.mkv/.mp4/.avi or a folder)");
   cmd->add_option(
@@ -189,6 +193,7 @@ void add_track(CLI::App& app, std::vector<Verb>& verbs) {
                      pipeline::TrackOptions o = a->o;
                      o.tracker.method = a->method == "klt" ? TrackMethod::Klt : TrackMethod::Model;
                      o.tracker.deform = !a->no_deform;
+                     o.tracker.smooth_surface = !a->flat_surface;
                      if (a->anchor) o.tracker.landmark_model = a->landmark_model;
                      o.compare_landmark_model = a->landmark_model;
                      ProgressBar bar("track");

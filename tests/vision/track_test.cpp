@@ -93,6 +93,9 @@ TEST_F(TrackTest, ModelBasedFollowsTheGroundTruth) {
     TrackOptions o;
     o.method = method;
     o.deform = deform;
+    // synth draws the control mesh as it is: the tracker takes the flat triangles it drew.
+    // (On the smooth surface the inner lower lip comes back −16 of 0, the jaw's drop 687.)
+    o.smooth_surface = false;
     TrackSummary summary;
     DynamicModel m = track(frames, builtin_face(), init, o, &summary);
     EXPECT_TRUE(summary.warnings.empty());
@@ -138,7 +141,9 @@ TEST(TrackPressedLips, FollowTheTruth) {
   const FittedFace init = read_fitted_face_file(seq / "fitted_truth.json");
   const DynamicModel truth = read_dynamic_model_file(seq / "truth.json");
   FrameSource frames((seq / "frames").string());
-  const DynamicModel model = track(frames, builtin_face(), init);
+  TrackOptions o;
+  o.smooth_surface = false;  // synth's flat triangles (on the smooth surface FAP 4 is 36)
+  const DynamicModel model = track(frames, builtin_face(), init, o);
   const FapStream from_track = encode_dynamic_model(model, builtin_face());
   const FapStream from_truth = encode_dynamic_model(truth, builtin_face());
   for (auto [fap, share] : {std::pair{4, 0.4}, std::pair{5, 0.5}}) {
@@ -205,13 +210,14 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (const FapFrame& f : s.frames)
         for (int fap : observable_faps(builtin_face()))
           if (std::abs(f.get(fap)) > worst) worst = std::abs(f.get(fap)), worst_fap = fap;
-      // The issue's ±20. Measured: 20 for the left upper lid at +0.15 rad of pitch with the
-      // other two angles (the full head's smooth lids foreshorten unlike the control mesh's
-      // flat triangles, and both lids read it alike), 18 at pitch alone, ≤ 12 elsewhere;
-      // 23 before the lids were coupled (TrackOptions::lid_coupling).
+      // The issue's ±20. Measured: 14 for the left upper lid at +0.15 rad of pitch (alone,
+      // and with the other two angles), ≤ 11 elsewhere. Before the tracker took the face as
+      // the smooth surface the player draws (TrackOptions::smooth_surface), 20: the full
+      // head's curved lids turned unlike the control mesh's flat triangles. 23 before the
+      // lids were coupled (TrackOptions::lid_coupling).
       std::printf("%s: worst expression FAP %d (%s) %.1f\n", name.c_str(), worst_fap,
                   std::string(fap_info(worst_fap).name).c_str(), worst);
-      EXPECT_LE(worst, 20) << name << ": " << fap_info(worst_fap).name;
+      EXPECT_LE(worst, 16) << name << ": " << fap_info(worst_fap).name;
     }
   fs::remove_all(dir);
 }
@@ -659,6 +665,43 @@ TEST_F(LandmarkTest, DlibFindsTheSyntheticFaceAndAnchoringRecoversABadStart) {
   for (std::size_t f = 0; f < from_nodes.size(); ++f)
     EXPECT_LT((anchored.head[f] - from_nodes[f]).norm(), 1e-9) << "frame " << f;
   EXPECT_EQ(read_dynamic_model(write_dynamic_model(anchored, nullptr)).anchored, anchored.anchored);
+}
+
+// A broad smile on a fitted face with its photo, the full head drawing the folds it makes
+// (the nasolabial line darkens beside each corner as it rises): the mouth's corners stay
+// where the lips meet, within 2.5 px of their 18 px of motion. Measured 1.5 and 1.8 px;
+// without the corners' search (the line between the lips followed to its end,
+// track_model_lips.cpp) 0.45 and 1.4: on this synthetic photo the search costs up to a
+// pixel. It is kept for real faces, where the template lets a smiling corner ride up the
+// cheek's fold: franck from 8 clicks, frames 3600–4200, the corner 8.4 0.083 of the
+// inter-ocular distance off face-api's without it, 0.049 with it (docs/figures.md).
+TEST(TrackMouthCorners, ASmileKeepsTheCornersOnTheLips) {
+  const fs::path dir = synth_one("fapkit_corner_test", "joy", 2);
+  const FittedFace face = read_fitted_face_file(dir / "p00_joy" / "fitted_truth.json");
+  const std::unique_ptr<Renderer> renderer = photo_renderer(face);
+  constexpr int kFrames = 12;
+  FapStream played;
+  for (int f = 0; f < kFrames; ++f) {
+    FapFrame frame;
+    frame.number = f;
+    const float k = static_cast<float>(f) / (kFrames - 1);
+    for (int fap : {12, 13, 59, 60}) frame.set(fap, 300 * k);
+    for (int fap : {6, 7, 53, 54}) frame.set(fap, 150 * k);
+    for (int fap : {41, 42}) frame.set(fap, 200 * k);
+    played.frames.push_back(frame);
+  }
+  const Animation truth = apply_stream(played, builtin_face(), face);
+  FrameSource source(play_to_frames(played, face, *renderer, dir / "smile").string());
+  const DynamicModel m = track(source, builtin_face(), face);
+  for (const char* corner : {"8.3", "8.4"}) {
+    const int v = builtin_face().fdp.at(corner)[0];
+    const double moved =
+        (truth.frames.back().row(v) - truth.frames.front().row(v)).head<2>().norm();
+    const double off = (m.frames.back().row(v) - truth.frames.back().row(v).head<2>()).norm();
+    EXPECT_GT(moved, 15) << corner;
+    EXPECT_LT(off, 2.5) << corner << " of " << moved << " px";
+  }
+  fs::remove_all(dir);
 }
 
 // Real video (scripts/fetch-real-media.sh DIR; FAPKIT_MEDIA=DIR): on franck.mp4's smooth

@@ -72,6 +72,7 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
           double v = 0, dx = 0, dy = 0;
           const Level& lv = levels[l];
           if (!sample_at(lv, x - lv.origin.x, y - lv.origin.y, v, dx, dy)) continue;
+
           if (std::hypot(dx, dy) < o.min_gradient) continue;  // flat: says nothing about motion
           const Eigen::Vector2d at = (p / s - center) / light_scale;
           samples[l].push_back(
@@ -83,6 +84,7 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
         }
     }
   }
+  if (o.smooth_surface) build_stencils(levels, model);
   std::vector<std::array<int, 2>> pairs;
   for (const Triangle& t : model.triangles)
     for (int i = 0; i < 3; ++i)
@@ -91,6 +93,75 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   blocks = pairs;
+}
+
+void ModelTracker::Impl::build_stencils(const Level (&levels)[kLevels], const FaceModel& model) {
+  HeadOptions ho;
+  ho.closed_head = false;  // the face alone
+  const HeadMesh head = build_head(model, ho);
+  const int fv = head.face_vertices;
+  if (fv <= 0) return;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = head.from_control.topRows(fv);
+  const Eigen::MatrixXd refined = rows * Eigen::MatrixXd(neutral);  // fv × 2, pixels
+  for (int l = 0; l < kLevels; ++l) {
+    const double s = 1.0 / (1 << l);
+    const Level& lv = levels[l];
+    // Which refined triangle covers each pixel of the level (its index + 1; 0: none).
+    cv::Mat owner = cv::Mat::zeros(lv.image.rows, lv.image.cols, CV_32S);
+    for (std::size_t t = 0; t < head.triangles.size(); ++t) {
+      const HeadPart part = head.parts[t];
+      if (part != HeadPart::Skin && part != HeadPart::Lip) continue;
+      const Triangle& tri = head.triangles[t];
+      if (tri[0] >= fv || tri[1] >= fv || tri[2] >= fv) continue;
+      cv::Point pts[3];
+      for (int i = 0; i < 3; ++i)
+        pts[i] = {static_cast<int>(std::lround(s * refined(tri[i], 0) - lv.origin.x)),
+                  static_cast<int>(std::lround(s * refined(tri[i], 1) - lv.origin.y))};
+      cv::fillConvexPoly(owner, pts, 3, cv::Scalar(static_cast<int>(t) + 1));
+    }
+    stencil_start[l].assign(1, 0);
+    stencils[l].clear();
+    std::vector<std::pair<int, double>> acc;
+    for (const Sample& q : samples[l]) {
+      const Eigen::Vector2d p = q.b[0] * neutral.row(q.v[0]).transpose() +
+                                q.b[1] * neutral.row(q.v[1]).transpose() +
+                                q.b[2] * neutral.row(q.v[2]).transpose();  // full-resolution pixels
+      const int cx = static_cast<int>(std::lround(s * p.x() - lv.origin.x));
+      const int cy = static_cast<int>(std::lround(s * p.y() - lv.origin.y));
+      acc.clear();
+      bool placed = false;
+      if (cx >= 0 && cy >= 0 && cx < owner.cols && cy < owner.rows)
+        if (const int id = owner.at<int>(cy, cx); id > 0) {
+          const Triangle& tri = head.triangles[static_cast<std::size_t>(id - 1)];
+          const Eigen::Vector2d a = refined.row(tri[0]).transpose(),
+                                b = refined.row(tri[1]).transpose(),
+                                c = refined.row(tri[2]).transpose();
+          Eigen::Matrix2d m;
+          m << b - a, c - a;
+          if (std::abs(m.determinant()) > 1e-9) {
+            const Eigen::Vector2d w = m.inverse() * (p - a);
+            const double bw[3] = {1 - w.sum(), w(0), w(1)};
+            if (std::min({bw[0], bw[1], bw[2]}) > -0.5) {  // the pixel's rounding: nearly inside
+              for (int i = 0; i < 3; ++i)
+                for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(rows, tri[i]);
+                     it; ++it)
+                  acc.emplace_back(static_cast<int>(it.col()), bw[i] * it.value());
+              placed = true;
+            }
+          }
+        }
+      if (!placed)
+        for (int i = 0; i < 3; ++i) acc.emplace_back(q.v[i], q.b[i]);
+      std::sort(acc.begin(), acc.end());
+      for (std::size_t i = 0; i < acc.size();) {
+        double w = 0;
+        const int v = acc[i].first;
+        for (; i < acc.size() && acc[i].first == v; ++i) w += acc[i].second;
+        if (std::abs(w) > 1e-6) stencils[l].push_back({v, static_cast<float>(w)});
+      }
+      stencil_start[l].push_back(static_cast<std::uint32_t>(stencils[l].size()));
+    }
+  }
 }
 
 Eigen::MatrixXd ModelTracker::Impl::vertex_hessian_times(const Eigen::MatrixXd& B) const {
@@ -139,6 +210,7 @@ void ModelTracker::Impl::add_landmark_term(const Points2& P) {
 void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Residuals& r) const {
   const double s = 1.0 / (1 << l);
   const std::vector<Sample>& S = samples[l];
+  const bool use_stencil = stencil_start[l].size() == S.size() + 1;
   r.res.assign(S.size(), 0);
   r.gx.assign(S.size(), 0);
   r.gy.assign(S.size(), 0);
@@ -147,10 +219,17 @@ void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Res
   const Light slope = theta.segment<kLight>(photo() + 2);
   for (std::size_t j = 0; j < S.size(); ++j) {
     const Sample& q = S[j];
-    const double x =
-        s * (q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0)) - lv.origin.x;
-    const double y =
-        s * (q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1)) - lv.origin.y;
+    double px = 0, py = 0;
+    if (use_stencil) {
+      for (std::uint32_t k = stencil_start[l][j]; k < stencil_start[l][j + 1]; ++k) {
+        const Stencil& w = stencils[l][k];
+        px += w.weight * P(w.vertex, 0), py += w.weight * P(w.vertex, 1);
+      }
+    } else {
+      px = q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0);
+      py = q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1);
+    }
+    const double x = s * px - lv.origin.x, y = s * py - lv.origin.y;
     double v = 0, dx = 0, dy = 0;
     r.valid[j] = sample_at(lv, x, y, v, dx, dy);
     r.res[j] = r.valid[j] ? v - ((gain + slope.dot(light_at(q))) * q.t + bias) : 0;
@@ -227,6 +306,15 @@ void ModelTracker::Impl::add_pulls(int l, const Points2& P) {
     for (const LipTarget& t : lip_targets) {
       HP(2 * t.vertex + 1, 2 * t.vertex + 1) += stiff;
       gP(2 * t.vertex + 1) += stiff * (P(t.vertex, 1) - t.y);
+    }
+  }
+  if (l == 0 && !corner_targets.empty()) {
+    const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
+    for (const auto& [v, target] : corner_targets) {
+      HP(2 * v, 2 * v) += stiff;
+      HP(2 * v + 1, 2 * v + 1) += stiff;
+      gP(2 * v) += stiff * (P(v, 0) - target.x());
+      gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
     }
   }
 }
@@ -456,6 +544,7 @@ ModelTracker::ModelTracker(const FaceModel& model, const FittedFace& init,
   m.build_samples(levels, model);
   m.find_slit_samples();
   m.find_lip_pairs(model, levels[0]);
+  m.find_corners(model, levels[0]);
   m.local = Points2::Zero(m.n, 2);
   if (m.o.local_iterations > 0) m.make_membrane(model);
   if (m.samples[0].size() < 100)
@@ -497,6 +586,7 @@ Points2 ModelTracker::update(const cv::Mat& grey, double* residual, bool* lost,
     double rms = 0;
     for (int l = kLevels - 1; l >= 0; --l) {
       if (l == 0) m.measure_lips(levels[0], m.shape(m.theta));
+      if (l == 0) m.measure_corners(levels[0], m.shape(m.theta));
       rms = m.align(levels[l], l, m.o.iterations);
     }
     if (m.o.local_iterations > 0 && std::isfinite(rms)) {

@@ -39,6 +39,7 @@
 #include "fapkit/analysis/encode.h"
 #include "fapkit/base/error.h"
 #include "fapkit/face/animate.h"
+#include "fapkit/face/head.h"
 #include "fapkit/fap/human_range.h"
 #include "fapkit/vision/track.h"
 #include "track_internal.h"
@@ -166,6 +167,17 @@ struct ModelTracker::Impl {
   double center_z = 0;           // the neutral's mean depth: the rotation's centre
   double light_scale = 1;        // the neutral's RMS radius: the light's slopes per radius
   std::vector<Sample> samples[kLevels];
+  // Where each sample sits on the smooth face the player draws (the butterfly-refined
+  // surface, fapkit/face/head.h), as weights over the control vertices: its place in a
+  // frame is Σ w P (the refinement is affine-invariant, so it commutes with the pose and
+  // the camera). A flat triangle's interior lies off that surface by up to a few pixels
+  // where the face curves (lids, nose, lips), and a turn shows it.
+  struct Stencil {
+    int vertex;
+    float weight;
+  };
+  std::vector<std::uint32_t> stencil_start[kLevels];  // per sample, into stencils; one past
+  std::vector<Stencil> stencils[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)
   Eigen::VectorXd theta;                   // tx, ty, ρ, roll, yaw, pitch, a_1..a_K, g, b
   Eigen::VectorXd previous;                // theta one frame earlier
@@ -216,6 +228,7 @@ struct ModelTracker::Impl {
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& th) const;
 
   void build_samples(const Level (&levels)[kLevels], const FaceModel& model);
+  void build_stencils(const Level (&levels)[kLevels], const FaceModel& model);
 
   // The inner lips border the mouth's dark opening, not the template's skin, so the
   // template alone leaves them unseen: each facing pair of inner-lip points (2.2/2.3,
@@ -256,6 +269,21 @@ struct ModelTracker::Impl {
   void find_lip_pairs(const FaceModel& model, const Level& neutral_level);
 
   void measure_lips(const Level& lv, const Points2& P);
+
+  // The mouth's corners are where the dark line between the lips ends. Each outer corner
+  // (8.3, 8.4) is found by following that line outward from the inner lips' midpoints on
+  // its side (2.6/2.8, 2.7/2.9), and pulled there: the template alone lets a smiling corner
+  // ride up the cheek with the fold that forms beside it.
+  struct Corner {
+    int vertex, upper, lower;  // the corner and its side's inner-lip pair
+    double threshold;          // between the line's shade and the skin's beyond, at neutral
+    Eigen::Vector2d offset;    // the corner from the line's end at neutral, along and across
+                               // the line, per pixel of the corner's distance from the pair
+  };
+  std::vector<Corner> corners;
+  std::vector<std::pair<int, Eigen::Vector2d>> corner_targets;
+  void find_corners(const FaceModel& model, const Level& neutral_level);
+  void measure_corners(const Level& lv, const Points2& P);
 
   // H_P B over the nonzero blocks only: vertex pairs of a triangle, and the photometric
   // rows. Row-major, and each 2 × 2 block written out: a thousand tiny products a step

@@ -22,7 +22,8 @@ void ModelTracker::Impl::find_slit(const FaceModel& model) {
   }
 }
 
-bool ModelTracker::Impl::folded_under(const Sample& q, const Points2& P, const Eigen::VectorXd& z) const {
+bool ModelTracker::Impl::folded_under(const Sample& q, const Points2& P,
+                                      const Eigen::VectorXd& z) const {
   const int own = slit_of[static_cast<std::size_t>(q.tri)];
   double x = 0, y = 0, d = 0;
   for (int i = 0; i < 3; ++i)
@@ -80,8 +81,8 @@ void ModelTracker::Impl::find_lip_pairs(const FaceModel& model, const Level& neu
     double lip = 0;
     int k = 0;
     for (double off : {-2.0, 2.0})
-      if (sample_at(neutral_level, x - neutral_level.origin.x, y + off - neutral_level.origin.y,
-                    v, dx, dy))
+      if (sample_at(neutral_level, x - neutral_level.origin.x, y + off - neutral_level.origin.y, v,
+                    dx, dy))
         lip += v, ++k;
     if (k == 0) continue;
     lip_pairs.push_back({a, b});
@@ -97,8 +98,7 @@ void ModelTracker::Impl::measure_lips(const Level& lv, const Points2& P) {
   for (std::size_t p = 0; p < lip_pairs.size(); ++p) {
     const auto [u, l] = lip_pairs[p];
     const int col = static_cast<int>(std::lround((P(u, 0) + P(l, 0)) / 2 - lv.origin.x));
-    const int r0 =
-        static_cast<int>(std::floor(std::min({top_y, P(u, 1), P(l, 1)}) - lv.origin.y));
+    const int r0 = static_cast<int>(std::floor(std::min({top_y, P(u, 1), P(l, 1)}) - lv.origin.y));
     const int r1 =
         static_cast<int>(std::ceil(std::max({bottom_y, P(u, 1), P(l, 1)}) - lv.origin.y));
     if (col < 0 || col >= lv.image.cols || r0 < 1 || r1 >= lv.image.rows - 1) continue;
@@ -125,6 +125,106 @@ void ModelTracker::Impl::measure_lips(const Level& lv, const Points2& P) {
     }
     // No opening: the lips touch or press together, which the image does not measure;
     // the template's evidence alone places them.
+  }
+}
+
+namespace {
+
+// The line between the lips followed from `from` towards `to` and on to `reach` × their
+// distance, a pixel a step: at each step the darkest place across the line within ±2 px,
+// the line's course turning by at most half a pixel a step (so it stays with the lips and
+// does not climb the cheek's fold). Returns each step's place and shade.
+std::vector<std::pair<Eigen::Vector2d, double>> follow_line(const Level& lv, Eigen::Vector2d from,
+                                                            Eigen::Vector2d to, double reach) {
+  std::vector<std::pair<Eigen::Vector2d, double>> out;
+  const double length = (to - from).norm();
+  if (length < 3) return out;
+  const Eigen::Vector2d d = (to - from) / length, across(-d.y(), d.x());
+  Eigen::Vector2d at = from;
+  for (int t = 0; t <= static_cast<int>(reach * length); ++t) {
+    double best = std::numeric_limits<double>::infinity(), best_off = 0;
+    for (double off = -2; off <= 2; off += 0.5) {
+      const Eigen::Vector2d q = at + off * across;
+      double v = 0, dx = 0, dy = 0;
+      if (!sample_at(lv, q.x() - lv.origin.x, q.y() - lv.origin.y, v, dx, dy)) return out;
+      if (v < best) best = v, best_off = off;
+    }
+    at += std::clamp(best_off, -0.5, 0.5) * across;
+    out.emplace_back(at, best);
+    at += d;
+  }
+  return out;
+}
+
+double median_shade(const std::vector<std::pair<Eigen::Vector2d, double>>& line, std::size_t a,
+                    std::size_t b) {
+  std::vector<double> v;
+  for (std::size_t i = a; i < std::min(b, line.size()); ++i) v.push_back(line[i].second);
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The line's end: where it first reaches the skin's shade for three steps in a row, past
+// half-way and within [0.75, 1.4] × the corner's distance; none elsewhere.
+std::optional<Eigen::Vector2d> line_end(const std::vector<std::pair<Eigen::Vector2d, double>>& line,
+                                        double threshold, double length) {
+  for (std::size_t t = static_cast<std::size_t>(length / 2); t + 2 < line.size(); ++t) {
+    if (line[t].second < threshold || line[t + 1].second < threshold ||
+        line[t + 2].second < threshold)
+      continue;
+    const double reached = static_cast<double>(t) / length;
+    if (reached > 0.75 && reached < 1.4 && t > 0) return 0.5 * (line[t - 1].first + line[t].first);
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+constexpr double kReach = 1.6;   // the line is followed to this × the corner's distance
+constexpr double kContrast = 8;  // grey levels between line and skin at neutral, at least
+
+}  // namespace
+
+void ModelTracker::Impl::find_corners(const FaceModel& model, const Level& neutral_level) {
+  auto vertex = [&](const char* name) {
+    const auto it = model.fdp.find(name);
+    return it == model.fdp.end() || it->second.size() != 1 ? -1 : it->second[0];
+  };
+  for (auto [c, u, l] : {std::tuple{"8.3", "2.6", "2.8"}, {"8.4", "2.7", "2.9"}}) {
+    const int corner = vertex(c), upper = vertex(u), lower = vertex(l);
+    if (corner < 0 || upper < 0 || lower < 0) continue;
+    const Eigen::Vector2d from = 0.5 * (neutral.row(upper) + neutral.row(lower)).transpose();
+    const Eigen::Vector2d to = neutral.row(corner).transpose();
+    const auto line = follow_line(neutral_level, from, to, kReach);
+    const auto length = static_cast<std::size_t>((to - from).norm());
+    const double dark = median_shade(line, length / 2, 9 * length / 10);
+    const double skin = median_shade(line, 23 * length / 20, 3 * length / 2);
+    if (!(skin - dark >= kContrast)) continue;
+    Corner k{corner, upper, lower, 0.5 * (dark + skin), {}};
+    const auto end = line_end(line, k.threshold, (to - from).norm());
+    if (!end) continue;
+    const Eigen::Vector2d d = (to - from).normalized(), across(-d.y(), d.x());
+    k.offset = Eigen::Vector2d((to - *end).dot(d), (to - *end).dot(across)) / (to - from).norm();
+    corners.push_back(k);
+  }
+}
+
+void ModelTracker::Impl::measure_corners(const Level& lv, const Points2& P) {
+  corner_targets.clear();
+  // A landmark detector's corners, where it gives them, are where people mark a corner:
+  // the line's end is for the frames without (pulled to both, the README path's track
+  // lies further from face-api's corners: cap12_edit 0.0296 against 0.0275).
+  if (!landmarks.empty() || !anchors.empty()) return;
+  for (const Corner& c : corners) {
+    const Eigen::Vector2d from = 0.5 * (P.row(c.upper) + P.row(c.lower)).transpose();
+    const Eigen::Vector2d to = P.row(c.vertex).transpose();
+    const auto line = follow_line(lv, from, to, kReach);
+    const double length = (to - from).norm();
+    const auto end = line_end(line, c.threshold, length);
+    if (!end) continue;
+    const Eigen::Vector2d d = (to - from) / length, across(-d.y(), d.x());
+    corner_targets.emplace_back(c.vertex,
+                                *end + length * (c.offset.x() * d + c.offset.y() * across));
   }
 }
 

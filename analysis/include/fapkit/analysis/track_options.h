@@ -31,6 +31,14 @@ struct TrackOptions {
   double lip_weight =
       1.0;                // pull of the inner lips to the mouth opening's edges (× mean curvature)
   double lip_dark = 0.6;  // the opening is darker than this share of the lips' shade
+  // The face between the mesh's vertices: the smooth surface the player draws (the
+  // butterfly-refined face of fapkit/face/head.h, interpolating every vertex), or the flat
+  // triangles, for frames drawn from the control mesh as it is (`fapkit synth`, `play
+  // --control-mesh`). A face curves between the vertices, by a few pixels at the lids, the
+  // nose and the lips; a flat triangle's texture, turned, lands where that curve does not.
+  // Measured smooth against flat: TrackHeadPose's worst expression FAP 14 against 20;
+  // franck from 8 clicks, the worst 600-frame block 1.22 against 1.27 × the first.
+  bool smooth_surface = true;
   // Anchoring (model-based): dlib's 68 landmarks detected every `anchor_every` frames, and
   // whenever the residual exceeds `anchor_residual` × its running median, pull the face
   // (eye corners, nose, mouth corners) to them. Empty model path: no anchoring.
