@@ -74,11 +74,15 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
       EXPECT_LE(r.error_truth, 0.15);
       EXPECT_EQ(r.flipped_truth, 0);
       // Fitted as the README's path fits a person, the built-in face's lids sit on
-      // Candide's: fear's and surprise's widened lids come back widened. Measured: surprise
-      // 29.7 %, no FAP flipped; fitted from the paper's 8 clicks, 71.3 % and both upper lids
-      // closing, fear's too.
-      if (r.expression == "fear" || r.expression == "surprise") EXPECT_EQ(r.flipped_tracked, 0);
-      if (r.expression == "surprise") EXPECT_LE(r.error_tracked, 0.45);
+      // Candide's: fear's and surprise's widened lids come back widened (fitted from the
+      // paper's 8 clicks, surprise 71.3 % with both upper lids closing, fear's too). Tracked
+      // on the smooth surface with the mouth's corners found where the lips' line ends, joy's
+      // corners rise with Candide's: no FAP flips in any expression, joy 18.7 % and surprise
+      // 25.6 % on this quick run (the full demo's joy: 75.7 % with 8 FAPs flipped before,
+      // 15.3 % and none after).
+      EXPECT_EQ(r.flipped_tracked, 0);
+      if (r.expression == "surprise") EXPECT_LE(r.error_tracked, 0.35);
+      if (r.expression == "joy") EXPECT_LE(r.error_tracked, 0.3);
     }
     EXPECT_TRUE(fs::exists(out / "analysis_guard" / "roundtrip.md"));
   }
