@@ -72,7 +72,6 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
           double v = 0, dx = 0, dy = 0;
           const Level& lv = levels[l];
           if (!sample_at(lv, x - lv.origin.x, y - lv.origin.y, v, dx, dy)) continue;
-
           if (std::hypot(dx, dy) < o.min_gradient) continue;  // flat: says nothing about motion
           const Eigen::Vector2d at = (p / s - center) / light_scale;
           samples[l].push_back(

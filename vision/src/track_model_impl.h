@@ -171,7 +171,9 @@ struct ModelTracker::Impl {
   // surface, fapkit/face/head.h), as weights over the control vertices: its place in a
   // frame is Σ w P (the refinement is affine-invariant, so it commutes with the pose and
   // the camera). A flat triangle's interior lies off that surface by up to a few pixels
-  // where the face curves (lids, nose, lips), and a turn shows it.
+  // where the face curves (lids, nose, lips), and a turn shows it. The residuals are read
+  // there; the normal equations keep the flat triangle's three weights (Sample::b), an
+  // approximate Jacobian whose fixed point is the same where the image matches.
   struct Stencil {
     int vertex;
     float weight;

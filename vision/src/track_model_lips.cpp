@@ -196,15 +196,17 @@ void ModelTracker::Impl::find_corners(const FaceModel& model, const Level& neutr
     const Eigen::Vector2d from = 0.5 * (neutral.row(upper) + neutral.row(lower)).transpose();
     const Eigen::Vector2d to = neutral.row(corner).transpose();
     const auto line = follow_line(neutral_level, from, to, kReach);
-    const auto length = static_cast<std::size_t>((to - from).norm());
-    const double dark = median_shade(line, length / 2, 9 * length / 10);
-    const double skin = median_shade(line, 23 * length / 20, 3 * length / 2);
+    const double length = (to - from).norm();
+    const auto steps = static_cast<std::size_t>(length);
+    // The line's shade before the corner, the skin's beyond it.
+    const double dark = median_shade(line, steps / 2, 9 * steps / 10);
+    const double skin = median_shade(line, 23 * steps / 20, 3 * steps / 2);
     if (!(skin - dark >= kContrast)) continue;
     Corner k{corner, upper, lower, 0.5 * (dark + skin), {}};
-    const auto end = line_end(line, k.threshold, (to - from).norm());
+    const auto end = line_end(line, k.threshold, length);
     if (!end) continue;
-    const Eigen::Vector2d d = (to - from).normalized(), across(-d.y(), d.x());
-    k.offset = Eigen::Vector2d((to - *end).dot(d), (to - *end).dot(across)) / (to - from).norm();
+    const Eigen::Vector2d d = (to - from) / length, across(-d.y(), d.x());
+    k.offset = Eigen::Vector2d((to - *end).dot(d), (to - *end).dot(across)) / length;
     corners.push_back(k);
   }
 }
