@@ -448,7 +448,8 @@ DynamicModel track(FrameSource& frames, const FaceModel& model, const FittedFace
     // and eye corners say 5°, and nose-bend and one-sided lid and lip FAPs make up the
     // rest. Read from the nodes, the stream played back on the person's face (resynth)
     // goes from 0.01105 to 0.01084 there. Without landmarks the nodes are only as good as
-    // the appearance fit, and the tracker's pose does better (TrackHeadPose: 20 against 22).
+    // the appearance fit, and the tracker's pose does better (TrackHeadPose's worst
+    // expression FAP: 14 against 16 read from the nodes; on flat triangles, 20 against 22).
     if (!o.landmark_model.empty() || o.landmarks)
       if (auto head = head_from_nodes(out.frames, init.positions, model); !head.empty())
         out.head = std::move(head);
