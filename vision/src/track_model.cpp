@@ -83,7 +83,7 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
         }
     }
   }
-  if (o.smooth_surface) build_stencils(levels, model);
+  build_stencils(levels, model);
   std::vector<std::array<int, 2>> pairs;
   for (const Triangle& t : model.triangles)
     for (int i = 0; i < 3; ++i)
@@ -97,10 +97,12 @@ void ModelTracker::Impl::build_samples(const Level (&levels)[kLevels], const Fac
 void ModelTracker::Impl::build_stencils(const Level (&levels)[kLevels], const FaceModel& model) {
   HeadOptions ho;
   ho.closed_head = false;  // the face alone
-  const HeadMesh head = build_head(model, ho);
+  // Flat (TrackOptions::smooth_surface false): no refined face, every sample on its triangle.
+  const HeadMesh head = o.smooth_surface ? build_head(model, ho) : HeadMesh{};
   const int fv = head.face_vertices;
-  if (fv <= 0) return;
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = head.from_control.topRows(fv);
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows =
+      fv > 0 ? Eigen::SparseMatrix<double, Eigen::RowMajor>(head.from_control.topRows(fv))
+             : Eigen::SparseMatrix<double, Eigen::RowMajor>(0, n);
   const Eigen::MatrixXd refined = rows * Eigen::MatrixXd(neutral);  // fv × 2, pixels
   for (int l = 0; l < kLevels; ++l) {
     const double s = 1.0 / (1 << l);
@@ -209,7 +211,6 @@ void ModelTracker::Impl::add_landmark_term(const Points2& P) {
 void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Residuals& r) const {
   const double s = 1.0 / (1 << l);
   const std::vector<Sample>& S = samples[l];
-  const bool use_stencil = stencil_start[l].size() == S.size() + 1;
   r.res.assign(S.size(), 0);
   r.gx.assign(S.size(), 0);
   r.gy.assign(S.size(), 0);
@@ -219,14 +220,9 @@ void ModelTracker::Impl::residuals(const Level& lv, int l, const Points2& P, Res
   for (std::size_t j = 0; j < S.size(); ++j) {
     const Sample& q = S[j];
     double px = 0, py = 0;
-    if (use_stencil) {
-      for (std::uint32_t k = stencil_start[l][j]; k < stencil_start[l][j + 1]; ++k) {
-        const Stencil& w = stencils[l][k];
-        px += w.weight * P(w.vertex, 0), py += w.weight * P(w.vertex, 1);
-      }
-    } else {
-      px = q.b[0] * P(q.v[0], 0) + q.b[1] * P(q.v[1], 0) + q.b[2] * P(q.v[2], 0);
-      py = q.b[0] * P(q.v[0], 1) + q.b[1] * P(q.v[1], 1) + q.b[2] * P(q.v[2], 1);
+    for (std::uint32_t k = stencil_start[l][j]; k < stencil_start[l][j + 1]; ++k) {
+      const Stencil& w = stencils[l][k];
+      px += w.weight * P(w.vertex, 0), py += w.weight * P(w.vertex, 1);
     }
     const double x = s * px - lv.origin.x, y = s * py - lv.origin.y;
     double v = 0, dx = 0, dy = 0;

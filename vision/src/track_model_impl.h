@@ -178,6 +178,7 @@ struct ModelTracker::Impl {
     int vertex;
     float weight;
   };
+  // On flat triangles each stencil is the sample's own three weights.
   std::vector<std::uint32_t> stencil_start[kLevels];  // per sample, into stencils; one past
   std::vector<Stencil> stencils[kLevels];
   std::vector<std::array<int, 2>> blocks;  // vertex pairs sharing a triangle (u ≤ v), and (u, u)

@@ -4,6 +4,16 @@
 
 namespace fapkit {
 
+namespace {
+
+// The one vertex of FDP point `name`, or −1 (absent, or a mean of several).
+int single_vertex(const FaceModel& model, const char* name) {
+  const auto it = model.fdp.find(name);
+  return it == model.fdp.end() || it->second.size() != 1 ? -1 : it->second[0];
+}
+
+}  // namespace
+
 void ModelTracker::Impl::find_slit(const FaceModel& model) {
   std::vector<char> inner(static_cast<std::size_t>(n), 0);
   for (const char* name : {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9"}) {
@@ -65,10 +75,7 @@ void ModelTracker::Impl::hide_overlapped(int l, const Points2& P, std::vector<ch
 }
 
 void ModelTracker::Impl::find_lip_pairs(const FaceModel& model, const Level& neutral_level) {
-  auto vertex = [&](const char* name) {
-    const auto it = model.fdp.find(name);
-    return it == model.fdp.end() || it->second.size() != 1 ? -1 : it->second[0];
-  };
+  auto vertex = [&](const char* name) { return single_vertex(model, name); };
   outer_top = vertex("8.1");
   outer_bottom = vertex("8.2");
   if (outer_top < 0 || outer_bottom < 0) return;
@@ -186,10 +193,7 @@ constexpr double kContrast = 8;  // grey levels between line and skin at neutral
 }  // namespace
 
 void ModelTracker::Impl::find_corners(const FaceModel& model, const Level& neutral_level) {
-  auto vertex = [&](const char* name) {
-    const auto it = model.fdp.find(name);
-    return it == model.fdp.end() || it->second.size() != 1 ? -1 : it->second[0];
-  };
+  auto vertex = [&](const char* name) { return single_vertex(model, name); };
   for (auto [c, u, l] : {std::tuple{"8.3", "2.6", "2.8"}, {"8.4", "2.7", "2.9"}}) {
     const int corner = vertex(c), upper = vertex(u), lower = vertex(l);
     if (corner < 0 || upper < 0 || lower < 0) continue;
