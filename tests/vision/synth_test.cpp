@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include "fapkit/face/model_io.h"
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
 #include "fapkit/base/error.h"
+#include "fapkit/face/model_io.h"
+#include "shared_data.h"
 
 namespace fapkit {
 namespace {
@@ -59,6 +63,39 @@ TEST(Synth, PersonsDifferInShapeNotTopology) {
   cv::Scalar mean, sd;
   cv::meanStdDev(tex, mean, sd);
   EXPECT_GT(sd[1], 8) << "the texture needs detail for KLT";
+}
+
+// The eyes are painted where the model's pupils are. Candide-3's pupil (3.5) is the mean
+// of its iris's four corners; painted at the first corner alone, its eyes sat half an iris
+// off their lids, and its true lid motion moved only the white.
+TEST(Synth, EyesArePaintedOnTheModelsPupils) {
+  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  if (!std::filesystem::exists(candide))
+    GTEST_SKIP() << "needs " << candide << " (../shared/models)";
+  SynthOptions o;
+  o.persons = 1;
+  const Person p = make_persons(o)[0];
+  for (const FaceModel& m : {builtin_face(), load_face_model(candide.string())}) {
+    constexpr int kSize = 512;
+    const cv::Mat tex = skin_texture(m, p, kSize);
+    for (const char* pupil : {"3.5", "3.6"}) {
+      const Eigen::Vector3d c = *m.fdp_position(pupil);
+      double u = 0, v = 0;
+      int k = 0;
+      for (const int i : m.fdp.at(pupil)) u += m.uvs[i].x(), v += m.uvs[i].y(), ++k;
+      const cv::Point2d at(u / k * kSize, (1 - v / k) * kSize);
+      // The darkest pixels near the pupil: the painted pupil's disc.
+      const int r = kSize / 12;
+      const cv::Rect box(static_cast<int>(at.x) - r, static_cast<int>(at.y) - r, 2 * r, 2 * r);
+      cv::Mat grey;
+      cv::cvtColor(tex(box & cv::Rect(0, 0, kSize, kSize)), grey, cv::COLOR_BGR2GRAY);
+      const cv::Mat dark = grey < 30;
+      const cv::Moments mo = cv::moments(dark, true);
+      ASSERT_GT(mo.m00, 4) << m.name << " " << pupil << ": no pupil painted near " << c.transpose();
+      const cv::Point2d centre(box.x + mo.m10 / mo.m00, box.y + mo.m01 / mo.m00);
+      EXPECT_LT(cv::norm(centre - at), 1.5) << m.name << " " << pupil;
+    }
+  }
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 #include <opencv2/imgproc.hpp>
 #include <tuple>
 
-#include "fapkit/face/deform.h"
 #include "fapkit/base/error.h"
+#include "fapkit/face/deform.h"
 
 namespace fapkit {
 
@@ -218,9 +218,14 @@ cv::Mat skin_texture(const FaceModel& m, const Person& p, int size) {
                cv::Scalar(p.skin[0] * 0.75, p.skin[1] * 0.7, p.skin[2] * 0.72), cv::FILLED,
                cv::LINE_AA);
   }
+  // The texture's points as a shape, so that an FDP point on several vertices (Candide-3's
+  // pupil: its iris's four corners) is their mean, as everywhere (FaceModel::fdp_position).
+  Vertices texture_xy = Vertices::Zero(m.vertex_count(), 3);
+  for (int v = 0; v < m.vertex_count(); ++v)
+    texture_xy.row(v) << m.uvs[v].x() * size, (1 - m.uvs[v].y()) * size, 0;
   const TexturePoint px = [&](const char* fdp) {
-    const auto& v = m.fdp.at(fdp)[0];
-    return cv::Point2d(m.uvs[v].x() * size, (1 - m.uvs[v].y()) * size);
+    const Eigen::Vector3d p = *m.fdp_position(fdp, texture_xy);
+    return cv::Point2d(p.x(), p.y());
   };
   const double scale = size / 3.0;  // about one eye distance in texture pixels
   // Brows: dark strokes through the brow points.
