@@ -11,7 +11,6 @@
 #include <regex>
 #include <sstream>
 
-#include "fapkit/base/file_io.h"
 #include "fapkit/fap/fap_io.h"
 #include "fapkit/fap/validate.h"
 #include "fapkit/player/face_judge.h"
@@ -78,24 +77,14 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
       // Candide's: fear's and surprise's widened lids come back widened (fitted from the
       // paper's 8 clicks, surprise 71.3 % with both upper lids closing, fear's too). Tracked
       // on the smooth surface with the mouth's corners found where the lips' line ends, joy's
-      // corners rise with Candide's (the full demo's joy: 75.7 % with 8 FAPs flipped before,
-      // 15.3 % and none after; this quick run 20.2 %).
+      // corners rise with Candide's: no FAP flips in any expression, joy 20.6 % and surprise
+      // 24.2 % on this quick run (the full demo's joy: 75.7 % with 8 FAPs flipped before,
+      // 16.8 % and none after).
+      EXPECT_EQ(r.flipped_tracked, 0);
       if (r.expression == "surprise") EXPECT_LE(r.error_tracked, 0.35);
       if (r.expression == "joy") EXPECT_LE(r.error_tracked, 0.3);
     }
-    // No FAP flips but, on this quick run's small faces, anger's pressed lips: FAPs 4 and 5
-    // at 80 MNS move the lips 1.3 px at 320×240 (the full demo flips none).
-    const std::string table = read_file(out / "analysis_guard" / "roundtrip.md");
-    const std::regex flipped(R"(\| (\d+) \| [a-z_]+ \|[^\n]*\(flipped\))");
-    std::string expression;
-    std::istringstream lines(table);
-    for (std::string line; std::getline(lines, line);) {
-      if (line.rfind("### ", 0) == 0) expression = line.substr(4, line.find(':') - 4);
-      std::smatch m;
-      if (!std::regex_search(line, m, flipped)) continue;
-      const int fap = std::stoi(m[1]);
-      EXPECT_TRUE(expression == "anger" && (fap == 4 || fap == 5)) << expression << ": " << line;
-    }
+    EXPECT_TRUE(fs::exists(out / "analysis_guard" / "roundtrip.md"));
   }
 
   // Six .fap streams that parse and carry motion.

@@ -65,10 +65,11 @@ TEST(Synth, PersonsDifferInShapeNotTopology) {
   EXPECT_GT(sd[1], 8) << "the texture needs detail for KLT";
 }
 
-// The eyes are painted where the model's pupils are. Candide-3's pupil (3.5) is the mean
-// of its iris's four corners; painted at the first corner alone, its eyes sat half an iris
-// off their lids, and its true lid motion moved only the white.
-TEST(Synth, EyesArePaintedOnTheModelsPupils) {
+// The eyes are painted where the model's pupils and lids are. Candide-3's pupil (3.5) is
+// the mean of its iris's four corners; painted at the first corner alone, its eyes sat half
+// an iris off their lids, and its true lid motion moved only the white. The opening is an
+// almond through the lid points, so a lid's edge is where its FDP point is.
+TEST(Synth, EyesArePaintedOnTheModelsPupilsAndLids) {
   const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
   if (!std::filesystem::exists(candide))
     GTEST_SKIP() << "needs " << candide << " (../shared/models)";
@@ -94,6 +95,26 @@ TEST(Synth, EyesArePaintedOnTheModelsPupils) {
       ASSERT_GT(mo.m00, 4) << m.name << " " << pupil << ": no pupil painted near " << c.transpose();
       const cv::Point2d centre(box.x + mo.m10 / mo.m00, box.y + mo.m01 / mo.m00);
       EXPECT_LT(cv::norm(centre - at), 1.5) << m.name << " " << pupil;
+    }
+    cv::Mat grey;
+    cv::cvtColor(tex, grey, cv::COLOR_BGR2GRAY);
+    const auto texel = [&](const char* fdp) {
+      double u = 0, v = 0;
+      for (const int i : m.fdp.at(fdp)) u += m.uvs[i].x(), v += m.uvs[i].y();
+      const double k = static_cast<double>(m.fdp.at(fdp).size());
+      return cv::Point2d(u / k * kSize, (1 - v / k) * kSize);
+    };
+    for (auto [lid, pupil] :
+         {std::pair{"3.1", "3.5"}, {"3.3", "3.5"}, {"3.2", "3.6"}, {"3.4", "3.6"}}) {
+      const cv::Point2d l = texel(lid), towards = (texel(pupil) - l) / cv::norm(texel(pupil) - l);
+      const auto shade = [&](double along) {
+        const cv::Point2d q = l + along * towards;
+        return grey.at<unsigned char>(cvRound(q.y), cvRound(q.x));
+      };
+      // Two texels in: the white or the iris. Three out: skin, neither white nor the pupil.
+      const int in = shade(2), out = shade(-3);
+      EXPECT_TRUE(in > 200 || in < 110) << m.name << " " << lid << ": " << in;
+      EXPECT_TRUE(out > 110 && out < 200) << m.name << " " << lid << ": " << out;
     }
   }
 }

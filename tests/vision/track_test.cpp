@@ -210,14 +210,16 @@ TEST(TrackHeadPose, ComesBackAsFaps48To50NotAsExpression) {
       for (const FapFrame& f : s.frames)
         for (int fap : observable_faps(builtin_face()))
           if (std::abs(f.get(fap)) > worst) worst = std::abs(f.get(fap)), worst_fap = fap;
-      // The issue's ±20. Measured: 14 for the left upper lid at +0.15 rad of pitch (alone,
-      // and with the other two angles), ≤ 11 elsewhere. Before the tracker took the face as
-      // the smooth surface the player draws (TrackOptions::smooth_surface), 20: the full
-      // head's curved lids turned unlike the control mesh's flat triangles. 23 before the
-      // lids were coupled (TrackOptions::lid_coupling).
+      // The issue's ±20. Measured: 19 for the left upper lid at +0.15 rad of pitch with the
+      // other two angles (17 alone), ≤ 11 elsewhere, on eyes painted as an almond through
+      // the lid points (vision/src/synth.cpp). On the ellipse painted round the pupil before,
+      // 14; before the tracker took the face as the smooth surface the player draws
+      // (TrackOptions::smooth_surface), 20: the full head's curved lids turned unlike the
+      // control mesh's flat triangles. 23 before the lids were coupled
+      // (TrackOptions::lid_coupling).
       std::printf("%s: worst expression FAP %d (%s) %.1f\n", name.c_str(), worst_fap,
                   std::string(fap_info(worst_fap).name).c_str(), worst);
-      EXPECT_LE(worst, 16) << name << ": " << fap_info(worst_fap).name;
+      EXPECT_LE(worst, 20) << name << ": " << fap_info(worst_fap).name;
     }
   fs::remove_all(dir);
 }

@@ -187,16 +187,46 @@ void paint_lips(cv::Mat& tex, const TexturePoint& px, int size, double scale, cv
   }
 }
 
-// Eyes (white, iris, pupil) and nostrils.
+// One eye's opening: an almond from corner to corner through the upper and the lower lid's
+// points, each lid a sine arch peaking at its point (so the painted lids are the model's).
+std::vector<cv::Point> eye_opening(const TexturePoint& px, const char* outer, const char* inner,
+                                   const char* upper, const char* lower) {
+  const cv::Point2d a = px(outer), b = px(inner);
+  const cv::Point2d chord = b - a;
+  const double length = std::hypot(chord.x, chord.y);
+  const cv::Point2d along = chord / length, normal(along.y, -along.x);
+  std::vector<cv::Point> out;
+  for (const char* lid : {upper, lower}) {
+    const cv::Point2d q = px(lid) - a;
+    const double at = std::clamp(q.dot(along) / length, 0.1, 0.9), height = q.dot(normal);
+    const double power = std::log(0.5) / std::log(at);  // at^power = ½: the arch's peak
+    constexpr int kSteps = 24;
+    for (int i = 0; i <= kSteps; ++i) {
+      const double t =
+          lid == upper ? static_cast<double>(i) / kSteps : 1 - static_cast<double>(i) / kSteps;
+      const cv::Point2d p =
+          a + t * chord + height * std::sin(std::acos(-1.0) * std::pow(t, power)) * normal;
+      out.emplace_back(cvRound(p.x), cvRound(p.y));
+    }
+  }
+  return out;
+}
+
+// Eyes (white, iris, pupil: the iris within the opening) and nostrils.
 void paint_eyes_and_nostrils(cv::Mat& tex, const TexturePoint& px, double scale) {
-  for (const char* pupil : {"3.5", "3.6"}) {
+  for (auto [pupil, outer, inner, upper, lower] :
+       {std::tuple{"3.5", "3.7", "3.11", "3.1", "3.3"}, {"3.6", "3.12", "3.8", "3.2", "3.4"}}) {
     const cv::Point2d c = px(pupil);
-    cv::ellipse(tex, c, cv::Size(static_cast<int>(0.19 * scale), static_cast<int>(0.08 * scale)), 0,
-                0, 360, cv::Scalar(0.85, 0.88, 0.9), cv::FILLED, cv::LINE_AA);
-    cv::circle(tex, c, static_cast<int>(0.065 * scale), cv::Scalar(0.2, 0.35, 0.45), cv::FILLED,
+    const std::vector<std::vector<cv::Point>> opening{eye_opening(px, outer, inner, upper, lower)};
+    cv::fillPoly(tex, opening, cv::Scalar(0.85, 0.88, 0.9), cv::LINE_AA);
+    cv::Mat eye = tex.clone();
+    cv::circle(eye, c, static_cast<int>(0.065 * scale), cv::Scalar(0.2, 0.35, 0.45), cv::FILLED,
                cv::LINE_AA);
-    cv::circle(tex, c, static_cast<int>(0.03 * scale), cv::Scalar(0.03, 0.03, 0.03), cv::FILLED,
+    cv::circle(eye, c, static_cast<int>(0.03 * scale), cv::Scalar(0.03, 0.03, 0.03), cv::FILLED,
                cv::LINE_AA);
+    cv::Mat inside = cv::Mat::zeros(tex.size(), CV_8U);
+    cv::fillPoly(inside, opening, 255);
+    eye.copyTo(tex, inside);
   }
   for (const char* n : {"9.1", "9.2"})
     cv::circle(tex, (px(n) + px("9.15")) / 2, static_cast<int>(0.03 * scale),
