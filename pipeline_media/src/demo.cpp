@@ -9,6 +9,7 @@
 
 #include "demo_report.h"
 #include "fapkit/analysis/dataset.h"
+#include "fapkit/analysis/fitted_face.h"
 #include "fapkit/analysis/roundtrip.h"
 #include "fapkit/analysis/synthesis.h"
 #include "fapkit/base/error.h"
@@ -421,16 +422,35 @@ Target target_stage(DemoRun& run, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   write_image(dir / "photo.png", t.photo);
-  Points2 truth_px(stranger_model.vertex_count(), 2);
-  for (int v = 0; v < stranger_model.vertex_count(); ++v)
-    truth_px.row(v) = photographer.project(stranger_model.vertices.row(v).transpose()).transpose();
-  t.face = fit_face(base, noisy_clicks(base, truth_px, run.click_rng), t.photo.cols, t.photo.rows);
-  t.face.image = (dir / "photo.png").string();
-  write_file_atomic(dir / "fitted.json", write_fitted_face(t.face));
-  write_image(dir / "fitted_overlay.png",
-              draw_wireframe(t.photo, base, t.face.positions.leftCols(2)));
+  // Fitted as the README's path fits a user's photo (`fit --auto`: dlib's 68 landmarks),
+  // or from the paper's eight clicks where dlib's model is not installed. From the clicks
+  // (pupils, nose, mouth and inner brows) the lids and the brows' ends fell beside the
+  // photo's, and the classifier read the representatives' anger on the target at 0.49 and
+  // fear at 0.68; from the landmarks, 0.69 and 0.88.
+  std::string fitted_by;
+  if (fs::exists(kDefaultLandmarkModel)) {
+    FitOptions fo;
+    fo.image = (dir / "photo.png").string();
+    fo.automatic = true;
+    fo.output = (dir / "fitted.json").string();
+    fo.overlay = (dir / "fitted_overlay.png").string();
+    fitted_by = run_fit(fo).found_by;
+    t.face = read_fitted_face_file(fo.output);
+  } else {
+    fitted_by = "8 clicks";
+    Points2 truth_px(stranger_model.vertex_count(), 2);
+    for (int v = 0; v < stranger_model.vertex_count(); ++v)
+      truth_px.row(v) =
+          photographer.project(stranger_model.vertices.row(v).transpose()).transpose();
+    t.face =
+        fit_face(base, noisy_clicks(base, truth_px, run.click_rng), t.photo.cols, t.photo.rows);
+    t.face.image = (dir / "photo.png").string();
+    write_file_atomic(dir / "fitted.json", write_fitted_face(t.face));
+    write_image(dir / "fitted_overlay.png",
+                draw_wireframe(t.photo, base, t.face.positions.leftCols(2)));
+  }
   t.model = t.face.as_model(base);
-  run.finish_stage("target: photo and fit");
+  run.finish_stage("target: photo and fit (" + fitted_by + ")");
   return t;
 }
 

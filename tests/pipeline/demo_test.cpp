@@ -144,19 +144,23 @@ TEST(Demo, QuickRunWritesEverythingTheReportLinks) {
   // The classifier's verdict (face-api, fapkit/player/face_judge.h) where it is installed:
   // a face in every judged apex frame of both faces, and at least 5 of the quick run's 6
   // representatives read as their expression on the built-in head (measured: 6 of 6, anger
-  // the least sure at 0.53; the full demo's 20 persons read 6 of 6, each at 0.79 or more).
+  // the least sure at 0.71; the full demo's 20 persons read 6 of 6, each at 0.90 or more),
+  // and 4 on the target, fitted as `fit --auto` fits a photo (measured: 5 of 6, sadness
+  // read as fearful; the full demo 6 of 6, each at 0.64 or more).
   const std::string missing = face_judge_missing();
   EXPECT_EQ(summary.judge_missing, missing);
   if (missing.empty()) {
     ASSERT_EQ(summary.verdicts.size(), 6u);
-    int recognized = 0;
+    int recognized = 0, on_target = 0;
     for (const pipeline::DemoVerdict& v : summary.verdicts) {
       EXPECT_GT(v.head.judged, 0) << v.expression;
       EXPECT_EQ(v.head.found, v.head.judged) << v.expression;
       EXPECT_EQ(v.target.found, v.target.judged) << v.expression;
       recognized += v.head.recognized;
+      on_target += v.target.recognized;
     }
     EXPECT_GE(recognized, 5);
+    EXPECT_GE(on_target, 4);
     EXPECT_NE(text.find("What an independent classifier reads"), std::string::npos);
   } else {
     std::printf("note: no expression classifier: %s\n", missing.c_str());
