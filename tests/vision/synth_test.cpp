@@ -79,31 +79,26 @@ TEST(Synth, EyesArePaintedOnTheModelsPupilsAndLids) {
   for (const FaceModel& m : {builtin_face(), load_face_model(candide.string())}) {
     constexpr int kSize = 512;
     const cv::Mat tex = skin_texture(m, p, kSize);
-    for (const char* pupil : {"3.5", "3.6"}) {
-      const Eigen::Vector3d c = *m.fdp_position(pupil);
-      double u = 0, v = 0;
-      int k = 0;
-      for (const int i : m.fdp.at(pupil)) u += m.uvs[i].x(), v += m.uvs[i].y(), ++k;
-      const cv::Point2d at(u / k * kSize, (1 - v / k) * kSize);
-      // The darkest pixels near the pupil: the painted pupil's disc.
-      const int r = kSize / 12;
-      const cv::Rect box(static_cast<int>(at.x) - r, static_cast<int>(at.y) - r, 2 * r, 2 * r);
-      cv::Mat grey;
-      cv::cvtColor(tex(box & cv::Rect(0, 0, kSize, kSize)), grey, cv::COLOR_BGR2GRAY);
-      const cv::Mat dark = grey < 30;
-      const cv::Moments mo = cv::moments(dark, true);
-      ASSERT_GT(mo.m00, 4) << m.name << " " << pupil << ": no pupil painted near " << c.transpose();
-      const cv::Point2d centre(box.x + mo.m10 / mo.m00, box.y + mo.m01 / mo.m00);
-      EXPECT_LT(cv::norm(centre - at), 1.5) << m.name << " " << pupil;
-    }
     cv::Mat grey;
     cv::cvtColor(tex, grey, cv::COLOR_BGR2GRAY);
+    // An FDP point in the texture: the mean of its vertices' texture coordinates.
     const auto texel = [&](const char* fdp) {
       double u = 0, v = 0;
       for (const int i : m.fdp.at(fdp)) u += m.uvs[i].x(), v += m.uvs[i].y();
       const double k = static_cast<double>(m.fdp.at(fdp).size());
       return cv::Point2d(u / k * kSize, (1 - v / k) * kSize);
     };
+    for (const char* pupil : {"3.5", "3.6"}) {
+      const cv::Point2d at = texel(pupil);
+      // The darkest pixels near the pupil: the painted pupil's disc.
+      const int r = kSize / 12;
+      const cv::Rect box(static_cast<int>(at.x) - r, static_cast<int>(at.y) - r, 2 * r, 2 * r);
+      const cv::Mat dark = grey(box & cv::Rect(0, 0, kSize, kSize)) < 30;
+      const cv::Moments mo = cv::moments(dark, true);
+      ASSERT_GT(mo.m00, 4) << m.name << " " << pupil << ": no pupil painted near " << at;
+      const cv::Point2d centre(box.x + mo.m10 / mo.m00, box.y + mo.m01 / mo.m00);
+      EXPECT_LT(cv::norm(centre - at), 1.5) << m.name << " " << pupil;
+    }
     for (auto [lid, pupil] :
          {std::pair{"3.1", "3.5"}, {"3.3", "3.5"}, {"3.2", "3.6"}, {"3.4", "3.6"}}) {
       const cv::Point2d l = texel(lid), towards = (texel(pupil) - l) / cv::norm(texel(pupil) - l);

@@ -196,14 +196,13 @@ std::vector<cv::Point> eye_opening(const TexturePoint& px, const char* outer, co
   const double length = std::hypot(chord.x, chord.y);
   const cv::Point2d along = chord / length, normal(along.y, -along.x);
   std::vector<cv::Point> out;
-  for (const char* lid : {upper, lower}) {
-    const cv::Point2d q = px(lid) - a;
+  for (const bool top : {true, false}) {  // the upper lid outer → inner, the lower back
+    const cv::Point2d q = px(top ? upper : lower) - a;
     const double at = std::clamp(q.dot(along) / length, 0.1, 0.9), height = q.dot(normal);
     const double power = std::log(0.5) / std::log(at);  // at^power = ½: the arch's peak
     constexpr int kSteps = 24;
     for (int i = 0; i <= kSteps; ++i) {
-      const double t =
-          lid == upper ? static_cast<double>(i) / kSteps : 1 - static_cast<double>(i) / kSteps;
+      const double t = top ? static_cast<double>(i) / kSteps : 1 - static_cast<double>(i) / kSteps;
       const cv::Point2d p =
           a + t * chord + height * std::sin(std::acos(-1.0) * std::pow(t, power)) * normal;
       out.emplace_back(cvRound(p.x), cvRound(p.y));
