@@ -286,15 +286,17 @@ double ModelTracker::Impl::accumulate(const std::vector<Sample>& S, const Residu
 // The pulls beside the appearance: detected landmarks when anchoring (every level), the
 // landmark term, and at full resolution the inner lips to the mouth's opening.
 void ModelTracker::Impl::add_pulls(int l, const Points2& P) {
-  if (!anchors.empty()) {
-    const double stiff = o.anchor_weight * landmark_trust * HP.diagonal().head(2 * n).mean();
-    for (const auto& [v, target] : anchors) {
+  // Each vertex to its point with `stiff` on both coordinates.
+  const auto pull = [&](const std::vector<std::pair<int, Eigen::Vector2d>>& targets, double stiff) {
+    for (const auto& [v, target] : targets) {
       HP(2 * v, 2 * v) += stiff;
       HP(2 * v + 1, 2 * v + 1) += stiff;
       gP(2 * v) += stiff * (P(v, 0) - target.x());
       gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
     }
-  }
+  };
+  if (!anchors.empty())
+    pull(anchors, o.anchor_weight * landmark_trust * HP.diagonal().head(2 * n).mean());
   add_landmark_term(P);
   if (l == 0 && !lip_targets.empty()) {
     const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
@@ -303,15 +305,8 @@ void ModelTracker::Impl::add_pulls(int l, const Points2& P) {
       gP(2 * t.vertex + 1) += stiff * (P(t.vertex, 1) - t.y);
     }
   }
-  if (l == 0 && !corner_targets.empty()) {
-    const double stiff = o.lip_weight * HP.diagonal().head(2 * n).mean();
-    for (const auto& [v, target] : corner_targets) {
-      HP(2 * v, 2 * v) += stiff;
-      HP(2 * v + 1, 2 * v + 1) += stiff;
-      gP(2 * v) += stiff * (P(v, 0) - target.x());
-      gP(2 * v + 1) += stiff * (P(v, 1) - target.y());
-    }
-  }
+  if (l == 0 && !corner_targets.empty())
+    pull(corner_targets, o.lip_weight * HP.diagonal().head(2 * n).mean());
 }
 
 // The Gauss–Newton step on the parameters from the vertex-space normal equations (B: the
