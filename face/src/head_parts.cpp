@@ -274,9 +274,11 @@ void add_mouth(Builder& b, const Frame& f) {
       Eigen::Vector3d(mc.x(), mc.y() - 0.13 * s, z_lip - 0.32 * s),
       Eigen::Vector3d(0.75 * w, 0.06 * s, 0.28 * s), 0, M_PI, 6, 12, HeadPart::Tongue, kTongue,
       [&](const Eigen::Vector3d&) { return jaw; }, [](const Eigen::Vector3d&) { return kWhiteUv; });
-  // The cavity: the back half of an ellipsoid, its floor following the jaw, darker deeper.
+  // The cavity: the back half of an ellipsoid, its floor following the jaw, darker deeper;
+  // 1.3 times the neutral mouth's width, so that open, stretched corners (Xface's anger.fap:
+  // FAPs 6 and 7 at 68) show it and not the skin behind the lips, as at 1.0 they did.
   const Eigen::Vector3d cc(mc.x(), mc.y() - 0.04 * s, z_lip - 0.22 * s),
-      cr(1.0 * w, 0.30 * s, 0.34 * s);
+      cr(1.3 * w, 0.30 * s, 0.34 * s);
   const int first = static_cast<int>(b.rows.size());
   b.ellipsoid(
       cc, cr, M_PI / 2, M_PI, 6, 16, HeadPart::Mouth, kMouth,

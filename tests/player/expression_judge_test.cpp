@@ -99,11 +99,12 @@ TEST(ExpressionJudge, FourProfilesOfSixReadOnCandide3) {
 }
 
 // Other projects' streams (../shared/samples/fap), their apex frames (apex_frames) on the
-// built-in head, each read as its expression. Xface's joy reads happy at 0.6 or more since
-// the nasolabial folds (0.38 before; measured here 0.79), VREng's anger angry (0.66) and
-// S100_fear fearful (0.97). Xface's anger, a shouted line with the mouth wide and the brows
-// down 70 ENS, read fearful (0.74, angry 0.16) until the brows were drawn at a brow's width
-// (head_atlas.cpp); now angry (0.57).
+// built-in head, each read as its expression at 0.6 or more (#27's goal). Measured: Xface's
+// joy happy 0.95 (0.38 before the nasolabial folds, 0.80 before the mouth's cavity reached
+// its corners), Xface's anger angry 0.65, VREng's anger angry 0.66 and S100_fear fearful
+// 0.96. Xface's anger, a shouted line with the mouth wide and the brows down 70 ENS, read
+// fearful (0.74, angry 0.16) until the brows were drawn at a brow's width (head_atlas.cpp),
+// then angry 0.57 until the open mouth's corners showed the cavity, not skin.
 TEST(ExpressionJudge, OtherProjectsStreamsReadOnTheHead) {
   if (const std::string missing = face_judge_missing(); !missing.empty()) GTEST_SKIP() << missing;
   const fs::path samples = test::shared_dir() / "samples" / "fap";
@@ -120,7 +121,7 @@ TEST(ExpressionJudge, OtherProjectsStreamsReadOnTheHead) {
     std::printf("note: %s reads as %s:%s\n", path, v.read.c_str(), readings(v).c_str());
     EXPECT_EQ(v.found, static_cast<int>(frames.size())) << path << ": no face in some frames";
     EXPECT_EQ(v.read, v.expected) << path << " reads as" << readings(v);
-    if (std::string(path) == "xface/joy.fap") EXPECT_GE(v.p_expected, 0.6) << readings(v);
+    EXPECT_GE(v.p_expected, 0.6) << path << " reads as" << readings(v);
   }
 }
 

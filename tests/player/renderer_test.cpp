@@ -201,6 +201,80 @@ TEST(HeadRendering, LipsBarelyApartKeepTheTeethInShadow) {
   EXPECT_EQ(ajar_teeth, 0);
 }
 
+// An open mouth shows teeth and the dark cavity out to its corners, never skin. The cavity
+// was as wide as the neutral mouth: each corner of an open mouth showed a triangle of skin
+// inside the lips (here 41 and 22 px on the built-in head and Candide-3), and Xface's
+// anger.fap read as fear where its mouth opened (angry 0.57 over its apex, now 0.65).
+TEST(HeadRendering, AnOpenMouthShowsNoSkinInside) {
+  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
+  std::vector<FaceModel> models{builtin_face()};
+  if (fs::exists(candide)) models.push_back(load_face_model(candide.string()));
+  // The mouth of Xface's anger.fap at frame 24: jaw open, lips apart, corners stretched.
+  const FapFrame f = frame({{3, 314},
+                            {4, -89},
+                            {5, -367},
+                            {6, 68},
+                            {7, 68},
+                            {8, -89},
+                            {9, -89},
+                            {10, -367},
+                            {11, -367},
+                            {51, -78},
+                            {52, -367},
+                            {53, 68},
+                            {54, 68},
+                            {55, -78},
+                            {56, -78},
+                            {57, -367},
+                            {58, -367}});
+  for (const FaceModel& m : models) {
+    SCOPED_TRACE(m.name);
+    RenderOptions o;
+    o.width = o.height = 512;
+    Renderer r(m, o);
+    const Vertices open = FaceAnimator(m).shape(f);
+    const cv::Mat img = r.render(open);
+    auto at = [&](const char* fdp) { return r.project(*m.fdp_position(fdp, open)); };
+    // Within the lips' outer contour, 2 px off its anti-aliased edge: lips, teeth, cavity.
+    std::vector<cv::Point> contour;
+    for (const char* p : {"8.4", "8.6", "8.1", "8.5", "8.3", "8.7", "8.2", "8.8"})
+      contour.emplace_back(static_cast<int>(std::lround(at(p).x())),
+                           static_cast<int>(std::lround(at(p).y())));
+    cv::Mat inside = cv::Mat::zeros(img.size(), CV_8U);
+    cv::fillPoly(inside, std::vector<std::vector<cv::Point>>{contour}, 255);
+    cv::erode(inside, inside, cv::Mat(), cv::Point(-1, -1), 2);
+    // Skin: a colour near the cheek's beside either corner (a sixth of the mouth's width
+    // out), yellower than the lips (green above blue; theirs are level) and not the teeth's
+    // grey. Opened by 3x3: the one-pixel blends of lip and teeth along the lips' inner edge
+    // do not count.
+    auto colour_at = [&](const Eigen::Vector2d& q) {
+      const cv::Vec3b c = img.at<cv::Vec3b>(static_cast<int>(q.y()), static_cast<int>(q.x()));
+      return cv::Vec3i(c[0], c[1], c[2]);
+    };
+    const Eigen::Vector2d left = at("8.3"), right = at("8.4");
+    const cv::Vec3i cheeks[2] = {colour_at(left + (left - right) / 6),
+                                 colour_at(right + (right - left) / 6)};
+    cv::Mat skin = cv::Mat::zeros(img.size(), CV_8U);
+    int opening = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        if (!inside.at<std::uint8_t>(y, x)) continue;
+        ++opening;
+        const cv::Vec3b b = img.at<cv::Vec3b>(y, x);
+        const cv::Vec3i p(b[0], b[1], b[2]);
+        const bool grey = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) < 45;
+        for (const cv::Vec3i& c : cheeks)
+          if (!grey && p[1] - p[0] > 12 && cv::norm(p - c) < 40) skin.at<std::uint8_t>(y, x) = 255;
+      }
+    cv::morphologyEx(skin, skin, cv::MORPH_OPEN, cv::Mat());
+    const int skin_pixels = cv::countNonZero(skin);
+    std::printf("%s: %d of %d pixels within the open lips are skin\n", m.name.c_str(), skin_pixels,
+                opening);
+    ASSERT_GT(opening, 1000) << "the mouth is open";
+    EXPECT_LE(skin_pixels, 5);
+  }
+}
+
 TEST(HeadRendering, RaisedBrowsChangeTheBrowArea) {
   HeadView v;
   const cv::Mat neutral = v.at({});
