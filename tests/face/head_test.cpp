@@ -11,7 +11,7 @@
 #include "fapkit/face/animate.h"
 #include "fapkit/face/expression_profiles.h"
 #include "fapkit/face/model_io.h"
-#include "shared_data.h"
+#include "shared_models.h"
 
 namespace fapkit {
 namespace {
@@ -20,17 +20,6 @@ FapFrame frame(std::initializer_list<std::pair<int, float>> faps) {
   FapFrame f;
   for (auto [fap, v] : faps) f.set(fap, v);
   return f;
-}
-
-// The built-in face, and Candide-3 when ../shared has it (a note says when it does not).
-std::vector<FaceModel> builtin_and_candide() {
-  std::vector<FaceModel> models = {builtin_face()};
-  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  if (std::filesystem::exists(candide))
-    models.push_back(load_face_model(candide.string()));
-  else
-    std::printf("note: Candide-3 not checked: needs %s (../shared/models)\n", candide.c_str());
-  return models;
 }
 
 // The mean head position of the vertices of `part`.
@@ -199,7 +188,7 @@ TEST(Head, CompressionIsTheSkinsShortening) {
 // press, a head turn); the joy profile's smile deepens both, on the skin beside the
 // mouth corners and not on the lips; on both models.
 TEST(Head, NasolabialFoldsDeepenWithASmileOnly) {
-  for (const FaceModel& m : builtin_and_candide()) {
+  for (const FaceModel& m : test::builtin_and_candide()) {
     SCOPED_TRACE(m.name);
     const HeadMesh h = build_head(m);
     ASSERT_EQ(h.nasolabial.size(), 2u);
@@ -245,7 +234,7 @@ TEST(Head, NasolabialFoldsDeepenWithASmileOnly) {
 // on or before its surface, so no sclera shows through the skin beside the eye (Candide-3's
 // outer corners lie 0.11 behind its inner ones).
 TEST(Head, EyeballsStayBehindTheLids) {
-  for (const FaceModel& m : builtin_and_candide()) {
+  for (const FaceModel& m : test::builtin_and_candide()) {
     const HeadMesh h = build_head(m);
     ASSERT_EQ(h.eyes.size(), 2u);
     for (const HeadMesh::Eye& e : h.eyes) {
@@ -318,7 +307,7 @@ double depth_inside(const Vertices& v, const std::vector<int>& loop, const Eigen
 // The butterfly's stencil overshot under Candide-3's lower lids (a short edge whose wings
 // reach far down the cheek): a skin vertex 0.020 above the lid, a spike over the iris.
 TEST(Head, NoSkinReachesIntoTheEyes) {
-  for (const FaceModel& m : builtin_and_candide()) {
+  for (const FaceModel& m : test::builtin_and_candide()) {
     const HeadMesh h = build_head(m);
     const double es0 = m.fapu().es0;
     double deepest = 0;

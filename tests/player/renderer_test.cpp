@@ -21,6 +21,7 @@
 #include "fapkit/player/play.h"
 #include "fapkit/player/sinks.h"
 #include "shared_data.h"
+#include "shared_models.h"
 
 namespace fapkit {
 namespace {
@@ -206,28 +207,14 @@ TEST(HeadRendering, LipsBarelyApartKeepTheTeethInShadow) {
 // inside the lips (here 41 and 22 px on the built-in head and Candide-3), and Xface's
 // anger.fap read as fear where its mouth opened (angry 0.57 over its apex, now 0.65).
 TEST(HeadRendering, AnOpenMouthShowsNoSkinInside) {
-  const fs::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  std::vector<FaceModel> models{builtin_face()};
-  if (fs::exists(candide)) models.push_back(load_face_model(candide.string()));
   // The mouth of Xface's anger.fap at frame 24: jaw open, lips apart, corners stretched.
-  const FapFrame f = frame({{3, 314},
-                            {4, -89},
-                            {5, -367},
-                            {6, 68},
-                            {7, 68},
-                            {8, -89},
-                            {9, -89},
-                            {10, -367},
-                            {11, -367},
-                            {51, -78},
-                            {52, -367},
-                            {53, 68},
-                            {54, 68},
-                            {55, -78},
-                            {56, -78},
-                            {57, -367},
-                            {58, -367}});
-  for (const FaceModel& m : models) {
+  FapFrame f;
+  f.set(3, 314);
+  for (int fap : {4, 8, 9}) f.set(fap, -89);
+  for (int fap : {51, 55, 56}) f.set(fap, -78);
+  for (int fap : {5, 10, 11, 52, 57, 58}) f.set(fap, -367);
+  for (int fap : {6, 7, 53, 54}) f.set(fap, 68);
+  for (const FaceModel& m : test::builtin_and_candide()) {
     SCOPED_TRACE(m.name);
     RenderOptions o;
     o.width = o.height = 512;
