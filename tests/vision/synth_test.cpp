@@ -2,12 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "fapkit/base/error.h"
 #include "fapkit/face/model_io.h"
-#include "shared_data.h"
+#include "shared_models.h"
 
 namespace fapkit {
 namespace {
@@ -70,13 +69,10 @@ TEST(Synth, PersonsDifferInShapeNotTopology) {
 // an iris off their lids, and its true lid motion moved only the white. The opening is an
 // almond through the lid points, so a lid's edge is where its FDP point is.
 TEST(Synth, EyesArePaintedOnTheModelsPupilsAndLids) {
-  const std::filesystem::path candide = test::shared_dir() / "models" / "candide3.wfm";
-  if (!std::filesystem::exists(candide))
-    GTEST_SKIP() << "needs " << candide << " (../shared/models)";
   SynthOptions o;
   o.persons = 1;
   const Person p = make_persons(o)[0];
-  for (const FaceModel& m : {builtin_face(), load_face_model(candide.string())}) {
+  for (const FaceModel& m : test::builtin_and_candide()) {
     constexpr int kSize = 512;
     const cv::Mat tex = skin_texture(m, p, kSize);
     cv::Mat grey;
